@@ -1,0 +1,15 @@
+# locshade_module(NAME DEPS ...): a static library from engine/NAME/*.cpp.
+# Files are globbed so a new source file needs no CMake edit.
+function(locshade_module name)
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  if(sources)
+    add_library(locshade_${name} STATIC ${sources})
+    target_include_directories(locshade_${name} PUBLIC ${PROJECT_SOURCE_DIR}/engine)
+    target_link_libraries(locshade_${name} PUBLIC locshade_options ${ARG_DEPS})
+  else()
+    add_library(locshade_${name} INTERFACE)
+    target_include_directories(locshade_${name} INTERFACE ${PROJECT_SOURCE_DIR}/engine)
+    target_link_libraries(locshade_${name} INTERFACE locshade_options ${ARG_DEPS})
+  endif()
+endfunction()

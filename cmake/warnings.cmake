@@ -1,0 +1,17 @@
+# Warnings and common settings live on one interface target that every
+# project target links, so nothing leaks into imported dependencies.
+add_library(locshade_options INTERFACE)
+target_compile_options(locshade_options INTERFACE
+  -Wall -Wextra -Wshadow -Wconversion -Wsign-conversion -Wpedantic
+  -Wno-missing-field-initializers)
+if(LOCSHADE_WERROR)
+  target_compile_options(locshade_options INTERFACE -Werror)
+endif()
+if(LOCSHADE_SANITIZE)
+  target_compile_options(locshade_options INTERFACE
+    -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_link_options(locshade_options INTERFACE -fsanitize=address,undefined)
+endif()
+# GLM: radians everywhere, Vulkan's [0, 1] clip depth.
+target_compile_definitions(locshade_options INTERFACE
+  GLM_FORCE_RADIANS GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_ENABLE_EXPERIMENTAL)

@@ -1,0 +1,132 @@
+#include "gpu/pipeline.h"
+
+#include <cassert>
+#include <vector>
+
+#include "gpu/buffer.h"
+#include "gpu/check.h"
+#include "gpu/context.h"
+
+namespace locshade::gpu {
+
+PipelineLayout::PipelineLayout(Context& context, std::uint32_t bindings, std::uint32_t pushBytes,
+                               VkShaderStageFlags stages)
+    : context_(context), bindings_(bindings), pushBytes_(pushBytes), stages_(stages) {
+  std::vector<VkDescriptorSetLayoutBinding> slots(bindings);
+  for (std::uint32_t i = 0; i < bindings; ++i) {
+    slots[i].binding = i;
+    slots[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    slots[i].descriptorCount = 1;
+    slots[i].stageFlags = stages;
+  }
+  VkDescriptorSetLayoutCreateInfo setInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+  setInfo.bindingCount = bindings;
+  setInfo.pBindings = slots.data();
+  VK_CHECK(vkCreateDescriptorSetLayout(context.device(), &setInfo, nullptr, &setLayout_));
+
+  VkPushConstantRange range{stages, 0, pushBytes};
+  VkPipelineLayoutCreateInfo info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+  info.setLayoutCount = 1;
+  info.pSetLayouts = &setLayout_;
+  info.pushConstantRangeCount = pushBytes ? 1u : 0u;
+  info.pPushConstantRanges = &range;
+  const VkResult result = vkCreatePipelineLayout(context.device(), &info, nullptr, &layout_);
+  if (result != VK_SUCCESS) {
+    vkDestroyDescriptorSetLayout(context.device(), setLayout_, nullptr);
+    throwVkError("vkCreatePipelineLayout", result, __FILE__, __LINE__);
+  }
+}
+
+PipelineLayout::~PipelineLayout() {
+  vkDestroyPipelineLayout(context_.device(), layout_, nullptr);
+  vkDestroyDescriptorSetLayout(context_.device(), setLayout_, nullptr);
+}
+
+void PipelineLayout::bind(VkCommandBuffer cb, VkPipelineBindPoint point,
+                          std::initializer_list<const Buffer*> buffers, const void* push,
+                          std::uint32_t pushBytes) const {
+  assert(buffers.size() == bindings_);
+  assert(pushBytes == pushBytes_);
+  std::vector<VkDescriptorBufferInfo> infos;
+  infos.reserve(buffers.size());
+  for (const Buffer* b : buffers) infos.push_back({b->handle(), 0, VK_WHOLE_SIZE});
+  const VkDescriptorSet set = context_.transientDescriptorSet(setLayout_);
+  std::vector<VkWriteDescriptorSet> writes(buffers.size());
+  for (std::uint32_t i = 0; i < writes.size(); ++i) {
+    writes[i] = VkWriteDescriptorSet{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    writes[i].dstSet = set;
+    writes[i].dstBinding = i;
+    writes[i].descriptorCount = 1;
+    writes[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    writes[i].pBufferInfo = &infos[i];
+  }
+  if (!writes.empty())
+    vkUpdateDescriptorSets(context_.device(), static_cast<std::uint32_t>(writes.size()),
+                           writes.data(), 0, nullptr);
+  vkCmdBindDescriptorSets(cb, point, layout_, 0, 1, &set, 0, nullptr);
+  if (pushBytes) vkCmdPushConstants(cb, layout_, stages_, 0, pushBytes, push);
+}
+
+ShaderModule::ShaderModule(VkDevice device, std::span<const std::uint32_t> spirv) : device_(device) {
+  VkShaderModuleCreateInfo info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+  info.codeSize = spirv.size_bytes();
+  info.pCode = spirv.data();
+  VK_CHECK(vkCreateShaderModule(device, &info, nullptr, &module_));
+}
+
+ShaderModule::~ShaderModule() { vkDestroyShaderModule(device_, module_, nullptr); }
+
+ComputePipeline::ComputePipeline(Context& context, std::span<const std::uint32_t> spirv,
+                                 std::uint32_t bindings, std::uint32_t pushBytes,
+                                 const std::string& name)
+    : context_(context),
+      layout_(context, bindings, pushBytes, VK_SHADER_STAGE_COMPUTE_BIT),
+      pushBytes_(pushBytes) {
+  ShaderModule module(context.device(), spirv);
+  VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+  info.stage = VkPipelineShaderStageCreateInfo{VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
+  info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+  info.stage.module = module.handle();
+  info.stage.pName = "main";
+  info.layout = layout_.handle();
+  VK_CHECK(vkCreateComputePipelines(context.device(), VK_NULL_HANDLE, 1, &info, nullptr, &pipeline_));
+  if (context.setObjectName && !name.empty()) {
+    VkDebugUtilsObjectNameInfoEXT nameInfo{VK_STRUCTURE_TYPE_DEBUG_UTILS_OBJECT_NAME_INFO_EXT};
+    nameInfo.objectType = VK_OBJECT_TYPE_PIPELINE;
+    nameInfo.objectHandle = reinterpret_cast<std::uint64_t>(pipeline_);
+    nameInfo.pObjectName = name.c_str();
+    VK_CHECK(context.setObjectName(context.device(), &nameInfo));
+  }
+}
+
+ComputePipeline::~ComputePipeline() { vkDestroyPipeline(context_.device(), pipeline_, nullptr); }
+
+void ComputePipeline::dispatch(VkCommandBuffer cb, std::initializer_list<const Buffer*> buffers,
+                               const void* push, std::uint32_t groups) const {
+  if (groups == 0) return;
+  vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_);
+  layout_.bind(cb, VK_PIPELINE_BIND_POINT_COMPUTE, buffers, push, pushBytes_);
+  constexpr std::uint32_t kMaxGroups = 65535;
+  const std::uint32_t y = (groups + kMaxGroups - 1) / kMaxGroups;
+  const std::uint32_t x = (groups + y - 1) / y;
+  vkCmdDispatch(cb, x, y, 1);
+}
+
+void passBarrier(VkCommandBuffer cb) {
+  VkMemoryBarrier barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+  barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT |
+                          VK_ACCESS_HOST_WRITE_BIT;
+  barrier.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT |
+                          VK_ACCESS_INDEX_READ_BIT | VK_ACCESS_TRANSFER_READ_BIT |
+                          VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_HOST_READ_BIT;
+  vkCmdPipelineBarrier(cb,
+                       VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT |
+                           VK_PIPELINE_STAGE_HOST_BIT,
+                       VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_VERTEX_INPUT_BIT |
+                           VK_PIPELINE_STAGE_VERTEX_SHADER_BIT |
+                           VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT |
+                           VK_PIPELINE_STAGE_HOST_BIT,
+                       0, 1, &barrier, 0, nullptr, 0, nullptr);
+}
+
+}  // namespace locshade::gpu

@@ -1,0 +1,88 @@
+#pragma once
+// The one pipeline helper. A compute pass is a shader plus one line:
+//   ComputePipeline blend(ctx, locshade_spv_blend_comp, 3, sizeof(BlendPush));
+//   blend.dispatch(cb, {&a, &b, &out}, &push, groups);
+// Every binding is a storage buffer, in a descriptor set taken from the
+// context's transient pool (Context::transientDescriptorSet).
+#include <vulkan/vulkan.h>
+
+#include <cstdint>
+#include <initializer_list>
+#include <span>
+#include <string>
+
+namespace locshade::gpu {
+
+class Buffer;
+class Context;
+
+// Owns a descriptor set layout (`bindings` storage buffers
+// at bindings 0..n-1, visible to `stages`) and a pipeline layout with one
+// push-constant range of `pushBytes`.
+class PipelineLayout {
+ public:
+  PipelineLayout(Context& context, std::uint32_t bindings, std::uint32_t pushBytes,
+                 VkShaderStageFlags stages);
+  ~PipelineLayout();
+  PipelineLayout(const PipelineLayout&) = delete;
+  PipelineLayout& operator=(const PipelineLayout&) = delete;
+
+  VkPipelineLayout handle() const { return layout_; }
+  // Binds `buffers` (whole ranges) at bindings 0..n-1 and pushes constants.
+  void bind(VkCommandBuffer cb, VkPipelineBindPoint point, std::initializer_list<const Buffer*> buffers,
+            const void* push, std::uint32_t pushBytes) const;
+
+ private:
+  Context& context_;
+  std::uint32_t bindings_;
+  std::uint32_t pushBytes_;
+  VkShaderStageFlags stages_;
+  VkDescriptorSetLayout setLayout_ = VK_NULL_HANDLE;
+  VkPipelineLayout layout_ = VK_NULL_HANDLE;
+};
+
+// A shader module that lives only while pipelines are created.
+class ShaderModule {
+ public:
+  ShaderModule(VkDevice device, std::span<const std::uint32_t> spirv);
+  ~ShaderModule();
+  ShaderModule(const ShaderModule&) = delete;
+  ShaderModule& operator=(const ShaderModule&) = delete;
+  VkShaderModule handle() const { return module_; }
+
+ private:
+  VkDevice device_;
+  VkShaderModule module_ = VK_NULL_HANDLE;
+};
+
+class ComputePipeline {
+ public:
+  ComputePipeline(Context& context, std::span<const std::uint32_t> spirv, std::uint32_t bindings,
+                  std::uint32_t pushBytes, const std::string& name = {});
+  ~ComputePipeline();
+  ComputePipeline(const ComputePipeline&) = delete;
+  ComputePipeline& operator=(const ComputePipeline&) = delete;
+
+  // Binds, pushes and dispatches `groups` workgroups in x (split over y when
+  // above the device's 65535 per dimension; shaders fold gl_WorkGroupID.y in).
+  void dispatch(VkCommandBuffer cb, std::initializer_list<const Buffer*> buffers, const void* push,
+                std::uint32_t groups) const;
+
+ private:
+  Context& context_;
+  PipelineLayout layout_;
+  std::uint32_t pushBytes_;
+  VkPipeline pipeline_ = VK_NULL_HANDLE;
+};
+
+// A full barrier between passes inside one command buffer: compute/transfer
+// writes made visible to later shader reads/writes, vertex/index reads and
+// transfers. Passes are few per frame, so precision buys nothing here.
+void passBarrier(VkCommandBuffer cb);
+
+// Number of workgroups of `groupSize` invocations covering `count` items.
+inline std::uint32_t groupsFor(std::uint64_t count, std::uint32_t groupSize) {
+  return static_cast<std::uint32_t>((count + groupSize - 1) / groupSize);
+}
+
+}  // namespace locshade::gpu

@@ -1,0 +1,85 @@
+#include "render/gpu_scene.h"
+
+#include <algorithm>
+#include <string>
+
+#include "gpu/context.h"
+#include "scene/pose.h"
+#include "shaders/layout.h"
+
+namespace locshade::render {
+namespace {
+
+constexpr VkBufferUsageFlags kStorage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+
+template <class T>
+gpu::Buffer upload(gpu::Context& context, const std::vector<T>& data, VkBufferUsageFlags usage,
+                   const std::string& name, std::uint64_t& counter) {
+  // At least 16 bytes: Vulkan buffers cannot be empty (an empty attribute is
+  // never read).
+  gpu::Buffer buffer(context, std::max<VkDeviceSize>(sizeof(T) * data.size(), 16), usage, name);
+  buffer.write(std::span<const T>(data));
+  counter += sizeof(T) * data.size();
+  return buffer;
+}
+
+// Concatenates one attribute of every morph target: [target][vertex][3].
+std::vector<glm::vec3> morphArray(const scene::Primitive& prim, bool normals) {
+  std::vector<glm::vec3> out;
+  out.reserve(prim.targets.size() * prim.vertexCount());
+  for (const scene::MorphTarget& t : prim.targets) {
+    const auto& src = normals ? t.normalDeltas : t.positionDeltas;
+    if (src.empty())
+      out.insert(out.end(), prim.vertexCount(), glm::vec3(0.0f));
+    else
+      out.insert(out.end(), src.begin(), src.end());
+  }
+  return out;
+}
+
+}  // namespace
+
+GpuScene::GpuScene(gpu::Context& context, const scene::Scene& scene)
+    : dummy_(context, 256, kStorage, "dummy") {
+  instances_.reserve(scene.instances.size());
+  for (std::size_t i = 0; i < scene.instances.size(); ++i) {
+    const scene::Instance& inst = scene.instances[i];
+    const scene::Primitive& prim = scene.primitive(inst);
+    const std::string tag = "instance" + std::to_string(i) + ".";
+    InstanceBuffers b;
+    b.vertexCount = static_cast<std::uint32_t>(prim.vertexCount());
+    b.indexCount = static_cast<std::uint32_t>(prim.indices.size());
+    b.skinned = scene::isSkinnedInstance(scene, inst);
+    b.morphTargets = static_cast<std::uint32_t>(prim.targets.size());
+    for (const auto& t : prim.targets) b.morphNormals = b.morphNormals || !t.normalDeltas.empty();
+
+    b.restPos = upload(context, prim.positions, kStorage, tag + "restPos", uploadedBytes_);
+    b.restNrm = upload(context, prim.normals, kStorage, tag + "restNrm", uploadedBytes_);
+    b.indices = upload(context, prim.indices, VK_BUFFER_USAGE_INDEX_BUFFER_BIT, tag + "indices",
+                       uploadedBytes_);
+    b.colors = upload(context, prim.baseColors, kStorage, tag + "colors", uploadedBytes_);
+    if (b.skinned) {
+      const auto& skin = scene.skins[static_cast<std::size_t>(scene.nodes[static_cast<std::size_t>(inst.node)].skin)];
+      b.joints = upload(context, prim.joints, kStorage, tag + "joints", uploadedBytes_);
+      b.weights = upload(context, prim.weights, kStorage, tag + "weights", uploadedBytes_);
+      b.jointMatrices = gpu::Buffer(context, sizeof(glm::mat4) * std::max<std::size_t>(skin.joints.size(), 1),
+                                    kStorage, tag + "jointMatrices");
+    }
+    if (b.morphTargets > 0) {
+      b.morphPos = upload(context, morphArray(prim, false), kStorage, tag + "morphPos", uploadedBytes_);
+      if (b.morphNormals)
+        b.morphNrm = upload(context, morphArray(prim, true), kStorage, tag + "morphNrm", uploadedBytes_);
+      b.morphWeights = gpu::Buffer(context, sizeof(float) * b.morphTargets, kStorage, tag + "morphWeights");
+    }
+    const VkDeviceSize vec3Bytes = sizeof(float) * 3 * VkDeviceSize{b.vertexCount};
+    if (b.deforms()) {
+      b.pos = gpu::Buffer(context, vec3Bytes, kStorage, tag + "pos");
+      b.nrm = gpu::Buffer(context, vec3Bytes, kStorage, tag + "nrm");
+    }
+    b.terms = gpu::Buffer(context, sizeof(float) * 2 * gpu::layout::kMaxLights * VkDeviceSize{b.vertexCount},
+                          kStorage, tag + "terms");
+    instances_.push_back(std::move(b));
+  }
+}
+
+}  // namespace locshade::render

@@ -1,0 +1,57 @@
+#pragma once
+// GPU-resident copies of a scene's instances: rest geometry uploaded once at
+// load, per-frame outputs (deformed geometry, shading terms). Buffers that a
+// primitive does not need are never created: no deform buffers for a rigid
+// primitive, no joint buffers without a skin, no morph buffers without morphs.
+#include <cstdint>
+#include <vector>
+
+#include "gpu/buffer.h"
+#include "scene/scene.h"
+
+namespace locshade::render {
+
+struct InstanceBuffers {
+  std::uint32_t vertexCount = 0;
+  std::uint32_t indexCount = 0;
+  std::uint32_t morphTargets = 0;
+  bool skinned = false;
+  bool morphNormals = false;
+  bool deforms() const { return skinned || morphTargets > 0; }
+
+  gpu::Buffer restPos;  // 3 floats per vertex, mesh space
+  gpu::Buffer restNrm;  // 3 floats per vertex
+  gpu::Buffer indices;  // uint32 triangle list
+  gpu::Buffer colors;   // vec4 linear base colour per vertex
+  gpu::Buffer joints;   // uvec4 per vertex (skinned only)
+  gpu::Buffer weights;  // vec4 per vertex (skinned only)
+  gpu::Buffer jointMatrices;  // mat4 per skin joint, written each frame (skinned only)
+  gpu::Buffer morphPos;       // [target][vertex][3] (morphs only)
+  gpu::Buffer morphNrm;       // [target][vertex][3] (morphs with normal deltas only)
+  gpu::Buffer morphWeights;   // float per target, written each frame (morphs only)
+  gpu::Buffer pos;            // deformed positions, world space (deforming only)
+  gpu::Buffer nrm;            // deformed normals, world space (deforming only)
+  gpu::Buffer terms;          // [vertex][light][2]: L.N, H.N (sized for kMaxLights)
+
+  // The positions/normals the shading passes read: deformed (world space)
+  // or rest (mesh space, with the instance matrix).
+  const gpu::Buffer& shadedPos() const { return deforms() ? pos : restPos; }
+  const gpu::Buffer& shadedNrm() const { return deforms() ? nrm : restNrm; }
+};
+
+class GpuScene {
+ public:
+  GpuScene(gpu::Context& context, const scene::Scene& scene);
+  std::vector<InstanceBuffers>& instances() { return instances_; }
+  const std::vector<InstanceBuffers>& instances() const { return instances_; }
+  // A small buffer bound where a pass's binding is unused (never read).
+  const gpu::Buffer& dummy() const { return dummy_; }
+  std::uint64_t uploadedBytes() const { return uploadedBytes_; }
+
+ private:
+  std::vector<InstanceBuffers> instances_;
+  gpu::Buffer dummy_;
+  std::uint64_t uploadedBytes_ = 0;
+};
+
+}  // namespace locshade::render

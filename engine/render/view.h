@@ -1,0 +1,73 @@
+#pragma once
+// The camera and lights a frame is shaded with, resolved to world space:
+// from the glTF (camera 0's node, KHR_lights_punctual nodes) or, when the
+// scene has none, the stroke-log spec's defaults (a 35-degree camera looking
+// along -Z at the frame-0 bounds, a key light from its upper left).
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "scene/pose.h"
+#include "scene/reference.h"
+
+namespace locshade::render {
+
+struct CameraState {
+  glm::dvec3 eye{0.0, 0.0, 1.0};
+  glm::dvec3 target{0.0};
+  glm::dvec3 up{0.0, 1.0, 0.0};
+  double yfov = 0.6108652382;  // radians (35 degrees)
+  double znear = 0.0;          // 0: derived from the scene bounds
+  double zfar = 0.0;           // 0: derived from the scene bounds
+};
+
+struct LightState {
+  enum class Type : std::uint32_t { Directional = 0, Point = 1, Spot = 2 };
+  Type type = Type::Directional;
+  glm::dvec3 position{0.0};
+  glm::dvec3 direction{0.0, 0.0, -1.0};  // unit, the way the light travels
+  glm::dvec3 color{1.0};                 // colour x intensity
+  double cosOuter = 0.0;                 // spot only
+  double cosInner = 1.0;                 // spot only
+  double range = 0.0;                    // 0: infinite
+};
+
+// The spec's default camera: yfov 35 degrees, looking along -Z at the centre of
+// `bounds`, back far enough that the bounding sphere fits both the vertical
+// and the horizontal field of view at `aspect` (width / height).
+CameraState defaultCamera(const scene::Bounds& bounds, double aspect);
+
+// The camera of the first node (depth-first from the roots) that uses camera
+// 0, posed; nullopt when the scene has no camera.
+std::optional<CameraState> sceneCamera(const scene::Scene& scene, const scene::Pose& pose);
+
+// The spec's default light: white, directional, travelling along
+// normalise(forward - 0.5 up + 0.5 right) of `camera`.
+LightState defaultLight(const CameraState& camera);
+
+// Every KHR_lights_punctual light of the default scene, posed, in node order.
+std::vector<LightState> sceneLights(const scene::Scene& scene, const scene::Pose& pose);
+
+// View and projection matrices (Vulkan clip space: y down, depth 0..1).
+// `bounds` gives near/far planes when the camera leaves them at 0.
+glm::dmat4 viewMatrix(const CameraState& camera);
+glm::dmat4 projectionMatrix(const CameraState& camera, double aspect, const scene::Bounds& bounds);
+
+}  // namespace locshade::render
+
+namespace locshade::render {
+
+// The camera and lights of a frame when the stroke log sets none: the
+// scene's (camera 0, its KHR_lights_punctual lights), else the defaults above
+// computed from the frame-0 bounds. Lights beyond kMaxLights are dropped (the
+// caller reports it).
+struct ViewSetup {
+  CameraState camera;
+  std::vector<LightState> lights;
+};
+ViewSetup sceneViewSetup(const scene::Scene& scene, const scene::Pose& pose,
+                         const scene::Bounds& frame0Bounds, double aspect);
+
+}  // namespace locshade::render

@@ -1,0 +1,79 @@
+// Buffer layouts and limits shared by C++ and GLSL. Only 16-byte aligned
+// members (vec4, mat4, ivec4/uvec4) so std430 and C++ agree without padding
+// surprises; per-vertex arrays are tightly packed float arrays (3 floats per
+// position) rather than vec3 arrays, which std430 would pad to 16 bytes.
+#ifndef LOCSHADE_LAYOUT_H
+#define LOCSHADE_LAYOUT_H
+
+#ifdef __cplusplus
+#include <cstdint>
+#include <glm/glm.hpp>
+namespace locshade::gpu::layout {
+using vec4 = glm::vec4;
+using mat4 = glm::mat4;
+using ivec4 = glm::ivec4;
+using uvec4 = glm::uvec4;
+using uint = std::uint32_t;
+#define LOCSHADE_CONST constexpr std::uint32_t
+#else
+#define LOCSHADE_CONST const uint
+#endif
+
+// Workgroup size of every per-vertex compute pass (lavapipe runs 8 lanes per
+// SIMD register; 64 keeps every group full on CPUs and GPUs alike).
+LOCSHADE_CONST kGroupSize = 64;
+// Lights a frame can shade with: each light has a diffuse and a specular term
+// per vertex, interpolated as varyings (2 x 4 floats).
+LOCSHADE_CONST kMaxLights = 4;
+LOCSHADE_CONST kLightDirectional = 0;
+LOCSHADE_CONST kLightPoint = 1;
+LOCSHADE_CONST kLightSpot = 2;
+LOCSHADE_CONST kToneToon = 0;
+LOCSHADE_CONST kToneContinuous = 1;
+// --view modes of the toon fragment shader.
+LOCSHADE_CONST kViewToon = 0;
+LOCSHADE_CONST kViewOffset = 1;
+LOCSHADE_CONST kViewContours = 2;
+LOCSHADE_CONST kViewUnedited = 3;
+
+struct GpuLight {
+  vec4 position;   // xyz: world position (point, spot); w: type
+  vec4 direction;  // xyz: unit direction the light travels (directional, spot)
+  vec4 color;      // rgb: colour x intensity; a unused
+  vec4 cone;       // x: cos(outer), y: cos(inner), z: range (0: infinite)
+};
+
+// Everything a frame's shading needs besides per-vertex data.
+struct FrameData {
+  GpuLight lights[kMaxLights];
+  vec4 eye;        // xyz: camera position, world space
+  uvec4 counts;    // x: light count, y: tone, z: view mode
+  vec4 shading;    // x: threshold d0, y: specular threshold, z: shininess, w: shade level
+  vec4 specular;   // rgb: highlight colour, a: unused
+};
+
+// deform.comp push constants.
+struct DeformPush {
+  mat4 model;       // applied when not skinned (morph-only primitives)
+  uvec4 counts;     // x: vertices, y: morph targets, z: skinned, w: has normal deltas
+};
+
+// terms.comp push constants.
+struct TermsPush {
+  mat4 model;       // positions/normals to world (identity for deformed input)
+  uvec4 counts;     // x: vertices, y: light count
+};
+
+// toon.vert/frag push constants.
+struct ToonPush {
+  mat4 viewProjModel;  // clip from the positions buffer's space
+  ivec4 diffuseSlot;   // per light: column of the offset buffer, -1 unedited
+  ivec4 specularSlot;  // per light: column of the offset buffer, -1 unedited
+  uvec4 counts;        // x: light count, y: offset columns, z: view mode, w: unused
+};
+
+#ifdef __cplusplus
+}  // namespace locshade::gpu::layout
+#endif
+#undef LOCSHADE_CONST
+#endif

@@ -1,0 +1,66 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Toon shading (eq. 1 with the offsets of eq. 6) and its continuous-tone
+// variant (section 3.5). Several lights add: each contributes its colour
+// inside its own lit band, on top of the shade level:
+//   colour = base * (shade + (1 - shade) * sum_l lit_l * colour_l)
+//          + sum_l highlight_l * colour_l * specular
+// with lit_l = [L.N + o >= d0] (toon) or clamp(L.N + o, 0, 1) (continuous) and
+// highlight_l = [H.N + o >= d_s] (toon) or clamp(H.N + o, 0, 1)^shininess.
+#include "layout.h"
+
+layout(std430, binding = 4) readonly buffer Frame { FrameData frame; };
+layout(push_constant) uniform Push { ToonPush pc; };
+
+layout(location = 0) in vec4 inColor;
+layout(location = 1) in vec4 inDiffuse;
+layout(location = 2) in vec4 inSpecular;
+layout(location = 3) in vec4 inOffset;
+layout(location = 4) in vec4 inRawDiffuse;
+layout(location = 5) in vec4 inRawSpecular;
+layout(location = 0) out vec4 fragColor;
+
+vec3 shade(vec4 diffuse, vec4 specular) {
+  float d0 = frame.shading.x;
+  float ds = frame.shading.y;
+  float shininess = frame.shading.z;
+  float ambient = frame.shading.w;
+  bool continuous = frame.counts.y == kToneContinuous;
+  vec3 light = vec3(0.0);
+  vec3 highlight = vec3(0.0);
+  for (uint l = 0u; l < pc.counts.x; ++l) {
+    vec3 c = frame.lights[l].color.rgb;
+    float lit = continuous ? clamp(diffuse[l], 0.0, 1.0) : (diffuse[l] >= d0 ? 1.0 : 0.0);
+    float hl = continuous ? pow(clamp(specular[l], 0.0, 1.0), shininess)
+                          : (specular[l] >= ds ? 1.0 : 0.0);
+    light += lit * c;
+    highlight += hl * c;
+  }
+  return inColor.rgb * (ambient + (1.0 - ambient) * light) + highlight * frame.specular.rgb;
+}
+
+// Blue (negative) - white (zero) - red (positive) for the offset view.
+vec3 heat(float o) {
+  float t = clamp(o, -1.0, 1.0);
+  return t < 0.0 ? mix(vec3(1.0), vec3(0.1, 0.3, 1.0), -t) : mix(vec3(1.0), vec3(1.0, 0.15, 0.1), t);
+}
+
+void main() {
+  uint view = frame.counts.z;
+  vec3 color;
+  if (view == kViewUnedited) {
+    color = shade(inRawDiffuse, inRawSpecular);
+  } else if (view == kViewOffset) {
+    color = heat(inOffset.x) * (0.6 + 0.4 * clamp(inRawDiffuse.x, 0.0, 1.0));
+  } else {
+    color = shade(inDiffuse, inSpecular);
+    if (view == kViewContours) {
+      // Contour lines of L.N + o of light 0 every 0.1, one pixel wide (Figure 4).
+      float f = inDiffuse.x * 10.0;
+      float w = fwidth(f);
+      float line = 1.0 - smoothstep(0.0, w, abs(fract(f + 0.5) - 0.5));
+      color = mix(color, vec3(0.05, 0.55, 0.1), line);
+    }
+  }
+  fragColor = vec4(clamp(color, 0.0, 1.0), 1.0);
+}

@@ -1,0 +1,23 @@
+# One executable per tests/<module>[_topic]_test.cpp, linked to
+# locshade_<module>; gtest_discover_tests registers every TEST with CTest.
+include(GoogleTest)
+add_library(locshade_testing STATIC testing/test_main.cpp testing/assets.cpp)
+target_include_directories(locshade_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(locshade_testing PUBLIC locshade_options GTest::gtest)
+target_compile_definitions(locshade_testing PUBLIC
+  LOCSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+foreach(src ${test_sources})
+  get_filename_component(name ${src} NAME_WE)
+  string(REGEX MATCH "^[a-z]+" module ${name})
+  add_executable(${name} ${src})
+  # GPU-level suites compare against images on disk: they get the whole engine.
+  if(module MATCHES "^(render|replay|gpu)$")
+    target_link_libraries(${name} PRIVATE locshade_engine locshade_testing)
+  else()
+    target_link_libraries(${name} PRIVATE locshade_${module} locshade_testing)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "LOCSHADE_VALIDATION=1")
+endforeach()

@@ -1,0 +1,212 @@
+// GPU per-frame passes against their fp64 CPU twins, and golden frames.
+#include <gtest/gtest.h>
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+#include "io/image.h"
+#include "render/reference_terms.h"
+#include "render/renderer.h"
+#include "scene/load.h"
+#include "testing/assets.h"
+#include "testing/gpu.h"
+
+namespace locshade {
+namespace {
+
+using testing::GpuTest;
+
+struct Posed {
+  scene::Pose pose;
+  render::FrameState frame;
+};
+
+Posed poseAt(const scene::Scene& scene, int frame, double aspect) {
+  Posed p;
+  const scene::Pose rest = scene::evaluatePose(scene, scene.animations.empty() ? -1 : 0, 0.0);
+  const scene::Bounds bounds = scene::sceneBounds(scene, rest);
+  p.pose = scene::evaluatePose(scene, scene.animations.empty() ? -1 : 0, scene::frameTime(frame, 24.0));
+  const render::ViewSetup view = render::sceneViewSetup(scene, p.pose, bounds, aspect);
+  p.frame.camera = view.camera;
+  p.frame.lights = view.lights;
+  p.frame.bounds = bounds;
+  return p;
+}
+
+std::vector<float> readFloats(const gpu::Buffer& buffer, std::size_t count) {
+  const auto all = buffer.as<float>();
+  return {all.begin(), all.begin() + static_cast<std::ptrdiff_t>(count)};
+}
+
+// Max position error over the mesh diagonal, max normal and term errors.
+struct PassErrors {
+  double position = 0.0;
+  double normal = 0.0;
+  double lambert = 0.0;
+  double blinn = 0.0;
+};
+
+PassErrors compareWithReference(render::Renderer& renderer, const Posed& posed) {
+  PassErrors e;
+  const scene::Scene& scene = renderer.scene();
+  const double diagonal = posed.frame.bounds.diagonal();
+  for (std::size_t i = 0; i < scene.instances.size(); ++i) {
+    const render::InstanceBuffers& b = renderer.gpuScene().instances()[i];
+    const scene::DeformedVertices ref = scene::deformReference(scene, posed.pose, scene.instances[i]);
+    const std::vector<double> terms =
+        render::shadingTermsReference(ref, posed.frame.lights, posed.frame.camera.eye);
+    const std::size_t n = b.vertexCount;
+    const std::size_t lights = posed.frame.lights.size();
+    const std::vector<float> gpuTerms = readFloats(b.terms, n * lights * 2);
+    if (b.deforms()) {
+      const std::vector<float> pos = readFloats(b.pos, n * 3);
+      const std::vector<float> nrm = readFloats(b.nrm, n * 3);
+      for (std::size_t v = 0; v < n; ++v) {
+        const glm::dvec3 gp(pos[3 * v], pos[3 * v + 1], pos[3 * v + 2]);
+        const glm::dvec3 gn(nrm[3 * v], nrm[3 * v + 1], nrm[3 * v + 2]);
+        e.position = std::max(e.position, glm::length(gp - ref.positions[v]) / diagonal);
+        e.normal = std::max(e.normal, glm::length(gn - ref.normals[v]));
+      }
+    }
+    for (std::size_t k = 0; k < n * lights; ++k) {
+      e.lambert = std::max(e.lambert, std::abs(double(gpuTerms[2 * k]) - terms[2 * k]));
+      e.blinn = std::max(e.blinn, std::abs(double(gpuTerms[2 * k + 1]) - terms[2 * k + 1]));
+    }
+  }
+  return e;
+}
+
+class RenderTest : public GpuTest {};
+
+TEST_F(RenderTest, ContextReportsDevice) {
+  const gpu::DeviceInfo& info = context().info();
+  EXPECT_FALSE(info.name.empty());
+  EXPECT_FALSE(info.driverName.empty());
+  EXPECT_GE(info.apiVersion, VK_API_VERSION_1_3);
+  EXPECT_NE(info.describe().find(info.name), std::string::npos);
+}
+
+// Issue targets: positions within 1e-5 of the bounding-box diagonal, L.N
+// within 1e-5, on a skinned asset at several frames.
+TEST_F(RenderTest, SkinningAndTermsMatchFp64Reference) {
+  const scene::Scene scene = scene::load(testing::asset("CesiumMan/CesiumMan.gltf"));
+  render::RenderSettings settings;
+  settings.width = 64;
+  settings.height = 64;
+  render::Renderer renderer(context(), scene, settings);
+  for (int frame : {0, 7, 19, 33, 47}) {
+    Posed posed = poseAt(scene, frame, renderer.aspect());
+    posed.frame.pose = &posed.pose;
+    render::FrameTimings timings;
+    renderer.computePasses(posed.frame, &timings);
+    EXPECT_EQ(timings.deformDispatches, 1u);
+    const PassErrors e = compareWithReference(renderer, posed);
+    EXPECT_LE(e.position, 1e-5) << "frame " << frame;
+    EXPECT_LE(e.normal, 1e-5) << "frame " << frame;
+    EXPECT_LE(e.lambert, 1e-5) << "frame " << frame;
+    EXPECT_LE(e.blinn, 1e-5) << "frame " << frame;
+  }
+}
+
+TEST_F(RenderTest, MorphTargetsMatchFp64Reference) {
+  const scene::Scene scene = scene::load(testing::asset("AnimatedMorphSphere/AnimatedMorphSphere.gltf"));
+  render::RenderSettings settings;
+  settings.width = 32;
+  settings.height = 32;
+  render::Renderer renderer(context(), scene, settings);
+  for (int frame : {0, 30, 90}) {
+    Posed posed = poseAt(scene, frame, renderer.aspect());
+    posed.frame.pose = &posed.pose;
+    renderer.computePasses(posed.frame);
+    const PassErrors e = compareWithReference(renderer, posed);
+    EXPECT_LE(e.position, 1e-5) << "frame " << frame;
+    EXPECT_LE(e.normal, 1e-5) << "frame " << frame;
+    EXPECT_LE(e.lambert, 1e-5) << "frame " << frame;
+  }
+}
+
+// A rigid scene is never dispatched to the deform pass (skip what a scene
+// doesn't need), and its terms still match the reference.
+TEST_F(RenderTest, RigidPrimitivesSkipDeformPass) {
+  const scene::Scene scene = scene::load(testing::asset("BoxAnimated/BoxAnimated.glb"));
+  render::RenderSettings settings;
+  settings.width = 32;
+  settings.height = 32;
+  render::Renderer renderer(context(), scene, settings);
+  Posed posed = poseAt(scene, 20, renderer.aspect());
+  posed.frame.pose = &posed.pose;
+  render::FrameTimings timings;
+  renderer.computePasses(posed.frame, &timings);
+  EXPECT_EQ(timings.deformDispatches, 0u);
+  EXPECT_EQ(timings.termDispatches, scene.instances.size());
+  EXPECT_LE(compareWithReference(renderer, posed).lambert, 1e-5);
+}
+
+// Golden frames: a per-pixel fail threshold of 0.02 (about 5 of 255 levels,
+// above lavapipe's rounding noise at toon band edges) on more than 0.5% of the
+// pixels fails; any pixel off by more than 0.5 over more than 0.05% fails too.
+// Regenerate with: LOCSHADE_REGENERATE_GOLDENS=1 ctest -R Golden
+// (the driver the goldens were made with is recorded in tests/golden/DRIVER).
+constexpr float kPixelFail = 0.02f;
+constexpr double kFailFraction = 0.005;
+
+void compareGolden(const std::string& name, const render::FrameImage& image, const std::string& driver) {
+  const auto goldenDir = testing::sourceDir() / "tests" / "golden";
+  const auto golden = goldenDir / (name + ".png");
+  const auto driverFile = goldenDir / "DRIVER";
+  const io::ImageView view{image.width, image.height, false, image.pixels};
+  if (std::getenv("LOCSHADE_REGENERATE_GOLDENS")) {
+    std::filesystem::create_directories(goldenDir);
+    io::writeImage(golden, view);
+    std::ofstream(driverFile) << driver << "\n";
+    return;
+  }
+  ASSERT_TRUE(std::filesystem::exists(golden)) << "missing golden " << golden;
+  std::string recorded;
+  std::getline(std::ifstream(driverFile), recorded);
+  ASSERT_EQ(recorded, driver) << "goldens were made with '" << recorded << "' but this is '" << driver
+                              << "': regenerate with LOCSHADE_REGENERATE_GOLDENS=1 ctest -R Golden";
+  const auto actualPath = testing::tempDir() / (name + ".png");
+  io::writeImage(actualPath, view);
+  OIIO::ImageBuf expected(golden.string());
+  OIIO::ImageBuf actual(actualPath.string());
+  const auto result = OIIO::ImageBufAlgo::compare(actual, expected, kPixelFail, 0.5f);
+  const double failFraction = double(result.nfail) / double(image.width * image.height);
+  if (failFraction > kFailFraction || result.error) {
+    const auto diffPath = std::filesystem::temp_directory_path() / ("locshade-diff-" + name + ".png");
+    OIIO::ImageBuf diff = OIIO::ImageBufAlgo::absdiff(actual, expected);
+    diff = OIIO::ImageBufAlgo::mul(diff, 4.0f);
+    diff.write(diffPath.string());
+    ADD_FAILURE() << name << ": " << result.nfail << " pixels (" << 100.0 * failFraction
+                  << "%) differ by more than " << kPixelFail << ", max " << result.maxerror
+                  << "; diff image " << diffPath;
+  }
+}
+
+TEST_F(RenderTest, GoldenFramesOfSkinnedAsset) {
+  const scene::Scene scene = scene::load(testing::asset("CesiumMan/CesiumMan.gltf"));
+  render::RenderSettings settings;
+  settings.width = 320;
+  settings.height = 240;
+  render::Renderer renderer(context(), scene, settings);
+  for (int frame : {0, 24}) {
+    Posed posed = poseAt(scene, frame, renderer.aspect());
+    posed.frame.pose = &posed.pose;
+    const render::FrameImage image = renderer.render(posed.frame);
+    ASSERT_EQ(image.pixels.size(), 320u * 240u * 4u);
+    // Something was drawn: some opaque, some background pixels.
+    std::size_t opaque = 0;
+    for (std::size_t p = 3; p < image.pixels.size(); p += 4) opaque += image.pixels[p] == 255;
+    EXPECT_GT(opaque, 320u * 240u / 50);
+    EXPECT_LT(opaque, 320u * 240u);
+    compareGolden("CesiumMan_frame" + std::to_string(frame), image,
+                  context().info().driverName + " " + context().info().driverInfo);
+  }
+}
+
+}  // namespace
+}  // namespace locshade

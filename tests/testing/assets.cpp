@@ -1,0 +1,23 @@
+#include "testing/assets.h"
+
+#include <gtest/gtest.h>
+
+namespace locshade::testing {
+
+std::filesystem::path sourceDir() { return LOCSHADE_SOURCE_DIR; }
+
+std::filesystem::path asset(const std::string& relative) {
+  return sourceDir() / "assets" / relative;
+}
+
+std::filesystem::path tempDir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string name = "locshade-test";
+  if (info) name += std::string("-") + info->test_suite_name() + "-" + info->name();
+  auto dir = std::filesystem::temp_directory_path() / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+}  // namespace locshade::testing
