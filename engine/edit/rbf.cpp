@@ -1,0 +1,477 @@
+#include "edit/rbf.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <numeric>
+#include <sstream>
+#include <utility>
+
+#include <Eigen/Dense>
+
+#include "error.h"
+
+namespace locshade::edit {
+namespace {
+
+using Eigen::Index;
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+// Below this estimated reciprocal condition number the LDLT fallback gives up.
+constexpr double kMinRcond = 1e-14;
+
+Index toIndex(std::size_t i) {
+  return static_cast<Index>(i);
+}
+
+std::string num(double v) {
+  std::ostringstream s;
+  s << std::setprecision(6) << v;
+  return s.str();
+}
+
+void validateInput(std::span<const glm::dvec3> points, std::span<const double> values,
+                   const RbfOptions& options) {
+  if (points.size() != values.size())
+    throw Error("rbf: " + std::to_string(points.size()) + " points but " +
+                std::to_string(values.size()) + " values");
+  if (points.empty()) throw Error("rbf: no constraint points");
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const glm::dvec3 p = points[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      throw Error("rbf: point " + std::to_string(i) + " is not finite");
+    if (!std::isfinite(values[i]))
+      throw Error("rbf: value " + std::to_string(i) + " is not finite (" + num(values[i]) + ")");
+  }
+  if (!(options.regularisation >= 0.0) || !std::isfinite(options.regularisation))
+    throw Error("rbf: regularisation must be finite and >= 0 (got " + num(options.regularisation) +
+                ")");
+  if (!(options.mergeDistance >= 0.0) || !(options.valueTolerance >= 0.0) ||
+      !(options.flatness >= 0.0))
+    throw Error("rbf: mergeDistance, valueTolerance and flatness must be >= 0");
+}
+
+struct Frame {
+  glm::dvec3 centre{0.0};
+  double scale = 1.0;
+};
+
+// The centroid and the largest distance from it (1 for a single point).
+Frame computeFrame(std::span<const glm::dvec3> points) {
+  Frame frame;
+  glm::dvec3 sum(0.0);
+  for (const glm::dvec3& p : points) sum += p;
+  frame.centre = sum / static_cast<double>(points.size());
+  double r2 = 0.0;
+  for (const glm::dvec3& p : points) {
+    const glm::dvec3 d = p - frame.centre;
+    r2 = std::max(r2, glm::dot(d, d));
+  }
+  if (!std::isfinite(r2)) throw Error("rbf: point coordinates too large (extent overflows)");
+  frame.scale = r2 > 0.0 ? std::sqrt(r2) : 1.0;
+  return frame;
+}
+
+// Normalised constraints: u = (x − centre) / scale, with their values and the
+// index of the input point each came from.
+struct Constraints {
+  std::vector<glm::dvec3> u;
+  std::vector<double> y;
+  std::vector<std::size_t> source;
+};
+
+// Eigen-decomposition of the covariance of the points: eigenvalues ascending.
+Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> principalAxes(const std::vector<glm::dvec3>& u) {
+  glm::dvec3 mean(0.0);
+  for (const glm::dvec3& p : u) mean += p;
+  mean /= static_cast<double>(u.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const glm::dvec3& p : u) {
+    const Eigen::Vector3d d(p.x - mean.x, p.y - mean.y, p.z - mean.z);
+    cov += d * d.transpose();
+  }
+  cov /= static_cast<double>(u.size());
+  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov);
+}
+
+// Merges points closer than mergeDistance (normalised units) whose values
+// agree; conflicting ones throw unless regularising. A sweep along the main
+// principal axis keeps it near O(l log l) for spread-out points.
+Constraints mergeCoincident(const std::vector<glm::dvec3>& u, std::span<const double> values,
+                            const Frame& frame, const RbfOptions& options,
+                            std::size_t& mergedCount) {
+  const std::size_t n = u.size();
+  const Eigen::Vector3d a = principalAxes(u).eigenvectors().col(2);
+  const glm::dvec3 axis(a.x(), a.y(), a.z());
+  std::vector<double> proj(n);
+  for (std::size_t i = 0; i < n; ++i) proj[i] = glm::dot(u[i], axis);
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) {
+    return proj[i] < proj[j] || (proj[i] == proj[j] && i < j);
+  });
+
+  double maxAbs = 1.0;
+  for (double v : values) maxAbs = std::max(maxAbs, std::abs(v));
+  const double valueTol = options.valueTolerance * maxAbs;
+  const double tol = options.mergeDistance;
+  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  std::vector<std::size_t> rep(n, kNone);
+  mergedCount = 0;
+  for (std::size_t pa = 0; pa < n; ++pa) {
+    const std::size_t ia = order[pa];
+    if (rep[ia] != kNone) continue;
+    rep[ia] = ia;
+    for (std::size_t pb = pa + 1; pb < n && proj[order[pb]] - proj[ia] <= tol; ++pb) {
+      const std::size_t ib = order[pb];
+      if (rep[ib] != kNone) continue;
+      const double d = glm::length(u[ib] - u[ia]);
+      if (d > tol) continue;
+      if (std::abs(values[ib] - values[ia]) <= valueTol) {
+        rep[ib] = ia;
+        ++mergedCount;
+      } else if (options.regularisation == 0.0) {
+        throw Error("rbf: constraint points " + std::to_string(std::min(ia, ib)) + " and " +
+                    std::to_string(std::max(ia, ib)) + " coincide (" + num(d * frame.scale) +
+                    " apart, merge distance " + num(tol * frame.scale) +
+                    ") but have conflicting values " + num(values[ia]) + " and " + num(values[ib]) +
+                    "; remove one or fit with regularisation > 0");
+      }
+    }
+  }
+  Constraints c;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (rep[i] != i) continue;
+    c.u.push_back(u[i]);
+    c.y.push_back(values[i]);
+    c.source.push_back(i);
+  }
+  return c;
+}
+
+// The fit in normalised coordinates: g(u) = Σ v_i ‖u − u_i‖ + c_0 + Σ_j c_j (a_j·u).
+struct NormalisedFit {
+  VectorXd v;
+  VectorXd c;
+  std::vector<glm::dvec3> axes;  // a_j, the principal axes kept
+  double condition = 1.0;
+  std::string method;
+};
+
+// Principal axes whose RMS extent exceeds `flatness` (at most l − 1 of them).
+std::vector<glm::dvec3> polynomialAxes(const std::vector<glm::dvec3>& u, double flatness) {
+  std::vector<glm::dvec3> axes;
+  if (u.size() < 2) return axes;
+  const auto eig = principalAxes(u);
+  for (Index j = 2; j >= 0; --j) {
+    const double extent = std::sqrt(std::max(eig.eigenvalues()(j), 0.0));
+    if (extent <= flatness || axes.size() + 1 >= u.size()) break;
+    const Eigen::Vector3d a = eig.eigenvectors().col(j);
+    axes.emplace_back(a.x(), a.y(), a.z());
+  }
+  return axes;
+}
+
+// A − λI with A_ij = ‖u_i − u_j‖.
+MatrixXd kernelMatrix(const std::vector<glm::dvec3>& u, double lambda) {
+  const Index n = toIndex(u.size());
+  MatrixXd a(n, n);
+  for (Index j = 0; j < n; ++j) {
+    a(j, j) = -lambda;
+    for (Index i = j + 1; i < n; ++i) {
+      const double r = glm::length(u[static_cast<std::size_t>(i)] - u[static_cast<std::size_t>(j)]);
+      a(i, j) = r;
+      a(j, i) = r;
+    }
+  }
+  return a;
+}
+
+MatrixXd polynomialMatrix(const std::vector<glm::dvec3>& u, const std::vector<glm::dvec3>& axes) {
+  const Index n = toIndex(u.size());
+  MatrixXd p(n, toIndex(axes.size() + 1));
+  for (Index i = 0; i < n; ++i) {
+    p(i, 0) = 1.0;
+    for (std::size_t j = 0; j < axes.size(); ++j)
+      p(i, toIndex(j + 1)) = glm::dot(axes[j], u[static_cast<std::size_t>(i)]);
+  }
+  return p;
+}
+
+// Null-space method: w = Q₂z with (−Q₂ᵀAQ₂)z = −Q₂ᵀy, then Rc = Q₁ᵀ(y − Aw).
+void solveNullSpace(const MatrixXd& a, const MatrixXd& p, const VectorXd& y, NormalisedFit& fit) {
+  const Index n = a.rows();
+  const Index k = p.cols();
+  const Index m = n - k;
+  const Eigen::HouseholderQR<MatrixXd> qr(p);
+  const auto q = qr.householderQ();
+  fit.v = VectorXd::Zero(n);
+  fit.method = "null-space";
+  if (m > 0) {
+    MatrixXd qaq = q.adjoint() * a;
+    qaq = qaq * q;
+    const MatrixXd reduced =
+        -0.5 * (qaq.bottomRightCorner(m, m) + qaq.bottomRightCorner(m, m).transpose());
+    const VectorXd qy = q.adjoint() * y;
+    const VectorXd rhs = -qy.tail(m);
+    VectorXd z;
+    const Eigen::LLT<MatrixXd> llt(reduced);
+    if (llt.info() == Eigen::Success) {
+      z = llt.solve(rhs);
+      fit.condition = 1.0 / llt.rcond();
+      fit.method += " LLT";
+    } else {
+      const Eigen::LDLT<MatrixXd> ldlt(reduced);
+      const double rcond = ldlt.info() == Eigen::Success ? ldlt.rcond() : 0.0;
+      if (!(rcond > kMinRcond))
+        throw Error("rbf: the reduced RBF system is singular (reciprocal condition " + num(rcond) +
+                        "): constraint points too close together; merge them or "
+                        "fit with regularisation > 0",
+                    Error::Kind::Runtime);
+      z = ldlt.solve(rhs);
+      fit.condition = 1.0 / rcond;
+      fit.method += " LDLT (LLT failed)";
+    }
+    fit.v.tail(m) = z;
+    fit.v = q * fit.v;
+  }
+  const VectorXd t = q.adjoint() * (y - a * fit.v);
+  fit.c = qr.matrixQR().topLeftCorner(k, k).triangularView<Eigen::Upper>().solve(t.head(k));
+}
+
+// Rank-revealing solve of the saddle system [[A, P], [Pᵀ, 0]] [v; c] = [y; 0].
+void solveSaddle(const MatrixXd& a, const MatrixXd& p, const VectorXd& y, RbfSolver solver,
+                 NormalisedFit& fit) {
+  const Index n = a.rows();
+  const Index k = p.cols();
+  const Index size = n + k;
+  MatrixXd m = MatrixXd::Zero(size, size);
+  m.topLeftCorner(n, n) = a;
+  m.topRightCorner(n, k) = p;
+  m.bottomLeftCorner(k, n) = p.transpose();
+  VectorXd rhs = VectorXd::Zero(size);
+  rhs.head(n) = y;
+  VectorXd x;
+  Index rank = 0;
+  if (solver == RbfSolver::FullPivLU) {
+    const Eigen::FullPivLU<MatrixXd> lu(m);
+    rank = lu.rank();
+    x = lu.solve(rhs);
+    fit.condition = 1.0 / lu.rcond();
+    fit.method = "saddle FullPivLU";
+  } else {
+    const Eigen::ColPivHouseholderQR<MatrixXd> qr(m);
+    rank = qr.rank();
+    x = qr.solve(rhs);
+    const auto d = qr.matrixQR().diagonal().cwiseAbs();
+    fit.condition = d.maxCoeff() / d.minCoeff();
+    fit.method = "saddle ColPivHouseholderQR";
+  }
+  if (rank < size)
+    throw Error("rbf: the RBF saddle system is rank-deficient (rank " + std::to_string(rank) +
+                    " of " + std::to_string(size) + ") with " + fit.method,
+                Error::Kind::Runtime);
+  fit.v = x.head(n);
+  fit.c = x.tail(k);
+}
+
+NormalisedFit fitNormalised(const Constraints& c, const RbfOptions& options) {
+  NormalisedFit fit;
+  fit.axes = polynomialAxes(c.u, options.flatness);
+  const MatrixXd a = kernelMatrix(c.u, options.regularisation);
+  const MatrixXd p = polynomialMatrix(c.u, fit.axes);
+  const VectorXd y = Eigen::Map<const VectorXd>(c.y.data(), toIndex(c.y.size()));
+  if (options.solver == RbfSolver::NullSpace)
+    solveNullSpace(a, p, y, fit);
+  else
+    solveSaddle(a, p, y, options.solver, fit);
+  if (!fit.v.allFinite() || !fit.c.allFinite())
+    throw Error("rbf: the solve produced non-finite weights (" + fit.method + ")",
+                Error::Kind::Runtime);
+  return fit;
+}
+
+// Converts a normalised fit to world units (w_i = v_i / scale, P's slope / scale).
+RbfFit assemble(std::span<const glm::dvec3> points, const Frame& frame, const Constraints& c,
+                const NormalisedFit& nf, const RbfOptions& options) {
+  RbfFit fit;
+  fit.centre = frame.centre;
+  fit.scale = frame.scale;
+  fit.centres.reserve(c.source.size());
+  fit.weights.reserve(c.source.size());
+  for (std::size_t i = 0; i < c.source.size(); ++i) {
+    fit.centres.push_back(points[c.source[i]]);
+    fit.weights.push_back(nf.v(toIndex(i)) / frame.scale);
+  }
+  fit.sourceIndex = c.source;
+  glm::dvec3 slope(0.0);
+  for (std::size_t j = 0; j < nf.axes.size(); ++j) slope += nf.c(toIndex(j + 1)) * nf.axes[j];
+  slope /= frame.scale;
+  const double c0 = nf.c(0);
+  fit.polyCentred = glm::dvec4(c0, slope);
+  fit.poly = glm::dvec4(c0 - glm::dot(slope, frame.centre), slope);
+  fit.conditionEstimate = nf.condition;
+  fit.polynomialRank = static_cast<int>(nf.axes.size() + 1);
+  fit.regularisation = options.regularisation;
+  fit.method = nf.method;
+  return fit;
+}
+
+// |f(x_i) − y_i| at every input point.
+std::vector<double> residuals(const RbfFit& fit, std::span<const glm::dvec3> points,
+                              std::span<const double> values) {
+  std::vector<double> r(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i)
+    r[i] = std::abs(evaluateRbf(fit, points[i]) - values[i]);
+  return r;
+}
+
+double maxOf(const std::vector<double>& r) {
+  double m = 0.0;
+  for (double v : r) m = std::max(m, v);
+  return m;
+}
+
+struct Prepared {
+  Frame frame;
+  Constraints constraints;
+  std::size_t merged = 0;
+};
+
+Prepared prepare(std::span<const glm::dvec3> points, std::span<const double> values,
+                 const RbfOptions& options) {
+  validateInput(points, values, options);
+  Prepared p;
+  p.frame = computeFrame(points);
+  std::vector<glm::dvec3> u(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i)
+    u[i] = (points[i] - p.frame.centre) / p.frame.scale;
+  p.constraints = mergeCoincident(u, values, p.frame, options, p.merged);
+  return p;
+}
+
+Constraints subset(const Constraints& all, const std::vector<std::size_t>& chosen) {
+  Constraints c;
+  for (std::size_t i : chosen) {
+    c.u.push_back(all.u[i]);
+    c.y.push_back(all.y[i]);
+    c.source.push_back(all.source[i]);
+  }
+  return c;
+}
+
+// Farthest-point sample of `count` constraints, starting from the one
+// farthest from the centroid. O(l · count).
+std::vector<std::size_t> farthestPointSample(const std::vector<glm::dvec3>& u, std::size_t count) {
+  std::vector<std::size_t> chosen;
+  std::vector<double> dist(u.size(), std::numeric_limits<double>::infinity());
+  std::size_t next = 0;
+  for (std::size_t i = 1; i < u.size(); ++i)
+    if (glm::dot(u[i], u[i]) > glm::dot(u[next], u[next])) next = i;
+  while (chosen.size() < count) {
+    chosen.push_back(next);
+    dist[next] = -1.0;
+    std::size_t best = next;
+    double bestDist = -1.0;
+    for (std::size_t i = 0; i < u.size(); ++i) {
+      if (dist[i] < 0.0) continue;
+      dist[i] = std::min(dist[i], glm::length(u[i] - u[next]));
+      if (dist[i] > bestDist) {
+        bestDist = dist[i];
+        best = i;
+      }
+    }
+    if (bestDist < 0.0) break;
+    next = best;
+  }
+  return chosen;
+}
+
+}  // namespace
+
+RbfFit solveRbf(std::span<const glm::dvec3> points, std::span<const double> values,
+                const RbfOptions& options) {
+  const Prepared p = prepare(points, values, options);
+  RbfFit fit =
+      assemble(points, p.frame, p.constraints, fitNormalised(p.constraints, options), options);
+  fit.mergedPoints = p.merged;
+  fit.residual = maxOf(residuals(fit, points, values));
+  return fit;
+}
+
+RbfFit solveRbf(std::span<const glm::dvec3> points, std::span<const double> values,
+                RbfSolver solver, double regularisation) {
+  RbfOptions options;
+  options.solver = solver;
+  options.regularisation = regularisation;
+  return solveRbf(points, values, options);
+}
+
+RbfFit solveRbfGreedy(std::span<const glm::dvec3> points, std::span<const double> values,
+                      double tolerance, const RbfGreedyOptions& options) {
+  if (!(tolerance >= 0.0) || !std::isfinite(tolerance))
+    throw Error("rbf: greedy tolerance must be finite and >= 0 (got " + num(tolerance) + ")");
+  if (!(options.growth > 0.0) || !std::isfinite(options.growth) || !(options.denseFraction >= 0.0))
+    throw Error("rbf: greedy growth must be finite and > 0, denseFraction >= 0");
+  const Prepared p = prepare(points, values, options.fit);
+  const std::size_t l = p.constraints.u.size();
+  const std::size_t cap = options.maxCentres == 0 ? l : std::min(options.maxCentres, l);
+  std::vector<std::size_t> chosen = farthestPointSample(
+      p.constraints.u, std::max<std::size_t>(1, std::min(options.initialCentres, cap)));
+  std::vector<bool> inFit(l, false);
+  for (std::size_t i : chosen) inFit[i] = true;
+
+  bool dense = false;
+  for (int round = 1;; ++round) {
+    const Constraints c = subset(p.constraints, chosen);
+    RbfFit fit = assemble(points, p.frame, c, fitNormalised(c, options.fit), options.fit);
+    const std::vector<double> r = residuals(fit, points, values);
+    // the constraints (merged representatives) still above tolerance, worst first
+    std::vector<std::pair<double, std::size_t>> worst;
+    for (std::size_t i = 0; i < l; ++i) {
+      const double ri = r[p.constraints.source[i]];
+      if (!inFit[i] && ri > tolerance) worst.emplace_back(ri, i);
+    }
+    const auto batch = static_cast<std::size_t>(
+        std::max(32.0, options.growth * static_cast<double>(chosen.size())));
+    const std::size_t add = std::min({worst.size(), batch, cap - chosen.size()});
+    if (add == 0) {
+      fit.mergedPoints = p.merged;
+      fit.residual = maxOf(r);
+      fit.method = std::string(dense ? "greedy, then dense " : "greedy ") + fit.method + " (" +
+                   std::to_string(chosen.size()) + " of " + std::to_string(l) + " centres, " +
+                   std::to_string(round) + " rounds)";
+      return fit;
+    }
+    if (cap == l &&
+        static_cast<double>(chosen.size() + add) > options.denseFraction * static_cast<double>(l)) {
+      // more rounds would cost more than one dense solve of every point
+      chosen.resize(l);
+      std::iota(chosen.begin(), chosen.end(), std::size_t{0});
+      std::fill(inFit.begin(), inFit.end(), true);
+      dense = true;
+      continue;
+    }
+    std::partial_sort(worst.begin(), worst.begin() + static_cast<std::ptrdiff_t>(add), worst.end(),
+                      [](const auto& x, const auto& y) {
+                        return x.first > y.first || (x.first == y.first && x.second < y.second);
+                      });
+    for (std::size_t j = 0; j < add; ++j) {
+      chosen.push_back(worst[j].second);
+      inFit[worst[j].second] = true;
+    }
+  }
+}
+
+double evaluateRbf(const RbfFit& fit, glm::dvec3 x) {
+  double sum = 0.0;
+  for (std::size_t i = 0; i < fit.centres.size(); ++i)
+    sum += fit.weights[i] * glm::length(x - fit.centres[i]);
+  const glm::dvec3 d = x - fit.centre;
+  return sum + fit.polyCentred.x +
+         glm::dot(glm::dvec3(fit.polyCentred.y, fit.polyCentred.z, fit.polyCentred.w), d);
+}
+
+}  // namespace locshade::edit

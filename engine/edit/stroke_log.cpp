@@ -1,0 +1,867 @@
+#include "edit/stroke_log.h"
+
+#include <algorithm>
+#include <charconv>
+#include <climits>
+#include <cmath>
+#include <fstream>
+#include <initializer_list>
+#include <utility>
+
+#include <nlohmann/json.hpp>
+
+#include "error.h"
+
+namespace locshade::edit {
+
+namespace {
+
+// ordered_json keeps document order, so the first offending field in the file
+// is the one reported. Its objects are vectors: lookups are linear, which the
+// kMaxObjectFields cap keeps cheap.
+using Json = nlohmann::ordered_json;
+
+// Thrown inside this file only; parseStrokeLog turns it into a locshade::Error
+// with the source name in front.
+struct FieldError {
+  std::string path;  // e.g. "strokes[3].radius"; empty: the whole document
+  std::string message;
+};
+
+[[noreturn]] void fail(std::string path, std::string message) {
+  throw FieldError{std::move(path), std::move(message)};
+}
+
+// ---- Message text ----
+
+std::string formatNumber(double value) {
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
+std::string quoteText(std::string_view text) {
+  constexpr std::size_t kMaxShown = 60;
+  const bool cut = text.size() > kMaxShown;
+  const std::string shown = Json(std::string(text.substr(0, kMaxShown)))
+                                .dump(-1, ' ', false, Json::error_handler_t::replace);
+  return cut ? shown.substr(0, shown.size() - 1) + "...\"" : shown;
+}
+
+// The value as a message shows it after "got".
+std::string describeValue(const Json& value) {
+  switch (value.type()) {
+    case Json::value_t::null:
+      return "null";
+    case Json::value_t::boolean:
+      return value.get<bool>() ? "true" : "false";
+    case Json::value_t::number_integer:
+      return std::to_string(value.get<std::int64_t>());
+    case Json::value_t::number_unsigned:
+      return std::to_string(value.get<std::uint64_t>());
+    case Json::value_t::number_float:
+      return formatNumber(value.get<double>());
+    case Json::value_t::string:
+      return quoteText(value.get_ref<const std::string&>());
+    case Json::value_t::array:
+      return "an array of " + std::to_string(value.size());
+    case Json::value_t::object:
+      return "an object";
+    default:
+      return std::string("a ") + value.type_name();
+  }
+}
+
+// ".radius", or ["odd key"] for keys that are not plain identifiers.
+std::string keyPart(std::string_view key, bool first) {
+  const bool plain =
+      !key.empty() && key.size() <= 64 && std::all_of(key.begin(), key.end(), [](char c) {
+        return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+               c == '_';
+      });
+  if (plain) return first ? std::string(key) : "." + std::string(key);
+  return "[" + quoteText(key) + "]";
+}
+
+// "a dark stroke", "an intensity stroke".
+std::string withArticle(const std::string& word) {
+  const bool vowel =
+      !word.empty() && std::string_view("aeiou").find(word[0]) != std::string_view::npos;
+  return (vowel ? "an " : "a ") + word;
+}
+
+std::string child(const std::string& parent, std::string_view key) {
+  return parent + keyPart(key, parent.empty());
+}
+
+std::string item(const std::string& parent, std::size_t index) {
+  return parent + "[" + std::to_string(index) + "]";
+}
+
+std::size_t editDistance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1] ? 1u : 0u)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+// ---- JSON to DOM, with the checks nlohmann does not make ----
+
+bool hasNonzeroDigit(std::string_view literal) {
+  for (char c : literal) {
+    if (c == 'e' || c == 'E') break;
+    if (c >= '1' && c <= '9') return true;
+  }
+  return false;
+}
+
+// A SAX handler that builds an ordered_json document while tracking the path
+// of the value being read, so that every error names its field. It refuses
+// duplicate keys, too deep nesting, number under/overflow and oversized
+// inputs before they take memory.
+class DomBuilder {
+ public:
+  using number_integer_t = Json::number_integer_t;
+  using number_unsigned_t = Json::number_unsigned_t;
+  using number_float_t = Json::number_float_t;
+  using string_t = Json::string_t;
+  using binary_t = Json::binary_t;
+
+  Json root;
+
+  bool null() { return push(Json(nullptr)); }
+  bool boolean(bool value) { return push(Json(value)); }
+  bool number_integer(number_integer_t value) { return push(Json(value)); }
+  bool number_unsigned(number_unsigned_t value) { return push(Json(value)); }
+  bool number_float(number_float_t value, const string_t& literal) {
+    // nlohmann turns 1e-400 into 0 silently; we refuse it.
+    if (value == 0.0 && hasNonzeroDigit(literal))
+      fail(nextPath(), "number " + literal + " underflows double precision (it would read as 0)");
+    return push(Json(value));
+  }
+  bool string(string_t& value) { return push(Json(std::move(value))); }
+  bool binary(binary_t&) { fail(nextPath(), "binary values are not JSON"); }
+
+  bool start_object(std::size_t) { return open(Json::object()); }
+  bool key(string_t& name) {
+    Frame& frame = frames_.back();
+    if (frame.node->contains(name)) {
+      const std::string base = containerPath();
+      fail(base + keyPart(name, base.empty()), "duplicate key");
+    }
+    if (frame.node->size() >= kMaxObjectFields)
+      fail(containerPath(),
+           "more than " + std::to_string(kMaxObjectFields) + " fields in one object");
+    frame.key = std::move(name);
+    return true;
+  }
+  bool end_object() { return close(); }
+  bool start_array(std::size_t) { return open(Json::array()); }
+  bool end_array() { return close(); }
+
+  bool parse_error(std::size_t, const std::string& token, const Json::exception& error) {
+    if (error.id == 406)  // out_of_range: the number overflows a double
+      fail(nextPath(), "number " + (token.size() > 40 ? token.substr(0, 40) + "..." : token) +
+                           " is out of range of double precision");
+    std::string what = error.what();
+    if (const auto end = what.find("] "); end != std::string::npos) what.erase(0, end + 2);
+    const std::string where = nextPath();
+    fail("", "invalid JSON: " + what + (where.empty() ? "" : " (in " + where + ")"));
+  }
+
+ private:
+  enum class Role { Other, Strokes, Samples };
+  struct Frame {
+    Json* node;
+    Role role = Role::Other;
+    std::string key;        // objects: the key of the member being read
+    std::size_t count = 0;  // arrays: elements started so far
+  };
+
+  // The path of the current container (frames_ all open).
+  std::string containerPath() const {
+    std::string path;
+    for (std::size_t i = 0; i + 1 < frames_.size(); ++i) path += part(frames_[i], path.empty());
+    return path;
+  }
+  static std::string part(const Frame& frame, bool first) {
+    if (frame.node->is_object()) return keyPart(frame.key, first);
+    return "[" + std::to_string(frame.count == 0 ? 0 : frame.count - 1) + "]";
+  }
+  // The path of the value about to be added.
+  std::string nextPath() const {
+    if (frames_.empty()) return "";
+    std::string path = containerPath();
+    const Frame& top = frames_.back();
+    if (top.node->is_object()) return path + keyPart(top.key, path.empty());
+    return path + "[" + std::to_string(top.count) + "]";
+  }
+
+  bool push(Json&& value) {
+    add(std::move(value));
+    return true;
+  }
+  bool close() {
+    frames_.pop_back();
+    return true;
+  }
+  bool open(Json&& container) {
+    if (frames_.size() >= static_cast<std::size_t>(kMaxNestingDepth))
+      fail("", "JSON nested deeper than " + std::to_string(kMaxNestingDepth) + " levels");
+    const Role role = roleOfNext(container.is_array());
+    Json* node = add(std::move(container));
+    frames_.push_back(Frame{node, role});
+    return true;
+  }
+
+  Role roleOfNext(bool isArray) const {
+    if (!isArray) return Role::Other;
+    if (frames_.size() == 1 && frames_[0].node->is_object() && frames_[0].key == "strokes")
+      return Role::Strokes;
+    if (frames_.size() == 3 && frames_[1].role == Role::Strokes && frames_[2].node->is_object() &&
+        frames_[2].key == "samples")
+      return Role::Samples;
+    return Role::Other;
+  }
+
+  Json* add(Json&& value) {
+    if (++values_ > kMaxJsonValues)
+      fail("", "more than " + std::to_string(kMaxJsonValues) + " JSON values");
+    if (frames_.empty()) {
+      root = std::move(value);
+      return &root;
+    }
+    Frame& top = frames_.back();
+    if (top.node->is_object()) {
+      auto& members = top.node->get_ref<Json::object_t&>();
+      return &members.emplace(top.key, std::move(value)).first->second;
+    }
+    checkCaps(top);
+    ++top.count;
+    top.node->push_back(std::move(value));
+    return &top.node->back();
+  }
+
+  void checkCaps(const Frame& array) {
+    if (array.role == Role::Strokes && array.count >= kMaxStrokes)
+      fail("strokes", "more than " + std::to_string(kMaxStrokes) + " strokes");
+    if (array.role != Role::Samples) return;
+    if (array.count >= kMaxSamplesPerStroke)
+      fail(containerPath(),
+           "more than " + std::to_string(kMaxSamplesPerStroke) + " samples (the cap per stroke)");
+    if (++samples_ > kMaxSamples)
+      fail(containerPath(), "more than " + std::to_string(kMaxSamples) +
+                                " samples in the log (the cap for all strokes)");
+  }
+
+  std::vector<Frame> frames_;
+  std::size_t values_ = 0;
+  std::size_t samples_ = 0;
+};
+
+// ---- Typed readers: each takes a value and its path ----
+
+using Fields = std::initializer_list<std::string_view>;
+
+std::string joined(Fields names) {
+  std::string text;
+  for (std::string_view name : names) text += (text.empty() ? "" : ", ") + std::string(name);
+  return text;
+}
+
+void requireObject(const Json& value, const std::string& path, std::string_view what) {
+  if (!value.is_object())
+    fail(path, "must be an object (" + std::string(what) + "), got " + describeValue(value));
+}
+
+// Every key of object must be one of known; what names the object in hints.
+void rejectUnknown(const Json& object, const std::string& path, Fields known,
+                   std::string_view what) {
+  for (const auto& member : object.get_ref<const Json::object_t&>()) {
+    const std::string& key = member.first;
+    if (std::find(known.begin(), known.end(), key) != known.end()) continue;
+    std::string hint = std::string(what) + " has " + joined(known);
+    if (key.size() <= 64) {
+      for (std::string_view name : known) {
+        if (editDistance(key, name) <= 2) hint = "did you mean \"" + std::string(name) + "\"?";
+      }
+    }
+    fail(child(path, key), "unknown field (" + hint + ")");
+  }
+}
+
+const Json* field(const Json& object, std::string_view key) {
+  const auto it = object.find(std::string(key));
+  return it == object.end() ? nullptr : &*it;
+}
+
+const Json& required(const Json& object, const std::string& path, std::string_view key) {
+  const Json* value = field(object, key);
+  if (!value) fail(child(path, key), "required field is missing");
+  return *value;
+}
+
+double number(const Json& value, const std::string& path) {
+  if (!value.is_number()) fail(path, "must be a number, got " + describeValue(value));
+  return value.get<double>();  // finite: the parser refused overflow
+}
+
+double positive(const Json& value, const std::string& path) {
+  const double x = number(value, path);
+  if (!(x > 0.0)) fail(path, "must be > 0, got " + describeValue(value));
+  return x;
+}
+
+double nonNegative(const Json& value, const std::string& path) {
+  const double x = number(value, path);
+  if (!(x >= 0.0)) fail(path, "must be >= 0, got " + describeValue(value));
+  return x;
+}
+
+// An integral number (JSON Schema's "integer") in [lo, hi].
+std::int64_t integer(const Json& value, const std::string& path, std::int64_t lo, std::int64_t hi) {
+  if (!value.is_number()) fail(path, "must be an integer, got " + describeValue(value));
+  bool below = false, above = false;
+  std::int64_t result = 0;
+  if (value.is_number_unsigned()) {
+    const auto u = value.get<std::uint64_t>();
+    above = u > static_cast<std::uint64_t>(hi);  // hi >= 0 for every caller
+    if (!above) result = static_cast<std::int64_t>(u);
+    below = !above && result < lo;
+  } else if (value.is_number_integer()) {
+    result = value.get<std::int64_t>();
+    below = result < lo;
+    above = result > hi;
+  } else {
+    const double d = value.get<double>();
+    if (d != std::floor(d)) fail(path, "must be an integer, got " + describeValue(value));
+    below = d < static_cast<double>(lo);
+    above = d > static_cast<double>(hi);
+    if (!below && !above) result = static_cast<std::int64_t>(d);
+  }
+  if (below) fail(path, "must be >= " + std::to_string(lo) + ", got " + describeValue(value));
+  if (above) fail(path, "must be <= " + std::to_string(hi) + ", got " + describeValue(value));
+  return result;
+}
+
+int intIn(const Json& value, const std::string& path, int lo, int hi) {
+  return static_cast<int>(integer(value, path, lo, hi));
+}
+
+bool boolean(const Json& value, const std::string& path) {
+  if (!value.is_boolean()) fail(path, "must be true or false, got " + describeValue(value));
+  return value.get<bool>();
+}
+
+std::string nonEmptyString(const Json& value, const std::string& path) {
+  if (!value.is_string() || value.get_ref<const std::string&>().empty())
+    fail(path, "must be a non-empty string, got " + describeValue(value));
+  return value.get<std::string>();
+}
+
+template <int N>
+glm::vec<N, double> vector(const Json& value, const std::string& path) {
+  static constexpr const char* kShape = N == 3 ? "[x, y, z]" : "[u, v]";
+  if (!value.is_array() || value.size() != N)
+    fail(path, std::string("must be ") + kShape + " (an array of " + std::to_string(N) +
+                   " numbers), got " + describeValue(value));
+  glm::vec<N, double> result;
+  for (int i = 0; i < N; ++i) {
+    const auto index = static_cast<std::size_t>(i);
+    result[i] = number(value[index], item(path, index));
+  }
+  return result;
+}
+
+glm::dvec3 nonZero(const Json& value, const std::string& path) {
+  const glm::dvec3 v = vector<3>(value, path);
+  if (v == glm::dvec3(0.0)) fail(path, "must be non-zero, got [0, 0, 0]");
+  return v;
+}
+
+template <typename E>
+E enumeration(const Json& value, const std::string& path,
+              std::initializer_list<std::pair<std::string_view, E>> names) {
+  if (value.is_string()) {
+    for (const auto& [name, e] : names)
+      if (value.get_ref<const std::string&>() == name) return e;
+  }
+  std::string list;
+  for (const auto& [name, e] : names)
+    list += (list.empty() ? "\"" : ", \"") + std::string(name) + "\"";
+  fail(path, "must be one of " + list + ", got " + describeValue(value));
+}
+
+// ---- Keys ----
+
+// Key frames: integers >= 0, strictly increasing along the track.
+int keyFrame(const Json& key, const std::string& path, const int* previous) {
+  const int frame = intIn(required(key, path, "frame"), child(path, "frame"), 0, INT_MAX);
+  if (previous && frame <= *previous)
+    fail(child(path, "frame"), "must be greater than the previous key's frame " +
+                                   std::to_string(*previous) + ", got " + std::to_string(frame));
+  return frame;
+}
+
+const Json& keyArray(const Json& light, const std::string& path) {
+  const Json& keys = *field(light, "keys");
+  if (!keys.is_array() || keys.empty())
+    fail(child(path, "keys"), "must be a non-empty array of keys, got " + describeValue(keys));
+  return keys;
+}
+
+// Scaled first so that huge components do not overflow.
+glm::dvec3 unit(glm::dvec3 v) {
+  const double scale = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+  return scale > 0.0 ? glm::normalize(v / scale) : v;
+}
+
+constexpr double kOppositeTolerance = 1e-6;
+
+// ---- Lights ----
+
+std::vector<LightKey> readLightKeys(const Json& light, const std::string& path,
+                                    LightSpec::Type type) {
+  const Json& keys = keyArray(light, path);
+  const bool directional = type == LightSpec::Type::Directional;
+  const std::string_view valueName = directional ? "direction" : "position";
+  std::vector<LightKey> result;
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const std::string keyPath = item(child(path, "keys"), i);
+    requireObject(keys[i], keyPath, "a light key");
+    rejectUnknown(keys[i], keyPath, {"frame", valueName}, "a key of this light");
+    LightKey key;
+    key.frame = keyFrame(keys[i], keyPath, result.empty() ? nullptr : &result.back().frame);
+    const std::string valuePath = child(keyPath, valueName);
+    const Json& value = required(keys[i], keyPath, valueName);
+    key.value = directional ? nonZero(value, valuePath) : vector<3>(value, valuePath);
+    if (directional && !result.empty() &&
+        glm::length(unit(result.back().value) + unit(key.value)) < kOppositeTolerance)
+      fail(valuePath,
+           "is opposite to the previous key's direction, so the interpolated direction "
+           "would pass through zero");
+    result.push_back(key);
+  }
+  return result;
+}
+
+LightSpec readLight(const Json& value, const std::string& path) {
+  requireObject(value, path, "a light");
+  rejectUnknown(value, path, {"type", "direction", "position", "color", "intensity", "keys"},
+                "a light");
+  LightSpec light;
+  light.type = enumeration<LightSpec::Type>(
+      required(value, path, "type"), child(path, "type"),
+      {{"directional", LightSpec::Type::Directional}, {"point", LightSpec::Type::Point}});
+  const bool directional = light.type == LightSpec::Type::Directional;
+  const std::string_view valueName = directional ? "direction" : "position";
+  const std::string_view otherName = directional ? "position" : "direction";
+  if (field(value, otherName))
+    fail(child(path, otherName), "does not apply to " + withArticle(describe(light.type)) +
+                                     " light (it has " + std::string(valueName) + ")");
+  if (field(value, "keys")) light.keys = readLightKeys(value, path, light.type);
+  if (const Json* v = field(value, valueName)) {
+    const std::string valuePath = child(path, valueName);
+    light.value = directional ? nonZero(*v, valuePath) : vector<3>(*v, valuePath);
+  } else if (light.keys.empty()) {
+    fail(child(path, valueName), "required field is missing");
+  } else {
+    light.value = light.keys.front().value;
+  }
+  if (const Json* v = field(value, "color")) {
+    light.color = vector<3>(*v, child(path, "color"));
+    for (std::size_t i = 0; i < 3; ++i) nonNegative((*v)[i], item(child(path, "color"), i));
+  }
+  if (const Json* v = field(value, "intensity"))
+    light.intensity = nonNegative(*v, child(path, "intensity"));
+  return light;
+}
+
+std::vector<LightSpec> readLights(const Json& value, const std::string& path) {
+  if (!value.is_array() || value.empty())
+    fail(path, "must be a non-empty array of lights (omit it to use the scene's lights), got " +
+                   describeValue(value));
+  std::vector<LightSpec> lights;
+  for (std::size_t i = 0; i < value.size(); ++i)
+    lights.push_back(readLight(value[i], item(path, i)));
+  return lights;
+}
+
+// ---- Camera ----
+
+double fieldOfView(const Json& value, const std::string& path) {
+  const double deg = number(value, path);
+  if (!(deg > 0.0 && deg < 180.0))
+    fail(path, "must be in (0, 180) degrees, got " + describeValue(value));
+  return deg;
+}
+
+std::vector<CameraKey> readCameraKeys(const Json& camera, const std::string& path) {
+  const Json& keys = keyArray(camera, path);
+  std::vector<CameraKey> result;
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const std::string keyPath = item(child(path, "keys"), i);
+    requireObject(keys[i], keyPath, "a camera key");
+    rejectUnknown(keys[i], keyPath, {"frame", "eye", "target", "up", "yfov_deg"}, "a camera key");
+    CameraKey key;
+    key.frame = keyFrame(keys[i], keyPath, result.empty() ? nullptr : &result.back().frame);
+    if (const Json* v = field(keys[i], "eye")) key.eye = vector<3>(*v, child(keyPath, "eye"));
+    if (const Json* v = field(keys[i], "target"))
+      key.target = vector<3>(*v, child(keyPath, "target"));
+    if (const Json* v = field(keys[i], "up")) key.up = nonZero(*v, child(keyPath, "up"));
+    if (const Json* v = field(keys[i], "yfov_deg"))
+      key.yfovDeg = fieldOfView(*v, child(keyPath, "yfov_deg"));
+    if (!key.eye && !key.target && !key.up && !key.yfovDeg)
+      fail(keyPath, "a camera key must set at least one of eye, target, up, yfov_deg");
+    result.push_back(key);
+  }
+  return result;
+}
+
+// The base value of a camera point: given, else the first key's, else an error.
+glm::dvec3 cameraPoint(const Json& value, const std::string& path,
+                       const std::vector<CameraKey>& keys, std::string_view name,
+                       std::optional<glm::dvec3> CameraKey::*member) {
+  if (const Json* v = field(value, name)) return vector<3>(*v, child(path, name));
+  for (const CameraKey& key : keys)
+    if (key.*member) return *(key.*member);
+  fail(child(path, name), "required field is missing (no key sets it either)");
+}
+
+bool keyed(const std::vector<CameraKey>& keys, std::optional<glm::dvec3> CameraKey::*member) {
+  return std::any_of(keys.begin(), keys.end(),
+                     [&](const CameraKey& k) { return (k.*member).has_value(); });
+}
+
+CameraSpec readCamera(const Json& value, const std::string& path) {
+  requireObject(value, path, "the camera");
+  rejectUnknown(value, path, {"eye", "target", "up", "yfov_deg", "keys"}, "the camera");
+  CameraSpec camera;
+  if (field(value, "keys")) camera.keys = readCameraKeys(value, path);
+  camera.eye = cameraPoint(value, path, camera.keys, "eye", &CameraKey::eye);
+  camera.target = cameraPoint(value, path, camera.keys, "target", &CameraKey::target);
+  if (const Json* v = field(value, "up")) camera.up = nonZero(*v, child(path, "up"));
+  if (const Json* v = field(value, "yfov_deg"))
+    camera.yfovDeg = fieldOfView(*v, child(path, "yfov_deg"));
+  // A static camera can be checked here; keyed ones are checked per frame at replay.
+  if (!keyed(camera.keys, &CameraKey::eye) && !keyed(camera.keys, &CameraKey::target)) {
+    const glm::dvec3 view = camera.target - camera.eye;
+    if (view == glm::dvec3(0.0)) fail(child(path, "target"), "must differ from eye");
+    if (!keyed(camera.keys, &CameraKey::up) &&
+        glm::length(glm::cross(unit(view), unit(camera.up))) < kOppositeTolerance)
+      fail(child(path, "up"), "must not be parallel to the view direction (target - eye)");
+  }
+  return camera;
+}
+
+// ---- Strokes ----
+
+Sample readSample(const Json& value, const std::string& path) {
+  if (value.is_array()) return WorldPoint{vector<3>(value, path)};
+  if (!value.is_object())
+    fail(path,
+         "must be [x, y, z], {\"vertex\": i}, {\"triangle\": t, \"barycentric\": [u, v, w]} "
+         "or {\"screen\": [u, v]}, got " +
+             describeValue(value));
+  rejectUnknown(value, path, {"vertex", "triangle", "barycentric", "screen"}, "a sample");
+  const bool vertex = field(value, "vertex"), triangle = field(value, "triangle"),
+             barycentric = field(value, "barycentric"), screen = field(value, "screen");
+  const int kinds = int{vertex} + int{triangle || barycentric} + int{screen};
+  if (kinds != 1)
+    fail(path, "a sample has exactly one of vertex, triangle (with barycentric) or screen, got " +
+                   std::string(kinds == 0 ? "none" : "several"));
+  if (vertex)
+    return VertexSample{static_cast<std::uint32_t>(
+        integer(*field(value, "vertex"), child(path, "vertex"), 0, UINT32_MAX))};
+  if (screen) {
+    const Json& screenValue = *field(value, "screen");
+    const glm::dvec2 uv = vector<2>(screenValue, child(path, "screen"));
+    for (std::size_t i = 0; i < 2; ++i) {
+      if (!(uv[static_cast<int>(i)] >= 0.0 && uv[static_cast<int>(i)] <= 1.0))
+        fail(item(child(path, "screen"), i),
+             "must be in [0, 1], got " + describeValue(screenValue[i]));
+    }
+    return ScreenSample{uv};
+  }
+  TriangleSample sample;
+  sample.triangle = static_cast<std::uint32_t>(
+      integer(required(value, path, "triangle"), child(path, "triangle"), 0, UINT32_MAX));
+  const std::string baryPath = child(path, "barycentric");
+  sample.barycentric = vector<3>(required(value, path, "barycentric"), baryPath);
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (!(sample.barycentric[static_cast<int>(i)] >= -kBarycentricTolerance))
+      fail(item(baryPath, i), "must be >= -" + formatNumber(kBarycentricTolerance) + ", got " +
+                                  describeValue((*field(value, "barycentric"))[i]));
+  }
+  const double sum = sample.barycentric.x + sample.barycentric.y + sample.barycentric.z;
+  if (!(std::abs(sum - 1.0) <= kBarycentricTolerance))
+    fail(baryPath, "must sum to 1 (within " + formatNumber(kBarycentricTolerance) + "), sums to " +
+                       formatNumber(sum));
+  return sample;
+}
+
+std::vector<Sample> readSamples(const Json& value, const std::string& path) {
+  if (!value.is_array() || value.empty())
+    fail(path, "must be a non-empty array of samples, got " + describeValue(value));
+  std::vector<Sample> samples;
+  samples.reserve(value.size());
+  for (std::size_t i = 0; i < value.size(); ++i)
+    samples.push_back(readSample(value[i], item(path, i)));
+  return samples;
+}
+
+// band, magnitude, strength, iterations, refine: each for some brushes only.
+void rejectInapplicable(const Json& value, const std::string& path, Brush brush) {
+  struct Rule {
+    std::string_view name;
+    bool applies;
+    std::string_view forWhom;
+  };
+  const Rule rules[] = {
+      {"band", isBoundary(brush), "light and dark strokes"},
+      {"refine", isBoundary(brush), "light and dark strokes"},
+      {"magnitude", brush == Brush::Intensity, "intensity strokes"},
+      {"strength", brush == Brush::Smooth, "smooth strokes"},
+      {"iterations", brush == Brush::Smooth, "smooth strokes"},
+  };
+  for (const Rule& rule : rules) {
+    if (!rule.applies && field(value, rule.name))
+      fail(child(path, rule.name), "does not apply to " + withArticle(describe(brush)) +
+                                       " stroke (only to " + std::string(rule.forWhom) + ")");
+  }
+}
+
+void readBrushFields(const Json& value, const std::string& path, Stroke& stroke) {
+  if (isBoundary(stroke.brush)) {
+    const Json* band = field(value, "band");
+    stroke.band = band ? nonNegative(*band, child(path, "band")) : stroke.radius;
+    if (const Json* v = field(value, "refine")) stroke.refine = boolean(*v, child(path, "refine"));
+  }
+  if (stroke.brush == Brush::Intensity)
+    stroke.magnitude = number(required(value, path, "magnitude"), child(path, "magnitude"));
+  if (stroke.brush == Brush::Smooth) {
+    if (const Json* v = field(value, "strength")) {
+      stroke.strength = number(*v, child(path, "strength"));
+      if (!(stroke.strength > 0.0 && stroke.strength <= 1.0))
+        fail(child(path, "strength"), "must be in (0, 1], got " + describeValue(*v));
+    }
+    if (const Json* v = field(value, "iterations"))
+      stroke.iterations = intIn(*v, child(path, "iterations"), 1, kMaxSmoothIterations);
+  }
+}
+
+Stroke readStroke(const Json& value, const std::string& path) {
+  requireObject(value, path, "a stroke");
+  rejectUnknown(value, path,
+                {"frame", "brush", "channel", "light", "target", "radius", "band", "magnitude",
+                 "strength", "iterations", "refine", "samples"},
+                "a stroke");
+  Stroke stroke;
+  stroke.brush = enumeration<Brush>(required(value, path, "brush"), child(path, "brush"),
+                                    {{"light", Brush::Light},
+                                     {"dark", Brush::Dark},
+                                     {"intensity", Brush::Intensity},
+                                     {"smooth", Brush::Smooth}});
+  rejectInapplicable(value, path, stroke.brush);
+  stroke.frame = intIn(required(value, path, "frame"), child(path, "frame"), 0, INT_MAX);
+  if (const Json* v = field(value, "channel"))
+    stroke.channel =
+        enumeration<Channel>(*v, child(path, "channel"),
+                             {{"diffuse", Channel::Diffuse}, {"specular", Channel::Specular}});
+  if (const Json* v = field(value, "light"))
+    stroke.light = intIn(*v, child(path, "light"), 0, INT_MAX);
+  if (const Json* v = field(value, "target"))
+    stroke.target = nonEmptyString(*v, child(path, "target"));
+  stroke.radius = positive(required(value, path, "radius"), child(path, "radius"));
+  readBrushFields(value, path, stroke);
+  stroke.samples = readSamples(required(value, path, "samples"), child(path, "samples"));
+  return stroke;
+}
+
+// ---- Top level ----
+
+void readVersion(const Json& root) {
+  const Json* version = field(root, "locshade");
+  if (!version) fail("locshade", "required field is missing (the format version, 1)");
+  if (!version->is_number() || version->get<double>() != 1.0)
+    fail("locshade", "unsupported format version " + describeValue(*version) +
+                         " (this reader handles version 1)");
+}
+
+Shading readShading(const Json& value, const std::string& path) {
+  requireObject(value, path, "the shading");
+  rejectUnknown(value, path, {"threshold", "specular_threshold", "shininess", "tone"},
+                "the shading");
+  Shading shading;
+  if (const Json* v = field(value, "threshold"))
+    shading.threshold = number(*v, child(path, "threshold"));
+  if (const Json* v = field(value, "specular_threshold"))
+    shading.specularThreshold = number(*v, child(path, "specular_threshold"));
+  if (const Json* v = field(value, "shininess"))
+    shading.shininess = positive(*v, child(path, "shininess"));
+  if (const Json* v = field(value, "tone"))
+    shading.tone = enumeration<Tone>(*v, child(path, "tone"),
+                                     {{"toon", Tone::Toon}, {"continuous", Tone::Continuous}});
+  return shading;
+}
+
+AnimationRef readAnimation(const Json& value) {
+  if (value.is_string()) return nonEmptyString(value, "animation");
+  if (value.is_number()) return intIn(value, "animation", 0, INT_MAX);
+  fail("animation",
+       "must be an animation name (string) or index (integer), got " + describeValue(value));
+}
+
+StrokeLog readLog(const Json& root) {
+  if (!root.is_object()) fail("", "a stroke log must be a JSON object, got " + describeValue(root));
+  readVersion(root);
+  rejectUnknown(
+      root, "",
+      {"locshade", "fps", "animation", "units", "shading", "lights", "camera", "refine", "strokes"},
+      "a stroke log");
+  StrokeLog log;
+  if (const Json* v = field(root, "fps")) log.fps = positive(*v, "fps");
+  if (const Json* v = field(root, "animation")) log.animation = readAnimation(*v);
+  if (const Json* v = field(root, "units"))
+    log.units =
+        enumeration<Units>(*v, "units", {{"world", Units::World}, {"diagonal", Units::Diagonal}});
+  if (const Json* v = field(root, "shading")) log.shading = readShading(*v, "shading");
+  if (const Json* v = field(root, "lights")) log.lights = readLights(*v, "lights");
+  if (const Json* v = field(root, "camera")) log.camera = readCamera(*v, "camera");
+  if (const Json* v = field(root, "refine")) log.refine = boolean(*v, "refine");
+  const Json& strokes = required(root, "", "strokes");
+  if (!strokes.is_array())
+    fail("strokes", "must be an array of strokes, got " + describeValue(strokes));
+  log.strokes.reserve(strokes.size());
+  for (std::size_t i = 0; i < strokes.size(); ++i)
+    log.strokes.push_back(readStroke(strokes[i], item("strokes", i)));
+  return log;
+}
+
+// ---- Interpolation along key tracks ----
+
+// Index i and weight t such that frame lies between frames[i] and frames[i+1]
+// (t in [0, 1]), holding before the first and after the last.
+template <typename Key>
+std::pair<std::size_t, double> bracket(const std::vector<const Key*>& keys, double frame) {
+  if (frame <= keys.front()->frame) return {0, 0.0};
+  for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
+    const double a = keys[i]->frame, b = keys[i + 1]->frame;
+    if (frame < b) return {i, (frame - a) / (b - a)};
+  }
+  return {keys.size() - 1, 0.0};
+}
+
+template <typename T>
+T trackValue(const std::vector<CameraKey>& keys, std::optional<T> CameraKey::*member, T base,
+             double frame) {
+  std::vector<const CameraKey*> track;
+  for (const CameraKey& key : keys)
+    if (key.*member) track.push_back(&key);
+  if (track.empty()) return base;
+  const auto [i, t] = bracket(track, frame);
+  const T a = *(track[i]->*member);
+  if (t == 0.0) return a;
+  return a + (*(track[i + 1]->*member) - a) * t;
+}
+
+}  // namespace
+
+std::string describe(Units units) {
+  return units == Units::World ? "world" : "diagonal";
+}
+std::string describe(Tone tone) {
+  return tone == Tone::Toon ? "toon" : "continuous";
+}
+std::string describe(Channel channel) {
+  return channel == Channel::Diffuse ? "diffuse" : "specular";
+}
+std::string describe(LightSpec::Type type) {
+  return type == LightSpec::Type::Directional ? "directional" : "point";
+}
+std::string describe(Brush brush) {
+  switch (brush) {
+    case Brush::Light:
+      return "light";
+    case Brush::Dark:
+      return "dark";
+    case Brush::Intensity:
+      return "intensity";
+    case Brush::Smooth:
+      return "smooth";
+  }
+  return "unknown";
+}
+
+glm::dvec3 lightValueAt(const LightSpec& light, double frame) {
+  const bool directional = light.type == LightSpec::Type::Directional;
+  if (light.keys.empty()) return directional ? unit(light.value) : light.value;
+  std::vector<const LightKey*> track;
+  for (const LightKey& key : light.keys) track.push_back(&key);
+  const auto [i, t] = bracket(track, frame);
+  const glm::dvec3 a = track[i]->value;
+  const glm::dvec3 b = t == 0.0 ? a : track[i + 1]->value;
+  // Directions: unit keys, interpolated, normalised (key lengths carry no meaning).
+  if (directional) return unit(unit(a) + (unit(b) - unit(a)) * t);
+  return a + (b - a) * t;
+}
+
+CameraPose cameraAt(const CameraSpec& camera, double frame) {
+  CameraPose pose;
+  pose.eye = trackValue(camera.keys, &CameraKey::eye, camera.eye, frame);
+  pose.target = trackValue(camera.keys, &CameraKey::target, camera.target, frame);
+  pose.up = trackValue(camera.keys, &CameraKey::up, camera.up, frame);
+  pose.yfovDeg = trackValue(camera.keys, &CameraKey::yfovDeg, camera.yfovDeg, frame);
+  return pose;
+}
+
+StrokeLog parseStrokeLog(std::string_view json, std::string_view sourceName) {
+  const std::string prefix = sourceName.empty() ? "" : std::string(sourceName) + ": ";
+  if (json.size() > kMaxStrokeLogBytes)
+    throw Error(prefix + "a stroke log may be at most " + std::to_string(kMaxStrokeLogBytes) +
+                " bytes, got " + std::to_string(json.size()));
+  try {
+    DomBuilder dom;
+    if (!Json::sax_parse(json.begin(), json.end(), &dom)) fail("", "invalid JSON");
+    return readLog(dom.root);
+  } catch (const FieldError& e) {
+    throw Error(prefix + (e.path.empty() ? "" : e.path + ": ") + e.message);
+  } catch (const Json::exception& e) {
+    // Not expected (every access is checked first), but keep the one error type.
+    throw Error(prefix + "invalid stroke log: " + e.what());
+  }
+}
+
+StrokeLog loadStrokeLog(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (status.type() == std::filesystem::file_type::not_found)
+    throw Error(name + ": cannot read the stroke log: no such file", Error::Kind::Runtime);
+  if (ec) throw Error(name + ": cannot read the stroke log: " + ec.message(), Error::Kind::Runtime);
+  if (!std::filesystem::is_regular_file(status))
+    throw Error(name + ": the stroke log is not a regular file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(name + ": cannot open the stroke log", Error::Kind::Runtime);
+  // Read in chunks and stop past the cap, whatever the size said.
+  std::string text;
+  char chunk[1 << 16];
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxStrokeLogBytes)
+      throw Error(name + ": the stroke log is larger than " + std::to_string(kMaxStrokeLogBytes) +
+                  " bytes (256 MiB), the cap");
+  }
+  if (in.bad()) throw Error(name + ": reading the stroke log failed", Error::Kind::Runtime);
+  return parseStrokeLog(text, name);
+}
+
+}  // namespace locshade::edit

@@ -1,0 +1,193 @@
+#pragma once
+// The stroke log (shared/spec/stroke-log.md, format version 1): a JSON file
+// recording every edit an artist made, in order. This module parses it into
+// plain typed data and checks everything the format fixes without looking at
+// the scene. Checks that need the scene (light index < light count, vertex and
+// triangle indices in range, frames against the animation's length, screen
+// rays that hit nothing, target names) belong to the replay, not here.
+//
+// Every problem is a locshade::Error (Kind::InvalidInput unless the file
+// cannot be read) whose message starts with the source name and names the
+// field path and the value, e.g.
+//   "strokes.json: strokes[3].radius: must be > 0, got -0.1"
+//
+// Choices this reader makes where the spec leaves room (all refused inputs
+// give an Error; nothing is ignored or clamped):
+// - JSON: RFC 8259 strictly (no comments, no trailing commas, one value).
+//   A duplicated key in any object is an error. Nesting deeper than
+//   kMaxNestingDepth containers is an error (the log needs 5).
+// - Numbers: a literal too large for a double (1e400) is an error naming the
+//   field; a nonzero literal that rounds to 0 (1e-400) is an error too, as an
+//   underflow (it would not replay as written). Subnormal results are kept.
+// - Integers follow JSON Schema: any number with no fractional part counts
+//   (48, 48.0 and 4.8e1 are all 48); 1.5 is "must be an integer".
+// - Resource caps: kMaxStrokeLogBytes per file, kMaxStrokes strokes,
+//   kMaxSamplesPerStroke samples per stroke, kMaxSamples samples in all,
+//   kMaxSmoothIterations passes per smoothing stroke, kMaxObjectFields
+//   fields per JSON object and kMaxJsonValues JSON values in all (which
+//   bounds memory whatever the file holds).
+// - Barycentric coordinates: each finite and >= -kBarycentricTolerance, and
+//   their sum within kBarycentricTolerance of 1; stored as written.
+// - "lights", when given, holds at least one light (omit it to use the
+//   scene's lights). "target" and an "animation" name are non-empty strings.
+//
+// Keys (lights and camera). A key track is a list of {frame, value} with
+// integer frames >= 0, strictly increasing. At frame f the value is
+// interpolated linearly between the two keys around f and held before the
+// first and after the last key (light directions are normalised after
+// interpolation); see lightValueAt and cameraAt. When a light has keys its
+// "direction"/"position" field may be omitted (the value then comes from the
+// keys at every frame); when both are given the keys win at every frame. Camera
+// keys set any subset of eye, target, up, yfov_deg (at least one): each field
+// has its own track made of the keys that set it; a field no key sets is
+// constant at the camera's base value. "eye" and "target" are required unless
+// some key sets them. An omitted base value is filled with the first key's
+// value, so code that ignores keys still gets a sensible pose.
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace locshade::edit {
+
+inline constexpr std::uintmax_t kMaxStrokeLogBytes = std::uintmax_t{256} << 20;  // 256 MiB
+inline constexpr int kMaxNestingDepth = 64;
+inline constexpr std::size_t kMaxStrokes = 1'000'000;
+inline constexpr std::size_t kMaxSamplesPerStroke = 100'000;
+inline constexpr std::size_t kMaxSamples = 1'000'000;  // over all strokes
+inline constexpr int kMaxSmoothIterations = 10'000;
+inline constexpr std::size_t kMaxObjectFields = 256;
+inline constexpr std::size_t kMaxJsonValues = std::size_t{1} << 25;
+inline constexpr double kBarycentricTolerance = 1e-6;
+
+enum class Units { World, Diagonal };  // lengths in scene units, or fractions of the diagonal
+enum class Tone { Toon, Continuous };
+enum class Brush { Light, Dark, Intensity, Smooth };
+enum class Channel { Diffuse, Specular };  // L·N or Blinn's H·N
+
+// The JSON spelling of each enumerator ("light", "specular", ...), for messages.
+std::string describe(Units units);
+std::string describe(Tone tone);
+std::string describe(Brush brush);
+std::string describe(Channel channel);
+// The light and dark brushes move a light/shade boundary (and take band, refine).
+inline bool isBoundary(Brush brush) {
+  return brush == Brush::Light || brush == Brush::Dark;
+}
+
+struct Shading {
+  double threshold = 0.5;          // d0 of eq. 1 (finite)
+  double specularThreshold = 0.9;  // applies to H·N + o (finite)
+  double shininess = 32.0;         // Blinn exponent, > 0
+  Tone tone = Tone::Toon;
+};
+
+// A glTF animation chosen by name or by index (>= 0).
+using AnimationRef = std::variant<std::string, int>;
+
+struct LightKey {
+  int frame = 0;     // >= 0, strictly increasing within a light
+  glm::dvec3 value;  // the light's direction or position (as LightSpec::value)
+};
+
+struct LightSpec {
+  enum class Type { Directional, Point };
+  Type type = Type::Directional;
+  // Directional: the direction the light travels (non-zero, not normalised
+  // here). Point: its position. World units whatever the log's units.
+  glm::dvec3 value{0.0, 0.0, -1.0};
+  glm::dvec3 color{1.0};       // linear RGB, each finite >= 0
+  double intensity = 1.0;      // finite >= 0
+  std::vector<LightKey> keys;  // empty: value at every frame
+};
+std::string describe(LightSpec::Type type);
+
+struct CameraKey {
+  int frame = 0;  // >= 0, strictly increasing within a camera
+  std::optional<glm::dvec3> eye, target, up;
+  std::optional<double> yfovDeg;
+};
+
+struct CameraSpec {
+  glm::dvec3 eye{0.0};
+  glm::dvec3 target{0.0, 0.0, -1.0};
+  glm::dvec3 up{0.0, 1.0, 0.0};  // non-zero
+  double yfovDeg = 35.0;         // vertical field of view in degrees, in (0, 180)
+  std::vector<CameraKey> keys;
+};
+
+// One camera, resolved at a frame.
+struct CameraPose {
+  glm::dvec3 eye, target, up;
+  double yfovDeg;
+};
+
+// The light's direction (normalised) or position at a frame (fractional
+// frames allowed), following the key semantics above.
+glm::dvec3 lightValueAt(const LightSpec& light, double frame);
+// The camera at a frame, each field from its own key track or its base value.
+CameraPose cameraAt(const CameraSpec& camera, double frame);
+
+// Centreline samples (spec "A sample is one of").
+struct WorldPoint {
+  glm::dvec3 position;  // world space at the stroke's frame
+};
+struct VertexSample {
+  std::uint32_t vertex;  // glTF vertex index of the target primitive
+};
+struct TriangleSample {
+  std::uint32_t triangle;  // triangle index of the target primitive
+  glm::dvec3 barycentric;  // sums to 1 within kBarycentricTolerance
+};
+struct ScreenSample {
+  glm::dvec2 uv;  // each in [0, 1], from the image's top-left corner
+};
+using Sample = std::variant<WorldPoint, VertexSample, TriangleSample, ScreenSample>;
+
+struct Stroke {
+  int frame = 0;  // >= 0
+  Brush brush = Brush::Light;
+  Channel channel = Channel::Diffuse;
+  int light = 0;                      // >= 0 (range checked against the scene later)
+  std::optional<std::string> target;  // node or mesh name; none: the surface under the samples
+  double radius = 0.0;                // > 0, in the log's units
+  // Boundary brushes: width of D − C, >= 0, default radius. 0 for the others.
+  double band = 0.0;
+  std::optional<double> magnitude;  // set exactly for intensity strokes (required there)
+  double strength = 0.5;            // smoothing only: in (0, 1]
+  int iterations = 1;               // smoothing only: 1 .. kMaxSmoothIterations
+  std::optional<bool> refine;       // boundary only: overrides StrokeLog::refine
+  std::vector<Sample> samples;      // 1 .. kMaxSamplesPerStroke, in painting order
+};
+
+struct StrokeLog {
+  int version = 1;                        // the "locshade" field; always 1 once parsed
+  double fps = 24.0;                      // > 0, finite
+  std::optional<AnimationRef> animation;  // none: the first animation, or none
+  Units units = Units::World;
+  Shading shading;
+  std::optional<std::vector<LightSpec>> lights;  // none: the scene's lights, else a default
+  std::optional<CameraSpec> camera;              // none: glTF camera 0, else framed
+  bool refine = true;
+  std::vector<Stroke> strokes;  // in log order, may be empty
+};
+
+// Whether a boundary stroke is refined: its own "refine", else the log's.
+inline bool refines(const StrokeLog& log, const Stroke& stroke) {
+  return stroke.refine.value_or(log.refine);
+}
+
+// Parses and checks a stroke log held in memory. sourceName (usually the
+// file name) prefixes every error message; empty: no prefix.
+StrokeLog parseStrokeLog(std::string_view json, std::string_view sourceName);
+// Reads a stroke log file (a regular file of at most kMaxStrokeLogBytes) and
+// parses it; messages start with the path as given.
+StrokeLog loadStrokeLog(const std::filesystem::path& path);
+
+}  // namespace locshade::edit

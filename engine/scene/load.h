@@ -1,0 +1,56 @@
+#pragma once
+// Loading a glTF 2.0 file into a Scene. The loader trusts nothing in the file:
+// every reference index, byte range and float is checked, and external files
+// are read only from inside the asset's own folder.
+#include <cstdint>
+#include <filesystem>
+
+#include "scene/scene.h"
+
+namespace locshade::scene {
+
+// Loads `file`, a .gltf (buffers and images external or in data: URIs) or a
+// .glb (told apart by the "glTF" magic, not by the extension).
+//
+// What ends up in the Scene:
+// - meshes: every mesh of the file; each Mesh keeps only its triangle
+//   primitives (mode 4 or absent), in file order. Points, lines, strips and
+//   fans are skipped, so Instance::primitive indexes the kept list.
+// - instances: the triangle primitives of the mesh nodes of the default scene
+//   (`scene`, else scene 0, else every root node when there are no scenes),
+//   depth-first in children order, then primitive order.
+// - normals: NORMAL normalised, or area-weighted from the triangles when
+//   absent; a zero-length normal (given, or a vertex on no triangle or only
+//   degenerate ones) becomes (0, 0, 1).
+// - baseColors: baseColorFactor times the base colour texture (sRGB decoded
+//   to linear, bilinear unless the sampler's magFilter is NEAREST, wrap modes
+//   honoured) at the texture's TEXCOORD set; the factor alone without texture
+//   or texture coordinates. A texture without `source` counts as absent.
+// - skins: weights renormalised to sum 1; a vertex whose weights sum to 0 gets
+//   weight 1 on joint 0. A node whose mesh has JOINTS_0 must have a skin.
+// - morph targets: POSITION and NORMAL deltas (TANGENT and others ignored).
+// - animations: input times must be finite and strictly increasing (equal
+//   times are an error); channels without a target node are skipped.
+// - cameras: perspective only; orthographic cameras are skipped (Scene
+//   cameras are renumbered and such nodes get camera -1).
+// - lights: KHR_lights_punctual directional, point and spot.
+//
+// Containment: an external URI is percent-decoded and must name a regular
+// file inside the folder of `file` (after resolving symlinks); absolute
+// paths, URI schemes (file:, http:), ".." escapes, directories, devices and
+// files over kMaxFileBytes are refused. Nothing outside the folder is opened.
+//
+// Throws locshade::Error naming the file, the field and the value for any
+// malformed or refused input (Kind::Runtime when `file` itself cannot be
+// read). Never prints. Assumes a little-endian host, as glTF data is.
+Scene load(const std::filesystem::path& file);
+
+// Caps that keep a hostile file from exhausting memory.
+inline constexpr std::uint64_t kMaxFileBytes = std::uint64_t{1} << 30;  // any file read: 1 GiB
+inline constexpr std::uint64_t kMaxJsonStringBytes = std::uint64_t{1}
+                                                     << 29;  // a data: URI: 512 MiB
+inline constexpr int kMaxJsonDepth = 128;  // nested arrays/objects (tinygltf recurses)
+inline constexpr std::uint64_t kMaxAccessorValues = std::uint64_t{1} << 27;  // count * components
+inline constexpr std::uint64_t kMaxImagePixels = std::uint64_t{1} << 26;     // e.g. 8192 x 8192
+
+}  // namespace locshade::scene

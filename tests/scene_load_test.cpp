@@ -1,0 +1,612 @@
+// scene::load: bundled assets, containment of external URIs, and malformed
+// files that must give a locshade::Error naming what is wrong.
+#include "scene/load.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "error.h"
+#include "testing/assets.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using locshade::Error;
+using locshade::scene::load;
+using locshade::scene::Scene;
+using nlohmann::json;
+
+constexpr int kFloat = 5126;
+constexpr int kUShort = 5123;
+constexpr int kUByte = 5121;
+
+std::string base64(const std::vector<unsigned char>& bytes) {
+  static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
+    std::uint32_t v = 0;
+    for (std::size_t k = 0; k < 3; ++k) v = (v << 8) | (k < n ? bytes[i + k] : 0u);
+    for (std::size_t k = 0; k < 4; ++k) {
+      out += k <= n ? kAlphabet[(v >> (18 - 6 * k)) & 63u] : '=';
+    }
+  }
+  return out;
+}
+
+// Builds a small glTF whose one buffer is embedded as a base64 data: URI.
+class GltfBuilder {
+ public:
+  GltfBuilder() {
+    doc_ = {{"asset", {{"version", "2.0"}}},
+            {"bufferViews", json::array()},
+            {"accessors", json::array()}};
+  }
+
+  json& doc() { return doc_; }
+  const std::vector<unsigned char>& bytes() const { return bytes_; }
+
+  // Appends raw bytes (4-byte aligned) as a new bufferView; returns its index.
+  int addView(const void* data, std::size_t size) {
+    while (bytes_.size() % 4 != 0) bytes_.push_back(0);
+    const std::size_t offset = bytes_.size();
+    const auto* p = static_cast<const unsigned char*>(data);
+    bytes_.insert(bytes_.end(), p, p + size);
+    doc_["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", offset}, {"byteLength", size}});
+    return static_cast<int>(doc_["bufferViews"].size()) - 1;
+  }
+
+  template <typename T>
+  int addAccessor(const std::vector<T>& values, int componentType, const char* type,
+                  std::size_t count) {
+    const int view = addView(values.data(), values.size() * sizeof(T));
+    doc_["accessors"].push_back(
+        {{"bufferView", view}, {"componentType", componentType}, {"count", count}, {"type", type}});
+    return static_cast<int>(doc_["accessors"].size()) - 1;
+  }
+
+  // The document with its buffer; `uri` replaces the data: URI when given.
+  json finish(const std::string& uri = "") {
+    json out = doc_;
+    out["buffers"] = {
+        {{"byteLength", bytes_.size()},
+         {"uri", uri.empty() ? "data:application/octet-stream;base64," + base64(bytes_) : uri}}};
+    return out;
+  }
+
+ private:
+  json doc_;
+  std::vector<unsigned char> bytes_;
+};
+
+const std::vector<float> kTriangle = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+
+// One triangle (POSITION accessor 0, u16 indices accessor 1) in node 0 of scene 0.
+GltfBuilder triangleBuilder(const std::vector<float>& positions = kTriangle,
+                            const std::vector<std::uint16_t>& indices = {0, 1, 2}) {
+  GltfBuilder b;
+  b.addAccessor(positions, kFloat, "VEC3", positions.size() / 3);
+  b.addAccessor(indices, kUShort, "SCALAR", indices.size());
+  b.doc()["meshes"] = {{{"primitives", {{{"attributes", {{"POSITION", 0}}}, {"indices", 1}}}}}};
+  b.doc()["nodes"] = {{{"mesh", 0}}};
+  b.doc()["scenes"] = {{{"nodes", {0}}}};
+  b.doc()["scene"] = 0;
+  return b;
+}
+
+fs::path writeText(const fs::path& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+fs::path writeGltf(const fs::path& dir, const json& doc, const std::string& name = "model.gltf") {
+  return writeText(dir / name, doc.dump());
+}
+
+// The message of the Error that loading `file` throws ("" if none).
+std::string loadError(const fs::path& file) {
+  try {
+    load(file);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Writes `doc` and expects an Error containing `needle` and the file name.
+void expectError(const json& doc, const std::string& needle) {
+  const auto file = writeGltf(locshade::testing::tempDir(), doc);
+  const std::string message = loadError(file);
+  EXPECT_NE(message.find(needle), std::string::npos) << "message: '" << message << "'";
+  EXPECT_NE(message.find("model.gltf"), std::string::npos) << message;
+}
+
+// ---- bundled assets ---------------------------------------------------------
+
+struct AssetCounts {
+  const char* path;
+  std::size_t vertices, triangles;
+  std::size_t skins, joints;         // joints of skin 0
+  std::size_t animations, channels;  // channels of animation 0
+  float duration;                    // of animation 0
+  std::size_t morphTargets;          // of mesh 0's first primitive
+};
+
+const AssetCounts kAssets[] = {
+    {"CesiumMan/CesiumMan.gltf", 3273, 4672, 1, 19, 1, 57, 2.0f, 0},
+    {"RiggedSimple/RiggedSimple.glb", 160, 188, 1, 2, 1, 3, 2.0833f, 0},
+    {"SimpleSkin/SimpleSkin.gltf", 10, 8, 1, 2, 1, 1, 5.5f, 0},
+    {"SimpleMorph/SimpleMorph.gltf", 3, 1, 0, 0, 1, 1, 4.0f, 2},
+    {"AnimatedMorphSphere/AnimatedMorphSphere.gltf", 1876, 960, 0, 0, 1, 1, 7.2f, 2},
+    {"BoxAnimated/BoxAnimated.glb", 320, 254, 0, 0, 1, 2, 3.7083f, 0},
+    {"Fox/Fox.glb", 1728, 576, 1, 24, 3, 21, 3.4167f, 0},
+    {"LeePerrySmith/LeePerrySmith.glb", 9279, 17684, 0, 0, 0, 0, 0.0f, 0},
+    {"RiggedFigure/RiggedFigure.gltf", 370, 256, 1, 19, 1, 57, 1.25f, 0},
+    {"static/spot.glb", 2930, 5856, 0, 0, 0, 0, 0.0f, 0},
+};
+
+TEST(SceneLoad, BundledAssetsHaveTheManifestCounts) {
+  for (const auto& expected : kAssets) {
+    SCOPED_TRACE(expected.path);
+    const Scene scene = load(locshade::testing::asset(expected.path));
+    std::size_t vertices = 0, triangles = 0;
+    for (const auto& mesh : scene.meshes) {
+      for (const auto& p : mesh.primitives) {
+        vertices += p.vertexCount();
+        triangles += p.triangleCount();
+        EXPECT_EQ(p.normals.size(), p.vertexCount());
+        EXPECT_EQ(p.baseColors.size(), p.vertexCount());
+      }
+    }
+    EXPECT_EQ(vertices, expected.vertices);
+    EXPECT_EQ(triangles, expected.triangles);
+    ASSERT_EQ(scene.skins.size(), expected.skins);
+    if (expected.skins > 0) {
+      EXPECT_EQ(scene.skins[0].joints.size(), expected.joints);
+    }
+    ASSERT_EQ(scene.animations.size(), expected.animations);
+    if (expected.animations > 0) {
+      EXPECT_EQ(scene.animations[0].channels.size(), expected.channels);
+      EXPECT_NEAR(scene.animations[0].duration, expected.duration, 1e-3);
+    }
+    EXPECT_EQ(scene.meshes.at(0).primitives.at(0).targets.size(), expected.morphTargets);
+    EXPECT_FALSE(scene.instances.empty());
+    EXPECT_EQ(scene.source, locshade::testing::asset(expected.path));
+  }
+}
+
+TEST(SceneLoad, CesiumManWeightsAreRenormalised) {
+  const Scene scene = load(locshade::testing::asset("CesiumMan/CesiumMan.gltf"));
+  const auto& p = scene.meshes.at(0).primitives.at(0);
+  ASSERT_TRUE(p.isSkinned());
+  ASSERT_EQ(p.weights.size(), p.vertexCount());
+  for (std::size_t i = 0; i < p.weights.size(); ++i) {
+    const glm::vec4 w = p.weights[i];
+    ASSERT_NEAR(w.x + w.y + w.z + w.w, 1.0, 1e-6) << "vertex " << i;
+    for (int k = 0; k < 4; ++k) ASSERT_LT(p.joints[i][k], scene.skins[0].joints.size());
+  }
+}
+
+TEST(SceneLoad, CesiumManTextureColoursTheVertices) {
+  const Scene scene = load(locshade::testing::asset("CesiumMan/CesiumMan.gltf"));
+  const auto& p = scene.meshes.at(0).primitives.at(0);
+  ASSERT_EQ(p.uvs.size(), p.vertexCount());
+  float lo = 1.0f, hi = 0.0f;
+  for (const auto& c : p.baseColors) {
+    for (int k = 0; k < 3; ++k) {
+      ASSERT_GE(c[k], 0.0f);
+      ASSERT_LE(c[k], 1.0f);
+    }
+    lo = std::min(lo, c.r);
+    hi = std::max(hi, c.r);
+  }
+  EXPECT_GT(hi - lo, 0.2f);  // sampled from the texture, not one flat factor
+}
+
+TEST(SceneLoad, BaseColourFactorAloneWithoutTexture) {
+  const Scene scene = load(locshade::testing::asset("RiggedSimple/RiggedSimple.glb"));
+  const auto& p = scene.meshes.at(0).primitives.at(0);
+  ASSERT_GE(p.material, 0);
+  const glm::vec4 factor = scene.materials.at(static_cast<std::size_t>(p.material)).baseColorFactor;
+  EXPECT_NEAR(factor.g, 0.64f, 1e-6);
+  for (const auto& c : p.baseColors) EXPECT_EQ(c, factor);
+}
+
+TEST(SceneLoad, NormalsAreUnitLength) {
+  const Scene scene = load(locshade::testing::asset("static/spot.glb"));
+  for (const auto& n : scene.meshes.at(0).primitives.at(0).normals) {
+    ASSERT_NEAR(glm::length(n), 1.0f, 1e-5);
+  }
+}
+
+TEST(SceneLoad, SimpleMorphHasTargetsAndWeights) {
+  const Scene scene = load(locshade::testing::asset("SimpleMorph/SimpleMorph.gltf"));
+  const auto& mesh = scene.meshes.at(0);
+  ASSERT_EQ(mesh.defaultWeights.size(), 2u);
+  const auto& p = mesh.primitives.at(0);
+  ASSERT_EQ(p.targets.size(), 2u);
+  EXPECT_EQ(p.targets[0].positionDeltas.size(), 3u);
+  const auto& sampler = scene.animations.at(0).samplers.at(0);
+  EXPECT_EQ(sampler.components, 2);
+  EXPECT_EQ(sampler.values.size(), sampler.input.size() * 2);
+  EXPECT_EQ(scene.animations[0].channels.at(0).path, locshade::scene::Channel::Path::Weights);
+}
+
+// ---- geometry from hand-written files -------------------------------------
+
+TEST(SceneLoad, TriangleLoadsWithComputedNormals) {
+  const auto file = writeGltf(locshade::testing::tempDir(), triangleBuilder().finish());
+  const Scene scene = load(file);
+  ASSERT_EQ(scene.instances.size(), 1u);
+  const auto& p = scene.primitive(scene.instances[0]);
+  EXPECT_EQ(p.indices, (std::vector<std::uint32_t>{0, 1, 2}));
+  for (const auto& n : p.normals) EXPECT_EQ(n, glm::vec3(0, 0, 1));
+  for (const auto& c : p.baseColors) EXPECT_EQ(c, glm::vec4(1.0f));
+  EXPECT_TRUE(p.uvs.empty());
+  EXPECT_EQ(p.material, -1);
+}
+
+TEST(SceneLoad, NonIndexedExpandsAndNonTrianglesAreSkipped) {
+  GltfBuilder b = triangleBuilder();
+  b.doc()["meshes"][0]["primitives"] = {{{"attributes", {{"POSITION", 0}}}},
+                                        {{"attributes", {{"POSITION", 0}}}, {"mode", 1}}};
+  const Scene scene = load(writeGltf(locshade::testing::tempDir(), b.finish()));
+  ASSERT_EQ(scene.meshes.at(0).primitives.size(), 1u);
+  EXPECT_EQ(scene.meshes[0].primitives[0].indices, (std::vector<std::uint32_t>{0, 1, 2}));
+  EXPECT_EQ(scene.instances.size(), 1u);
+}
+
+TEST(SceneLoad, InstancesFollowDepthFirstNodeOrder) {
+  GltfBuilder b = triangleBuilder();
+  // 0 -> {1 -> {3}, 2}; meshes on 3, 2 and 0: order 0, 3, 2.
+  b.doc()["nodes"] = {{{"mesh", 0}, {"children", {1, 2}}},
+                      {{"children", {3}}},
+                      {{"mesh", 0}},
+                      {{"mesh", 0}, {"translation", {1, 2, 3}}}};
+  const Scene scene = load(writeGltf(locshade::testing::tempDir(), b.finish()));
+  ASSERT_EQ(scene.instances.size(), 3u);
+  EXPECT_EQ(scene.instances[0].node, 0);
+  EXPECT_EQ(scene.instances[1].node, 3);
+  EXPECT_EQ(scene.instances[2].node, 2);
+  EXPECT_EQ(scene.nodes[3].parent, 1);
+  EXPECT_EQ(scene.nodes[3].translation, glm::vec3(1, 2, 3));
+  EXPECT_EQ(scene.roots, std::vector<int>{0});
+}
+
+TEST(SceneLoad, SparseAccessorReplacesValues) {
+  GltfBuilder b = triangleBuilder();
+  const std::vector<std::uint16_t> indices = {1};
+  const std::vector<float> values = {5, 6, 7};
+  const int iv = b.addView(indices.data(), 2);
+  const int vv = b.addView(values.data(), 12);
+  b.doc()["accessors"][0]["sparse"] = {
+      {"count", 1},
+      {"indices", {{"bufferView", iv}, {"componentType", kUShort}}},
+      {"values", {{"bufferView", vv}}}};
+  const Scene scene = load(writeGltf(locshade::testing::tempDir(), b.finish()));
+  const auto& positions = scene.meshes.at(0).primitives.at(0).positions;
+  EXPECT_EQ(positions[0], glm::vec3(0, 0, 0));
+  EXPECT_EQ(positions[1], glm::vec3(5, 6, 7));
+}
+
+// A 2x1 24-bit BMP: texel 0 sRGB red, texel 1 blue at sRGB 188 (linear ~0.5029).
+std::vector<unsigned char> tinyBmp() {
+  std::vector<unsigned char> bmp(62, 0);
+  auto put32 = [&](std::size_t at, std::uint32_t v) { std::memcpy(&bmp[at], &v, 4); };
+  bmp[0] = 'B';
+  bmp[1] = 'M';
+  put32(2, 62);
+  put32(10, 54);
+  put32(14, 40);
+  put32(18, 2);
+  put32(22, 1);
+  bmp[26] = 1;
+  bmp[28] = 24;
+  put32(34, 8);
+  const unsigned char row[8] = {0, 0, 255, 188, 0, 0, 0, 0};  // BGR BGR pad
+  std::memcpy(&bmp[54], row, 8);
+  return bmp;
+}
+
+GltfBuilder texturedBuilder(const std::vector<unsigned char>& image) {
+  GltfBuilder b = triangleBuilder();
+  const std::vector<float> uvs = {0.25f, 0.5f, 0.75f, 0.5f, 0.25f, 0.5f};
+  b.addAccessor(uvs, kFloat, "VEC2", 3);
+  const int view = b.addView(image.data(), image.size());
+  b.doc()["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = 2;
+  b.doc()["meshes"][0]["primitives"][0]["material"] = 0;
+  b.doc()["materials"] = {
+      {{"pbrMetallicRoughness",
+        {{"baseColorFactor", {1.0, 0.5, 1.0, 1.0}}, {"baseColorTexture", {{"index", 0}}}}}}};
+  b.doc()["textures"] = {{{"source", 0}, {"sampler", 0}}};
+  b.doc()["samplers"] = {{{"magFilter", 9728}, {"wrapS", 33071}, {"wrapT", 33071}}};
+  b.doc()["images"] = {{{"bufferView", view}, {"mimeType", "image/bmp"}}};
+  return b;
+}
+
+TEST(SceneLoad, BaseColourIsFactorTimesLinearTexel) {
+  const Scene scene =
+      load(writeGltf(locshade::testing::tempDir(), texturedBuilder(tinyBmp()).finish()));
+  const auto& colors = scene.meshes.at(0).primitives.at(0).baseColors;
+  ASSERT_EQ(colors.size(), 3u);
+  EXPECT_NEAR(colors[0].r, 1.0f, 1e-6);
+  EXPECT_NEAR(colors[0].g, 0.0f, 1e-6);
+  EXPECT_NEAR(colors[1].r, 0.0f, 1e-6);
+  EXPECT_NEAR(colors[1].b, 0.5029f, 1e-3);
+  EXPECT_NEAR(colors[1].a, 1.0f, 1e-6);
+}
+
+TEST(SceneLoad, UndecodableImageIsAnError) {
+  const std::vector<unsigned char> garbage(64, 0x42);
+  expectError(texturedBuilder(garbage).finish(), "cannot be decoded");
+}
+
+TEST(SceneLoad, MissingExternalImageIsAnError) {
+  GltfBuilder b = texturedBuilder(tinyBmp());
+  b.doc()["images"] = {{{"uri", "missing.png"}}};
+  expectError(b.finish(), "could not be read");
+}
+
+TEST(SceneLoad, LightsAndCameras) {
+  GltfBuilder b = triangleBuilder();
+  b.doc()["extensionsUsed"] = {"KHR_lights_punctual"};
+  b.doc()["extensions"]["KHR_lights_punctual"]["lights"] = {
+      {{"type", "spot"},
+       {"color", {1.0, 0.5, 0.25}},
+       {"intensity", 3.0},
+       {"range", 10.0},
+       {"spot", {{"innerConeAngle", 0.1}, {"outerConeAngle", 0.5}}}}};
+  b.doc()["cameras"] = {
+      {{"type", "orthographic"},
+       {"orthographic", {{"xmag", 1}, {"ymag", 1}, {"znear", 0.1}, {"zfar", 10}}}},
+      {{"type", "perspective"}, {"perspective", {{"yfov", 0.8}, {"znear", 0.1}}}}};
+  b.doc()["nodes"] = {{{"mesh", 0}, {"children", {1, 2}}},
+                      {{"camera", 1}, {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}},
+                      {{"camera", 0}}};
+  const Scene scene = load(writeGltf(locshade::testing::tempDir(), b.finish()));
+  ASSERT_EQ(scene.lights.size(), 1u);
+  EXPECT_EQ(scene.lights[0].type, locshade::scene::Light::Type::Spot);
+  EXPECT_EQ(scene.lights[0].color, glm::vec3(1.0f, 0.5f, 0.25f));
+  EXPECT_FLOAT_EQ(scene.lights[0].outerConeAngle, 0.5f);
+  ASSERT_EQ(scene.cameras.size(), 1u);  // the orthographic one is skipped
+  EXPECT_FLOAT_EQ(scene.cameras[0].yfov, 0.8f);
+  EXPECT_EQ(scene.nodes[1].camera, 0);
+  EXPECT_EQ(scene.nodes[1].light, 0);
+  EXPECT_EQ(scene.nodes[2].camera, -1);
+}
+
+// A skinned triangle: JOINTS_0 accessor 2, WEIGHTS_0 accessor 3, skin of nodes 1, 2.
+GltfBuilder skinnedBuilder(const std::vector<std::uint8_t>& joints,
+                           const std::vector<float>& weights) {
+  GltfBuilder b = triangleBuilder();
+  b.addAccessor(joints, kUByte, "VEC4", 3);
+  b.addAccessor(weights, kFloat, "VEC4", 3);
+  auto& attributes = b.doc()["meshes"][0]["primitives"][0]["attributes"];
+  attributes["JOINTS_0"] = 2;
+  attributes["WEIGHTS_0"] = 3;
+  b.doc()["nodes"] = {{{"mesh", 0}, {"skin", 0}}, {{"children", {2}}}, json::object()};
+  b.doc()["scenes"][0]["nodes"] = {0, 1};
+  b.doc()["skins"] = {{{"joints", {1, 2}}}};
+  return b;
+}
+
+TEST(SceneLoad, SkinWeightsRenormaliseAndZeroSumGoesToJointZero) {
+  const std::vector<std::uint8_t> joints = {0, 1, 0, 0, 1, 0, 0, 0, 1, 1, 1, 1};
+  const std::vector<float> weights = {2, 2, 0, 0, 0, 0, 0, 0, 0.5f, 0, 0, 0};
+  const Scene scene =
+      load(writeGltf(locshade::testing::tempDir(), skinnedBuilder(joints, weights).finish()));
+  const auto& p = scene.meshes.at(0).primitives.at(0);
+  EXPECT_EQ(p.weights[0], glm::vec4(0.5f, 0.5f, 0, 0));
+  EXPECT_EQ(p.weights[1], glm::vec4(1, 0, 0, 0));
+  EXPECT_EQ(p.weights[2], glm::vec4(1, 0, 0, 0));
+  EXPECT_EQ(p.joints[2], glm::uvec4(1));
+  ASSERT_EQ(scene.skins.at(0).inverseBind.size(), 2u);
+  EXPECT_EQ(scene.skins[0].inverseBind[1], glm::mat4(1.0f));
+}
+
+TEST(SceneLoad, JointBeyondTheSkinIsAnError) {
+  const std::vector<std::uint8_t> joints = {0, 1, 0, 0, 2, 0, 0, 0, 0, 0, 0, 0};
+  const std::vector<float> weights(12, 0.25f);
+  expectError(skinnedBuilder(joints, weights).finish(), "uses joint 2 but skin 0 has 2 joints");
+}
+
+// A translation animation of node 0 with the given times.
+json animated(const std::vector<float>& times, const char* interpolation = "LINEAR",
+              std::size_t keys = 0) {
+  GltfBuilder b = triangleBuilder();
+  const std::size_t count = keys != 0 ? keys : times.size();
+  const std::vector<float> values(count * 3, 1.0f);
+  const int input = b.addAccessor(times, kFloat, "SCALAR", times.size());
+  const int output = b.addAccessor(values, kFloat, "VEC3", count);
+  b.doc()["animations"] = {
+      {{"samplers", {{{"input", input}, {"output", output}, {"interpolation", interpolation}}}},
+       {"channels", {{{"sampler", 0}, {"target", {{"node", 0}, {"path", "translation"}}}}}}}};
+  return b.finish();
+}
+
+TEST(SceneLoad, AnimationDecodes) {
+  const Scene scene = load(writeGltf(locshade::testing::tempDir(), animated({0.0f, 0.5f, 1.5f})));
+  ASSERT_EQ(scene.animations.size(), 1u);
+  const auto& s = scene.animations[0].samplers.at(0);
+  EXPECT_EQ(s.components, 3);
+  EXPECT_EQ(s.values.size(), 9u);
+  EXPECT_FLOAT_EQ(scene.animations[0].duration, 1.5f);
+}
+
+TEST(SceneLoad, CubicSplineOutputNeedsThreeElementsPerKey) {
+  const auto file = writeGltf(locshade::testing::tempDir(), animated({0, 1}, "CUBICSPLINE", 6));
+  EXPECT_EQ(load(file).animations.at(0).samplers.at(0).values.size(), 18u);
+  expectError(animated({0, 1}, "CUBICSPLINE", 2), "does not match 2 keys x 3");
+}
+
+// ---- containment -----------------------------------------------------------
+
+// Writes an external-buffer triangle glTF into `dir` whose buffer URI is `uri`.
+fs::path externalBufferGltf(const fs::path& dir, const std::string& uri) {
+  GltfBuilder b = triangleBuilder();
+  return writeGltf(dir, b.finish(uri));
+}
+
+void writeBin(const fs::path& path) {
+  const GltfBuilder builder = triangleBuilder();
+  const auto& bytes = builder.bytes();
+  std::ofstream(path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()),
+             static_cast<std::streamsize>(bytes.size()));
+}
+
+TEST(SceneLoad, ExternalBufferInsideTheFolderLoads) {
+  const auto dir = locshade::testing::tempDir();
+  fs::create_directories(dir / "sub dir");
+  writeBin(dir / "sub dir" / "data.bin");
+  EXPECT_EQ(load(externalBufferGltf(dir, "sub%20dir/data.bin")).instances.size(), 1u);
+}
+
+TEST(SceneLoad, UrisOutsideTheFolderAreRefused) {
+  const struct {
+    const char* uri;
+    const char* why;
+  } cases[] = {
+      {"../../etc/passwd", "escapes the asset folder"},
+      {"/etc/passwd", "is an absolute path"},
+      {"%2e%2e/%2e%2e/%2e%2e/%2e%2e/%2e%2e/%2e%2e/etc/passwd", "escapes the asset folder"},
+      {"%2Fetc%2Fpasswd", "is an absolute path"},
+      {"file:///etc/passwd", "has a URI scheme"},
+      {"sub/../../x.bin", "escapes the asset folder"},
+      {".", "is not a regular file"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.uri);
+    const auto dir = locshade::testing::tempDir();
+    const std::string message = loadError(externalBufferGltf(dir, c.uri));
+    EXPECT_NE(message.find("refused"), std::string::npos) << message;
+    EXPECT_NE(message.find(c.why), std::string::npos) << message;
+  }
+}
+
+TEST(SceneLoad, SymlinkPointingOutIsRefused) {
+  const auto root = locshade::testing::tempDir();
+  fs::create_directories(root / "asset");
+  fs::create_directories(root / "outside");
+  writeBin(root / "outside" / "secret.bin");  // the right size: only containment stops it
+  fs::create_symlink("../outside/secret.bin", root / "asset" / "link.bin");
+  const std::string message = loadError(externalBufferGltf(root / "asset", "link.bin"));
+  EXPECT_NE(message.find("resolves outside the asset folder"), std::string::npos) << message;
+  // A symlink that stays inside is fine.
+  writeBin(root / "asset" / "real.bin");
+  fs::create_symlink("real.bin", root / "asset" / "inside.bin");
+  EXPECT_NO_THROW(load(externalBufferGltf(root / "asset", "inside.bin")));
+}
+
+TEST(SceneLoad, MissingMainFileIsARuntimeError) {
+  try {
+    load(locshade::testing::tempDir() / "absent.gltf");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), Error::Kind::Runtime);
+    EXPECT_NE(std::string(e.what()).find("absent.gltf"), std::string::npos);
+  }
+}
+
+// ---- malformed files -------------------------------------------------------
+
+TEST(SceneLoad, TruncatedJsonIsAnError) {
+  const std::string text = triangleBuilder().finish().dump();
+  const auto file =
+      writeText(locshade::testing::tempDir() / "model.gltf", text.substr(0, text.size() / 2));
+  EXPECT_NE(loadError(file).find("parse error"), std::string::npos) << loadError(file);
+}
+
+TEST(SceneLoad, DeepNestingIsRefusedBeforeParsing) {
+  json doc = triangleBuilder().finish();
+  std::string text = doc.dump();
+  text.insert(text.size() - 1,
+              ",\"extras\":" + std::string(100000, '[') + std::string(100000, ']'));
+  const auto file = writeText(locshade::testing::tempDir() / "model.gltf", text);
+  EXPECT_NE(loadError(file).find("nesting deeper"), std::string::npos) << loadError(file);
+}
+
+TEST(SceneLoad, HugeAccessorCountOverrunsItsView) {
+  json doc = triangleBuilder().finish();
+  doc["accessors"][0]["count"] = std::uint64_t{1} << 62;
+  expectError(doc, "count 4611686018427387904 at byteOffset 0 (stride 12) overruns bufferView 0");
+}
+
+TEST(SceneLoad, BufferViewBeyondItsBufferIsAnError) {
+  json doc = triangleBuilder().finish();
+  doc["bufferViews"][0]["byteLength"] = 4096;
+  expectError(doc, "overruns buffers[0]");
+}
+
+TEST(SceneLoad, MissingAccessorReferenceIsAnError) {
+  json doc = triangleBuilder().finish();
+  doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = 7;
+  expectError(doc, "attributes.POSITION: 7 is not a valid index into accessors");
+}
+
+TEST(SceneLoad, IndexBeyondTheVerticesIsAnError) {
+  expectError(triangleBuilder(kTriangle, {0, 1, 3}).finish(), "not below the vertex count 3");
+}
+
+TEST(SceneLoad, PartialTriangleIsAnError) {
+  expectError(triangleBuilder(kTriangle, {0, 1, 2, 0}).finish(), "partial triangle");
+}
+
+TEST(SceneLoad, NodeCycleIsAnError) {
+  json doc = triangleBuilder().finish();
+  doc["nodes"] = {{{"mesh", 0}, {"children", {1}}}, {{"children", {2}}}, {{"children", {0}}}};
+  expectError(doc, "cycle");
+}
+
+TEST(SceneLoad, SelfChildAndTwoParentsAreErrors) {
+  json doc = triangleBuilder().finish();
+  doc["nodes"] = {{{"mesh", 0}, {"children", {0}}}};
+  expectError(doc, "node 0 is its own child");
+  doc["nodes"] = {{{"mesh", 0}, {"children", {2}}}, {{"children", {2}}}, json::object()};
+  expectError(doc, "node 2 has two parents");
+}
+
+TEST(SceneLoad, NonIncreasingAnimationTimesAreAnError) {
+  expectError(animated({0.0f, 1.0f, 1.0f}), "not strictly increasing");
+}
+
+TEST(SceneLoad, NanPositionIsAnError) {
+  std::vector<float> positions = kTriangle;
+  positions[4] = std::numeric_limits<float>::quiet_NaN();
+  expectError(triangleBuilder(positions).finish(), "value 4 is nan, not finite");
+}
+
+TEST(SceneLoad, SparseIndicesMustIncrease) {
+  GltfBuilder b = triangleBuilder();
+  const std::vector<std::uint16_t> indices = {2, 1};
+  const std::vector<float> values(6, 1.0f);
+  const int iv = b.addView(indices.data(), 4);
+  const int vv = b.addView(values.data(), 24);
+  b.doc()["accessors"][0]["sparse"] = {
+      {"count", 2},
+      {"indices", {{"bufferView", iv}, {"componentType", kUShort}}},
+      {"values", {{"bufferView", vv}}}};
+  expectError(b.finish(), "not above the previous index");
+}
+
+TEST(SceneLoad, BadReferencesAreErrors) {
+  json doc = triangleBuilder().finish();
+  doc["nodes"][0]["mesh"] = 3;
+  expectError(doc, "nodes[0].mesh: 3 is not a valid index into meshes");
+  doc = triangleBuilder().finish();
+  doc["meshes"][0]["primitives"][0]["material"] = 0;
+  expectError(doc, "material: 0 is not a valid index into materials");
+  doc = triangleBuilder().finish();
+  doc["scene"] = 2;
+  expectError(doc, "scene: 2 is not a valid index into scenes");
+}
+
+}  // namespace
