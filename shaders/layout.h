@@ -72,6 +72,44 @@ struct ToonPush {
   uvec4 counts;        // x: light count, y: offset columns, z: view mode, w: unused
 };
 
+// Points each rbf_eval invocation accumulates against every centre it loads
+// (register blocking: ~7x faster than one point per invocation on lavapipe,
+// see ../shared/guide/pitfalls.md).
+LOCSHADE_CONST kRbfPointsPerInvocation = 8;
+
+// rbf_eval.comp push constants. Centres are uploaded relative to the fit's
+// origin (subtracted in double on the CPU) as vec4(x, y, z, weight); `model`
+// maps the positions buffer to world space minus that origin, composed in
+// double, so a rigid instance far from the world origin loses no precision.
+struct RbfPush {
+  mat4 model;   // u = model * p: positions buffer -> world - origin
+  vec4 poly;    // P(u) = poly.x + poly.y * u.x + poly.z * u.y + poly.w * u.z, u = p - origin
+  uvec4 counts; // x: target entries, y: centres, z: offset column, w: offset columns
+};
+
+// intensity.comp push constants: o += magnitude * (1 - smoothstep(0, radius, d)).
+struct IntensityPush {
+  vec4 params;   // x: magnitude, y: radius
+  uvec4 counts;  // x: entries, z: offset column, w: offset columns
+};
+
+// smooth.comp push constants (one Jacobi pass over C).
+struct SmoothPush {
+  vec4 params;   // x: strength
+  uvec4 counts;  // x: welded vertices of C, z: offset column, w: offset columns
+};
+
+// scatter.comp push constants: offsets[dst][column] = values[src].
+struct ScatterPush {
+  uvec4 counts;  // x: entries, z: offset column, w: offset columns
+};
+
+// blend.comp push constants: out = mix(a, b, t) over `count` floats.
+struct BlendPush {
+  vec4 params;   // x: t
+  uvec4 counts;  // x: floats
+};
+
 #ifdef __cplusplus
 }  // namespace locshade::gpu::layout
 #endif

@@ -18,6 +18,16 @@ foreach(src ${test_sources})
   else()
     target_link_libraries(${name} PRIVATE locshade_${module} locshade_testing)
   endif()
+  # Every test runs under the validation layer's core checks (testing/gpu.h);
+  # the GPU suites run once more whole under synchronization validation and
+  # GPU-assisted validation, which catch races and out-of-bounds shader
+  # accesses that lavapipe forgives.
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "LOCSHADE_VALIDATION=1")
+    PROPERTIES ENVIRONMENT "LOCSHADE_VALIDATION=core")
+  if(module MATCHES "^(render|replay|gpu)$")
+    foreach(mode sync gpuav)
+      add_test(NAME ${name}.${mode} COMMAND ${name})
+      set_tests_properties(${name}.${mode} PROPERTIES ENVIRONMENT "LOCSHADE_VALIDATION=${mode}")
+    endforeach()
+  endif()
 endforeach()

@@ -29,7 +29,8 @@ Posed poseAt(const scene::Scene& scene, int frame, double aspect) {
   Posed p;
   const scene::Pose rest = scene::evaluatePose(scene, scene.animations.empty() ? -1 : 0, 0.0);
   const scene::Bounds bounds = scene::sceneBounds(scene, rest);
-  p.pose = scene::evaluatePose(scene, scene.animations.empty() ? -1 : 0, scene::frameTime(frame, 24.0));
+  p.pose =
+      scene::evaluatePose(scene, scene.animations.empty() ? -1 : 0, scene::frameTime(frame, 24.0));
   const render::ViewSetup view = render::sceneViewSetup(scene, p.pose, bounds, aspect);
   p.frame.camera = view.camera;
   p.frame.lights = view.lights;
@@ -56,7 +57,8 @@ PassErrors compareWithReference(render::Renderer& renderer, const Posed& posed) 
   const double diagonal = posed.frame.bounds.diagonal();
   for (std::size_t i = 0; i < scene.instances.size(); ++i) {
     const render::InstanceBuffers& b = renderer.gpuScene().instances()[i];
-    const scene::DeformedVertices ref = scene::deformReference(scene, posed.pose, scene.instances[i]);
+    const scene::DeformedVertices ref =
+        scene::deformReference(scene, posed.pose, scene.instances[i]);
     const std::vector<double> terms =
         render::shadingTermsReference(ref, posed.frame.lights, posed.frame.camera.eye);
     const std::size_t n = b.vertexCount;
@@ -113,7 +115,8 @@ TEST_F(RenderTest, SkinningAndTermsMatchFp64Reference) {
 }
 
 TEST_F(RenderTest, MorphTargetsMatchFp64Reference) {
-  const scene::Scene scene = scene::load(testing::asset("AnimatedMorphSphere/AnimatedMorphSphere.gltf"));
+  const scene::Scene scene =
+      scene::load(testing::asset("AnimatedMorphSphere/AnimatedMorphSphere.gltf"));
   render::RenderSettings settings;
   settings.width = 32;
   settings.height = 32;
@@ -154,7 +157,8 @@ TEST_F(RenderTest, RigidPrimitivesSkipDeformPass) {
 constexpr float kPixelFail = 0.02f;
 constexpr double kFailFraction = 0.005;
 
-void compareGolden(const std::string& name, const render::FrameImage& image, const std::string& driver) {
+void compareGolden(const std::string& name, const render::FrameImage& image,
+                   const std::string& driver) {
   const auto goldenDir = testing::sourceDir() / "tests" / "golden";
   const auto golden = goldenDir / (name + ".png");
   const auto driverFile = goldenDir / "DRIVER";
@@ -168,7 +172,8 @@ void compareGolden(const std::string& name, const render::FrameImage& image, con
   ASSERT_TRUE(std::filesystem::exists(golden)) << "missing golden " << golden;
   std::string recorded;
   std::getline(std::ifstream(driverFile), recorded);
-  ASSERT_EQ(recorded, driver) << "goldens were made with '" << recorded << "' but this is '" << driver
+  ASSERT_EQ(recorded, driver) << "goldens were made with '" << recorded << "' but this is '"
+                              << driver
                               << "': regenerate with LOCSHADE_REGENERATE_GOLDENS=1 ctest -R Golden";
   const auto actualPath = testing::tempDir() / (name + ".png");
   io::writeImage(actualPath, view);
@@ -177,7 +182,8 @@ void compareGolden(const std::string& name, const render::FrameImage& image, con
   const auto result = OIIO::ImageBufAlgo::compare(actual, expected, kPixelFail, 0.5f);
   const double failFraction = double(result.nfail) / double(image.width * image.height);
   if (failFraction > kFailFraction || result.error) {
-    const auto diffPath = std::filesystem::temp_directory_path() / ("locshade-diff-" + name + ".png");
+    const auto diffPath =
+        std::filesystem::temp_directory_path() / ("locshade-diff-" + name + ".png");
     OIIO::ImageBuf diff = OIIO::ImageBufAlgo::absdiff(actual, expected);
     diff = OIIO::ImageBufAlgo::mul(diff, 4.0f);
     diff.write(diffPath.string());

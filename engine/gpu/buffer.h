@@ -17,7 +17,8 @@ class Buffer {
  public:
   Buffer() = default;
   // size in bytes (> 0); usage: VK_BUFFER_USAGE_* bits.
-  Buffer(Context& context, VkDeviceSize size, VkBufferUsageFlags usage, const std::string& name = {});
+  Buffer(Context& context, VkDeviceSize size, VkBufferUsageFlags usage,
+         const std::string& name = {});
   ~Buffer();
   Buffer(Buffer&& other) noexcept;
   Buffer& operator=(Buffer&& other) noexcept;

@@ -14,9 +14,9 @@ const char* resultName(VkResult result);
 
 }  // namespace locshade::gpu
 
-#define VK_CHECK(call)                                                   \
-  do {                                                                   \
-    const VkResult vk_check_result_ = (call);                            \
-    if (vk_check_result_ != VK_SUCCESS)                                  \
+#define VK_CHECK(call)                                                            \
+  do {                                                                            \
+    const VkResult vk_check_result_ = (call);                                     \
+    if (vk_check_result_ != VK_SUCCESS)                                           \
       ::locshade::gpu::throwVkError(#call, vk_check_result_, __FILE__, __LINE__); \
   } while (0)

@@ -17,8 +17,9 @@ bool hasLayer(const char* name) {
   VK_CHECK(vkEnumerateInstanceLayerProperties(&count, nullptr));
   std::vector<VkLayerProperties> layers(count);
   VK_CHECK(vkEnumerateInstanceLayerProperties(&count, layers.data()));
-  return std::any_of(layers.begin(), layers.end(),
-                     [&](const VkLayerProperties& l) { return std::strcmp(l.layerName, name) == 0; });
+  return std::any_of(layers.begin(), layers.end(), [&](const VkLayerProperties& l) {
+    return std::strcmp(l.layerName, name) == 0;
+  });
 }
 
 std::string typeName(VkPhysicalDeviceType type) {
@@ -77,7 +78,9 @@ Context::Context(const ContextOptions& options) : validation_(options.validation
   }
 }
 
-Context::~Context() { release(); }
+Context::~Context() {
+  release();
+}
 
 void Context::release() {
   if (device_) {
@@ -155,8 +158,7 @@ void Context::createInstance(Validation validation) {
   if (validation != Validation::Off) {
     auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
         vkGetInstanceProcAddr(instance_, "vkCreateDebugUtilsMessengerEXT"));
-    if (!create)
-      throw Error("vkCreateDebugUtilsMessengerEXT is unavailable", Error::Kind::Runtime);
+    if (!create) throw Error("vkCreateDebugUtilsMessengerEXT is unavailable", Error::Kind::Runtime);
     messenger.pNext = nullptr;
     VK_CHECK(create(instance_, &messenger, nullptr, &messenger_));
   }
@@ -191,10 +193,11 @@ void Context::pickPhysicalDevice(const std::string& wanted) {
       throw Error("no Vulkan 1.3 device matches '" + wanted +
                       "' (available: " + (available.empty() ? "none" : available) + ")",
                   Error::Kind::InvalidInput);
-    throw Error("no Vulkan 1.3 device found (available: " +
-                    (available.empty() ? "none; install mesa-vulkan-drivers for lavapipe" : available) +
-                    ")",
-                Error::Kind::Runtime);
+    throw Error(
+        "no Vulkan 1.3 device found (available: " +
+            (available.empty() ? "none; install mesa-vulkan-drivers for lavapipe" : available) +
+            ")",
+        Error::Kind::Runtime);
   }
 
   VkPhysicalDeviceDriverProperties driver{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES};
@@ -289,10 +292,11 @@ void Context::clearValidationMessages() {
 }
 
 VkBool32 Context::onMessage(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
-                            VkDebugUtilsMessageTypeFlagsEXT, const VkDebugUtilsMessengerCallbackDataEXT* data,
-                            void* user) {
+                            VkDebugUtilsMessageTypeFlagsEXT,
+                            const VkDebugUtilsMessengerCallbackDataEXT* data, void* user) {
   auto* self = static_cast<Context*>(user);
-  std::string text = (severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT) ? "error: " : "warning: ";
+  std::string text =
+      (severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT) ? "error: " : "warning: ";
   if (data && data->pMessage) text += data->pMessage;
   std::lock_guard lock(self->messagesMutex_);
   self->messages_.push_back(std::move(text));
@@ -313,7 +317,8 @@ VkMemoryPropertyFlags Context::mappableProperties(std::uint32_t typeBits) const 
                                      VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT |
                                      VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
   for (std::uint32_t i = 0; i < memory_.memoryTypeCount; ++i) {
-    if ((typeBits & (1u << i)) && (memory_.memoryTypes[i].propertyFlags & best) == best) return best;
+    if ((typeBits & (1u << i)) && (memory_.memoryTypes[i].propertyFlags & best) == best)
+      return best;
   }
   return VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
 }

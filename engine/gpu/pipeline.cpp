@@ -67,14 +67,17 @@ void PipelineLayout::bind(VkCommandBuffer cb, VkPipelineBindPoint point,
   if (pushBytes) vkCmdPushConstants(cb, layout_, stages_, 0, pushBytes, push);
 }
 
-ShaderModule::ShaderModule(VkDevice device, std::span<const std::uint32_t> spirv) : device_(device) {
+ShaderModule::ShaderModule(VkDevice device, std::span<const std::uint32_t> spirv)
+    : device_(device) {
   VkShaderModuleCreateInfo info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
   info.codeSize = spirv.size_bytes();
   info.pCode = spirv.data();
   VK_CHECK(vkCreateShaderModule(device, &info, nullptr, &module_));
 }
 
-ShaderModule::~ShaderModule() { vkDestroyShaderModule(device_, module_, nullptr); }
+ShaderModule::~ShaderModule() {
+  vkDestroyShaderModule(device_, module_, nullptr);
+}
 
 ComputePipeline::ComputePipeline(Context& context, std::span<const std::uint32_t> spirv,
                                  std::uint32_t bindings, std::uint32_t pushBytes,
@@ -89,7 +92,8 @@ ComputePipeline::ComputePipeline(Context& context, std::span<const std::uint32_t
   info.stage.module = module.handle();
   info.stage.pName = "main";
   info.layout = layout_.handle();
-  VK_CHECK(vkCreateComputePipelines(context.device(), VK_NULL_HANDLE, 1, &info, nullptr, &pipeline_));
+  VK_CHECK(
+      vkCreateComputePipelines(context.device(), VK_NULL_HANDLE, 1, &info, nullptr, &pipeline_));
   if (context.setObjectName && !name.empty()) {
     VkDebugUtilsObjectNameInfoEXT nameInfo{VK_STRUCTURE_TYPE_DEBUG_UTILS_OBJECT_NAME_INFO_EXT};
     nameInfo.objectType = VK_OBJECT_TYPE_PIPELINE;
@@ -99,7 +103,9 @@ ComputePipeline::ComputePipeline(Context& context, std::span<const std::uint32_t
   }
 }
 
-ComputePipeline::~ComputePipeline() { vkDestroyPipeline(context_.device(), pipeline_, nullptr); }
+ComputePipeline::~ComputePipeline() {
+  vkDestroyPipeline(context_.device(), pipeline_, nullptr);
+}
 
 void ComputePipeline::dispatch(VkCommandBuffer cb, std::initializer_list<const Buffer*> buffers,
                                const void* push, std::uint32_t groups) const {
@@ -114,8 +120,8 @@ void ComputePipeline::dispatch(VkCommandBuffer cb, std::initializer_list<const B
 
 void passBarrier(VkCommandBuffer cb) {
   VkMemoryBarrier barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-  barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT |
-                          VK_ACCESS_HOST_WRITE_BIT;
+  barrier.srcAccessMask =
+      VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_HOST_WRITE_BIT;
   barrier.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT |
                           VK_ACCESS_INDEX_READ_BIT | VK_ACCESS_TRANSFER_READ_BIT |
                           VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_HOST_READ_BIT;

@@ -29,8 +29,9 @@ class PipelineLayout {
 
   VkPipelineLayout handle() const { return layout_; }
   // Binds `buffers` (whole ranges) at bindings 0..n-1 and pushes constants.
-  void bind(VkCommandBuffer cb, VkPipelineBindPoint point, std::initializer_list<const Buffer*> buffers,
-            const void* push, std::uint32_t pushBytes) const;
+  void bind(VkCommandBuffer cb, VkPipelineBindPoint point,
+            std::initializer_list<const Buffer*> buffers, const void* push,
+            std::uint32_t pushBytes) const;
 
  private:
   Context& context_;

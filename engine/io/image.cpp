@@ -31,8 +31,8 @@ void writeImage(const std::filesystem::path& path, const ImageView& image) {
   const bool exr = isExr(path);
   const std::size_t pixelCount = std::size_t{image.width} * image.height;
   if (image.pixels.size() != pixelCount * (image.isFloat ? 8u : 4u))
-    throw Error("writeImage: pixel buffer size does not match " + std::to_string(image.width) + "x" +
-                    std::to_string(image.height),
+    throw Error("writeImage: pixel buffer size does not match " + std::to_string(image.width) +
+                    "x" + std::to_string(image.height),
                 Error::Kind::Runtime);
 
   OIIO::ImageSpec spec(static_cast<int>(image.width), static_cast<int>(image.height), 4,
@@ -53,7 +53,8 @@ void writeImage(const std::filesystem::path& path, const ImageView& image) {
     }
   } else {
     if (image.isFloat)
-      throw Error(path.string() + ": float frames can only be written as .exr", Error::Kind::InvalidInput);
+      throw Error(path.string() + ": float frames can only be written as .exr",
+                  Error::Kind::InvalidInput);
     spec.attribute("oiio:ColorSpace", "sRGB");
     spec.attribute("png:compressionLevel", 1);
     spec.attribute("png:filter", kPngFilterNone);
@@ -62,7 +63,8 @@ void writeImage(const std::filesystem::path& path, const ImageView& image) {
   writeAtomically(path, [&](const std::filesystem::path& temp) {
     // The temporary keeps the real extension last so OIIO picks the format.
     auto out = OIIO::ImageOutput::create(path.string());
-    if (!out) throw Error("cannot write " + path.string() + ": " + OIIO::geterror(), Error::Kind::Runtime);
+    if (!out)
+      throw Error("cannot write " + path.string() + ": " + OIIO::geterror(), Error::Kind::Runtime);
     if (!out->open(temp.string(), spec) || !out->write_image(format, data) || !out->close())
       throw Error("cannot write " + path.string() + ": " + out->geterror(), Error::Kind::Runtime);
   });

@@ -9,8 +9,8 @@ namespace locshade::io {
 struct ImageView {
   std::uint32_t width = 0;
   std::uint32_t height = 0;
-  bool isFloat = false;                   // RGBA16F linear, else RGBA8 sRGB
-  std::span<const std::uint8_t> pixels;   // top row first, 4 channels
+  bool isFloat = false;                  // RGBA16F linear, else RGBA8 sRGB
+  std::span<const std::uint8_t> pixels;  // top row first, 4 channels
 };
 
 // Writes `image` to `path`: 8-bit sRGB PNG, or half-float linear EXR when the

@@ -59,24 +59,30 @@ GpuScene::GpuScene(gpu::Context& context, const scene::Scene& scene)
                        uploadedBytes_);
     b.colors = upload(context, prim.baseColors, kStorage, tag + "colors", uploadedBytes_);
     if (b.skinned) {
-      const auto& skin = scene.skins[static_cast<std::size_t>(scene.nodes[static_cast<std::size_t>(inst.node)].skin)];
+      const auto& skin = scene.skins[static_cast<std::size_t>(
+          scene.nodes[static_cast<std::size_t>(inst.node)].skin)];
       b.joints = upload(context, prim.joints, kStorage, tag + "joints", uploadedBytes_);
       b.weights = upload(context, prim.weights, kStorage, tag + "weights", uploadedBytes_);
-      b.jointMatrices = gpu::Buffer(context, sizeof(glm::mat4) * std::max<std::size_t>(skin.joints.size(), 1),
-                                    kStorage, tag + "jointMatrices");
+      b.jointMatrices =
+          gpu::Buffer(context, sizeof(glm::mat4) * std::max<std::size_t>(skin.joints.size(), 1),
+                      kStorage, tag + "jointMatrices");
     }
     if (b.morphTargets > 0) {
-      b.morphPos = upload(context, morphArray(prim, false), kStorage, tag + "morphPos", uploadedBytes_);
+      b.morphPos =
+          upload(context, morphArray(prim, false), kStorage, tag + "morphPos", uploadedBytes_);
       if (b.morphNormals)
-        b.morphNrm = upload(context, morphArray(prim, true), kStorage, tag + "morphNrm", uploadedBytes_);
-      b.morphWeights = gpu::Buffer(context, sizeof(float) * b.morphTargets, kStorage, tag + "morphWeights");
+        b.morphNrm =
+            upload(context, morphArray(prim, true), kStorage, tag + "morphNrm", uploadedBytes_);
+      b.morphWeights =
+          gpu::Buffer(context, sizeof(float) * b.morphTargets, kStorage, tag + "morphWeights");
     }
     const VkDeviceSize vec3Bytes = sizeof(float) * 3 * VkDeviceSize{b.vertexCount};
     if (b.deforms()) {
       b.pos = gpu::Buffer(context, vec3Bytes, kStorage, tag + "pos");
       b.nrm = gpu::Buffer(context, vec3Bytes, kStorage, tag + "nrm");
     }
-    b.terms = gpu::Buffer(context, sizeof(float) * 2 * gpu::layout::kMaxLights * VkDeviceSize{b.vertexCount},
+    b.terms = gpu::Buffer(context,
+                          sizeof(float) * 2 * gpu::layout::kMaxLights * VkDeviceSize{b.vertexCount},
                           kStorage, tag + "terms");
     instances_.push_back(std::move(b));
   }

@@ -19,12 +19,12 @@ struct InstanceBuffers {
   bool morphNormals = false;
   bool deforms() const { return skinned || morphTargets > 0; }
 
-  gpu::Buffer restPos;  // 3 floats per vertex, mesh space
-  gpu::Buffer restNrm;  // 3 floats per vertex
-  gpu::Buffer indices;  // uint32 triangle list
-  gpu::Buffer colors;   // vec4 linear base colour per vertex
-  gpu::Buffer joints;   // uvec4 per vertex (skinned only)
-  gpu::Buffer weights;  // vec4 per vertex (skinned only)
+  gpu::Buffer restPos;        // 3 floats per vertex, mesh space
+  gpu::Buffer restNrm;        // 3 floats per vertex
+  gpu::Buffer indices;        // uint32 triangle list
+  gpu::Buffer colors;         // vec4 linear base colour per vertex
+  gpu::Buffer joints;         // uvec4 per vertex (skinned only)
+  gpu::Buffer weights;        // vec4 per vertex (skinned only)
   gpu::Buffer jointMatrices;  // mat4 per skin joint, written each frame (skinned only)
   gpu::Buffer morphPos;       // [target][vertex][3] (morphs only)
   gpu::Buffer morphNrm;       // [target][vertex][3] (morphs with normal deltas only)

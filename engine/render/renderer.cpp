@@ -5,8 +5,8 @@
 #include <cstdint>
 
 #include "gpu/check.h"
-#include "shaders/layout.h"
 #include "shaders/deform_comp.h"
+#include "shaders/layout.h"
 #include "shaders/terms_comp.h"
 #include "shaders/toon_frag.h"
 #include "shaders/toon_vert.h"
@@ -57,7 +57,8 @@ struct Renderer::Raster {
     VkPipelineInputAssemblyStateCreateInfo assembly{
         VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
     assembly.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
-    VkPipelineViewportStateCreateInfo viewport{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+    VkPipelineViewportStateCreateInfo viewport{
+        VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
     viewport.viewportCount = 1;
     viewport.scissorCount = 1;
     VkPipelineRasterizationStateCreateInfo raster{
@@ -77,7 +78,8 @@ struct Renderer::Raster {
     VkPipelineColorBlendAttachmentState blendAttachment{};
     blendAttachment.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
                                      VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
-    VkPipelineColorBlendStateCreateInfo blend{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+    VkPipelineColorBlendStateCreateInfo blend{
+        VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
     blend.attachmentCount = 1;
     blend.pAttachments = &blendAttachment;
     const std::array<VkDynamicState, 2> dynamicStates{VK_DYNAMIC_STATE_VIEWPORT,
@@ -116,8 +118,8 @@ Renderer::Renderer(gpu::Context& context, const scene::Scene& scene, const Rende
       frameData_(context, sizeof(layout::FrameData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "frame"),
       deform_(context, locshade_spv_deform_comp, 10, sizeof(layout::DeformPush), "deform"),
       terms_(context, locshade_spv_terms_comp, 4, sizeof(layout::TermsPush), "terms"),
-      raster_(std::make_unique<Raster>(context, settings.floatColor ? VK_FORMAT_R16G16B16A16_SFLOAT
-                                                                    : VK_FORMAT_R8G8B8A8_SRGB)),
+      raster_(std::make_unique<Raster>(
+          context, settings.floatColor ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R8G8B8A8_SRGB)),
       target_(context, settings.width, settings.height,
               settings.floatColor ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R8G8B8A8_SRGB) {
   VkPhysicalDeviceProperties props;
@@ -189,7 +191,8 @@ void Renderer::recordCompute(VkCommandBuffer cb, const FrameState& frame, FrameT
     if (!b.deforms()) continue;  // rigid primitives are never dispatched
     layout::DeformPush push{};
     push.model = scene::instanceMatrix(scene_, *frame.pose, scene_.instances[i]);
-    push.counts = glm::uvec4(b.vertexCount, b.morphTargets, b.skinned ? 1u : 0u, b.morphNormals ? 1u : 0u);
+    push.counts =
+        glm::uvec4(b.vertexCount, b.morphTargets, b.skinned ? 1u : 0u, b.morphNormals ? 1u : 0u);
     deform_.dispatch(cb,
                      {&b.restPos, &b.restNrm, b.skinned ? &b.joints : &dummy,
                       b.skinned ? &b.weights : &dummy, b.skinned ? &b.jointMatrices : &dummy,
@@ -200,11 +203,13 @@ void Renderer::recordCompute(VkCommandBuffer cb, const FrameState& frame, FrameT
   }
   gpu::passBarrier(cb);
   if (queries_) vkCmdWriteTimestamp(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, queries_, 1);
-  const auto lights = static_cast<std::uint32_t>(std::min<std::size_t>(frame.lights.size(), layout::kMaxLights));
+  const auto lights =
+      static_cast<std::uint32_t>(std::min<std::size_t>(frame.lights.size(), layout::kMaxLights));
   for (std::size_t i = 0; i < scene_.instances.size(); ++i) {
     InstanceBuffers& b = gpuScene_.instances()[i];
     layout::TermsPush push{};
-    push.model = b.deforms() ? glm::mat4(1.0f) : scene::instanceMatrix(scene_, *frame.pose, scene_.instances[i]);
+    push.model = b.deforms() ? glm::mat4(1.0f)
+                             : scene::instanceMatrix(scene_, *frame.pose, scene_.instances[i]);
     push.counts = glm::uvec4(b.vertexCount, lights, 0u, 0u);
     terms_.dispatch(cb, {&b.shadedPos(), &b.shadedNrm(), &frameData_, &b.terms}, &push,
                     gpu::groupsFor(b.vertexCount, layout::kGroupSize));
@@ -215,15 +220,18 @@ void Renderer::recordCompute(VkCommandBuffer cb, const FrameState& frame, FrameT
 }
 
 void Renderer::recordRaster(VkCommandBuffer cb, const FrameState& frame) {
-  const glm::dmat4 viewProj = projectionMatrix(frame.camera, aspect(), frame.bounds) * viewMatrix(frame.camera);
-  const auto lights = static_cast<std::uint32_t>(std::min<std::size_t>(frame.lights.size(), layout::kMaxLights));
+  const glm::dmat4 viewProj =
+      projectionMatrix(frame.camera, aspect(), frame.bounds) * viewMatrix(frame.camera);
+  const auto lights =
+      static_cast<std::uint32_t>(std::min<std::size_t>(frame.lights.size(), layout::kMaxLights));
   target_.begin(cb);
   vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, raster_->pipeline);
   for (std::size_t i = 0; i < scene_.instances.size(); ++i) {
     const InstanceBuffers& b = gpuScene_.instances()[i];
     if (b.indexCount == 0) continue;
     const glm::dmat4 model =
-        b.deforms() ? glm::dmat4(1.0) : glm::dmat4(scene::instanceMatrix(scene_, *frame.pose, scene_.instances[i]));
+        b.deforms() ? glm::dmat4(1.0)
+                    : glm::dmat4(scene::instanceMatrix(scene_, *frame.pose, scene_.instances[i]));
     layout::ToonPush push{};
     push.viewProjModel = glm::mat4(viewProj * model);
     push.diffuseSlot = glm::ivec4(-1);
@@ -239,7 +247,8 @@ void Renderer::recordRaster(VkCommandBuffer cb, const FrameState& frame) {
     push.counts.x = lights;
     push.counts.z = static_cast<std::uint32_t>(frame.view);
     raster_->layout.bind(cb, VK_PIPELINE_BIND_POINT_GRAPHICS,
-                         {&b.shadedPos(), &b.terms, offsets, &b.colors, &frameData_}, &push, sizeof(push));
+                         {&b.shadedPos(), &b.terms, offsets, &b.colors, &frameData_}, &push,
+                         sizeof(push));
     vkCmdBindIndexBuffer(cb, b.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
     vkCmdDrawIndexed(cb, b.indexCount, 1, 0, 0, 0);
   }
@@ -252,9 +261,9 @@ void Renderer::readTimestamps(FrameTimings& t, bool raster) {
   if (!queries_) return;
   std::array<std::uint64_t, kQueries> stamps{};
   const std::uint32_t count = raster ? kQueries : 3;
-  VK_CHECK(vkGetQueryPoolResults(context_.device(), queries_, 0, count, sizeof(std::uint64_t) * count,
-                                 stamps.data(), sizeof(std::uint64_t),
-                                 VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+  VK_CHECK(vkGetQueryPoolResults(
+      context_.device(), queries_, 0, count, sizeof(std::uint64_t) * count, stamps.data(),
+      sizeof(std::uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
   const auto ms = [&](std::uint32_t a, std::uint32_t b) {
     return static_cast<double>(stamps[b] - stamps[a]) * timestampPeriodNs_ * 1e-6;
   };
@@ -273,7 +282,8 @@ void Renderer::computePasses(const FrameState& frame, FrameTimings* timings) {
   writePerFrameInputs(frame, t.uploadedBytes);
   t.uploadedBytes += sizeof(layout::FrameData);
   context_.submit([&](VkCommandBuffer cb) { recordCompute(cb, frame, t); });
-  t.submitWaitMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  t.submitWaitMs =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   readTimestamps(t, false);
   if (timings) *timings = t;
 }
@@ -288,7 +298,8 @@ FrameImage Renderer::render(const FrameState& frame, FrameTimings* timings) {
     recordCompute(cb, frame, t);
     recordRaster(cb, frame);
   });
-  t.submitWaitMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  t.submitWaitMs =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   readTimestamps(t, true);
   FrameImage image;
   image.width = settings_.width;

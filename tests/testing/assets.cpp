@@ -4,7 +4,9 @@
 
 namespace locshade::testing {
 
-std::filesystem::path sourceDir() { return LOCSHADE_SOURCE_DIR; }
+std::filesystem::path sourceDir() {
+  return LOCSHADE_SOURCE_DIR;
+}
 
 std::filesystem::path asset(const std::string& relative) {
   return sourceDir() / "assets" / relative;

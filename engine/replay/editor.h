@@ -1,0 +1,49 @@
+#pragma once
+// Applies a stroke log's edits (paper sections 3.2-3.5) on the GPU and keeps
+// the per-keyframe offset buffers: per edited instance, one buffer per
+// keyframe with one column per edited (light, channel) pair. Channels and
+// instances no stroke edits get no buffers and no blend pass.
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "mesh/topology.h"
+#include "render/renderer.h"
+#include "replay/replay.h"
+#include "replay/shot.h"
+
+namespace locshade::replay {
+
+class Editor {
+ public:
+  Editor(gpu::Context& context, render::Renderer& renderer, const Shot& shot,
+         const ReplayOptions& options);
+  ~Editor();
+
+  // Scene-dependent checks of every stroke (targets, vertex and triangle
+  // indices, sample kinds) before anything runs. Throws locshade::Error.
+  void validate() const;
+  // Applies stroke `index` of the log (strokes apply in log order).
+  StrokeRecord apply(std::size_t index);
+
+  // Keyframes, ascending.
+  const std::vector<int>& keyframes() const;
+  // Blends the keyframes around `frame` into the current offset buffers and
+  // returns the bindings for FrameState::offsets (empty when nothing is
+  // edited). Runs one blend dispatch per edited instance.
+  std::vector<render::OffsetBinding> offsetsAt(int frame, double* blendMs = nullptr);
+
+  // Offsets of keyframe `k` of instance `i` (column-major per vertex:
+  // [vertex][column]), read back; empty when the instance is unedited.
+  std::vector<float> keyframeOffsets(std::size_t instance, std::size_t keyframe) const;
+  // The (light, channel) pairs with a column, in column order; channel 0
+  // diffuse, 1 specular.
+  const std::vector<std::pair<int, int>>& columns() const;
+  const mesh::Topology& topology(std::size_t instance) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace locshade::replay

@@ -1,0 +1,41 @@
+#pragma once
+// A stroke log resolved against its scene: which animation plays, how many
+// frames it has at the log's fps, the frame-0 bounds (the unit of
+// `units: diagonal`), and per frame the camera, lights and shading.
+#include <string>
+#include <vector>
+
+#include "edit/stroke_log.h"
+#include "render/renderer.h"
+#include "scene/scene.h"
+
+namespace locshade::replay {
+
+struct Shot {
+  const scene::Scene* scene = nullptr;
+  const edit::StrokeLog* log = nullptr;
+  int animation = -1;  // -1: the rest pose (no animation)
+  double fps = 24.0;
+  // Frames 0 .. frameCount-1 cover the animation: floor(duration * fps) + 1;
+  // a static scene has one frame.
+  int frameCount = 1;
+  scene::Bounds bounds0;    // all instances at frame 0
+  double lengthUnit = 1.0;  // scene units per log length unit (1, or the frame-0 diagonal)
+  double aspect = 16.0 / 9.0;
+  render::ShadingParams shading;
+  std::vector<std::string> notes;  // e.g. lights dropped beyond the shader's limit
+
+  scene::Pose poseAt(int frame) const;
+  // Camera, lights and shading of `frame` (pose not set: the caller owns it).
+  render::FrameState frameState(int frame, const scene::Pose& pose) const;
+  int lightCount() const;
+};
+
+// Resolves `log` against `scene` and checks everything that needs the scene:
+// the animation exists, light indices name a light, vertex/triangle samples
+// are in range of their target, targets exist. Throws locshade::Error naming
+// the stroke and field (e.g. "strokes[2].light: 3 is out of range (the shot
+// has 1 light)").
+Shot resolveShot(const edit::StrokeLog& log, const scene::Scene& scene, double aspect);
+
+}  // namespace locshade::replay
