@@ -4,9 +4,11 @@
 // variant (section 3.5). Several lights add: each contributes its colour
 // inside its own lit band, on top of the shade level:
 //   colour = base * (shade + (1 - shade) * sum_l lit_l * colour_l)
-//          + sum_l highlight_l * colour_l * specular
+//          + sum_l lit_l * highlight_l * colour_l * specular
 // with lit_l = [L.N + o >= d0] (toon) or clamp(L.N + o, 0, 1) (continuous) and
 // highlight_l = [H.N + o >= d_s] (toon) or clamp(H.N + o, 0, 1)^shininess.
+// A highlight shows only inside its light's lit band, as in cel animation: a
+// dark-brush stroke over a highlight darkens it too.
 #include "layout.h"
 
 layout(std430, binding = 4) readonly buffer Frame { FrameData frame; };
@@ -34,7 +36,7 @@ vec3 shade(vec4 diffuse, vec4 specular) {
     float hl = continuous ? pow(clamp(specular[l], 0.0, 1.0), shininess)
                           : (specular[l] >= ds ? 1.0 : 0.0);
     light += lit * c;
-    highlight += hl * c;
+    highlight += lit * hl * c;
   }
   return inColor.rgb * (ambient + (1.0 - ambient) * light) + highlight * frame.specular.rgb;
 }
