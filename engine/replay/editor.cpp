@@ -89,6 +89,7 @@ struct Editor::Impl {
   gpu::ComputePipeline rbf, intensity, smooth, scatter, blend;
 
   // The pose the renderer's compute passes last ran at, and BVHs built on it.
+  std::vector<std::uint32_t> lastRegion;  // glTF vertices the last stroke could write
   int posedFrame = -1;
   std::size_t posedLights = 0;
   std::vector<std::unique_ptr<mesh::Bvh>> bvhs;
@@ -477,6 +478,10 @@ struct Editor::Impl {
                   std::to_string(radius) +
                   " scene units is smaller than the triangles under the stroke)");
 
+    lastRegion.clear();
+    for (std::size_t i = 0; i < fp.size(); ++i)
+      if (boundary || fp.inC[i])
+        for (std::uint32_t c : topo.copiesOf(fp.vertices[i])) lastRegion.push_back(c);
     const std::uint32_t column = columnOf(stroke);
     if (stroke.brush == edit::Brush::Intensity) {
       applyIntensity(instance, stroke, fp, topo, e.keys[k], column, rec);
@@ -708,6 +713,10 @@ const std::vector<std::pair<int, int>>& Editor::columns() const {
 
 const mesh::Topology& Editor::topology(std::size_t instance) const {
   return impl_->topologyOf(instance);
+}
+
+const std::vector<std::uint32_t>& Editor::lastRegion() const {
+  return impl_->lastRegion;
 }
 
 std::vector<render::OffsetBinding> Editor::offsetsAt(int frame, double* blendMs) {

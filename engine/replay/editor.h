@@ -40,6 +40,9 @@ class Editor {
   // diffuse, 1 specular.
   const std::vector<std::pair<int, int>>& columns() const;
   const mesh::Topology& topology(std::size_t instance) const;
+  // The glTF vertices (all welded copies) of the last stroke's region: D for
+  // boundary brushes, C for intensity and smoothing. Tests use it.
+  const std::vector<std::uint32_t>& lastRegion() const;
 
  private:
   struct Impl;

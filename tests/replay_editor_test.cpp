@@ -1,0 +1,260 @@
+// The paint edits of paper sections 3.2-3.5 on real meshes: GPU passes
+// against their fp64 CPU twins, the invariants of eq. 5, keyframe blending,
+// smoothing, and the region fidelity of the sample strokes.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <set>
+
+#include "edit/stroke_log.h"
+#include "error.h"
+#include "replay/editor.h"
+#include "replay/shot.h"
+#include "scene/load.h"
+#include "testing/assets.h"
+#include "testing/gpu.h"
+
+namespace locshade::replay {
+namespace {
+
+// Everything one editing session needs, built from a log text and an asset.
+struct Session {
+  edit::StrokeLog log;
+  scene::Scene scene;
+  Shot shot;
+  render::Renderer renderer;
+  ReplayOptions options;
+  Editor editor;
+
+  Session(gpu::Context& context, const std::string& json, const std::string& asset,
+          bool cpu = false)
+      : log(edit::parseStrokeLog(json, "test.json")),
+        scene(scene::load(testing::asset(asset))),
+        shot(resolveShot(log, scene, 16.0 / 9.0)),
+        renderer(context, scene, smallImage()),
+        options(withCpu(cpu)),
+        editor(context, renderer, shot, options) {
+    editor.validate();
+  }
+  static render::RenderSettings smallImage() {
+    render::RenderSettings s;
+    s.width = 64;
+    s.height = 36;
+    return s;
+  }
+  static ReplayOptions withCpu(bool cpu) {
+    ReplayOptions o;
+    o.cpuReference = cpu;
+    return o;
+  }
+};
+
+std::string readFile(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// spot (a unit-scale closed mesh) with a default camera and light.
+std::string spotLog(const std::string& strokes, bool refine = true) {
+  return std::string(R"({"locshade":1,"units":"diagonal","refine":)") +
+         (refine ? "true" : "false") +
+         R"(,"lights":[{"type":"directional","direction":[0.6,-0.5,-0.6]}],"strokes":[)" + strokes +
+         "]}";
+}
+
+class EditorTest : public testing::GpuTest {};
+
+// GPU fp32 RBF evaluation against the fp64 reference on the same constraints
+// (refinement off, so both paths solve the same system once): max |delta o|
+// <= 1e-5 on a scene whose offsets are O(1).
+TEST_F(EditorTest, RbfEvaluationMatchesFp64Reference) {
+  const std::string json = spotLog(
+      R"({"frame":0,"brush":"dark","radius":0.08,"band":0.05,"samples":[{"vertex":100},{"vertex":900}]})",
+      false);
+  Session gpu(context(), json, "static/spot.glb");
+  Session cpu(context(), json, "static/spot.glb", true);
+  const StrokeRecord a = gpu.editor.apply(0);
+  const StrokeRecord b = cpu.editor.apply(0);
+  ASSERT_GT(a.constraints, 10u);
+  EXPECT_EQ(a.constraints, b.constraints);
+  const std::vector<float> og = gpu.editor.keyframeOffsets(0, 0);
+  const std::vector<float> oc = cpu.editor.keyframeOffsets(0, 0);
+  ASSERT_EQ(og.size(), oc.size());
+  double maxError = 0.0, maxOffset = 0.0;
+  for (std::size_t v = 0; v < og.size(); ++v) {
+    maxError = std::max(maxError, std::abs(double(og[v]) - double(oc[v])));
+    maxOffset = std::max(maxOffset, std::abs(double(oc[v])));
+  }
+  EXPECT_GT(maxOffset, 0.05);  // the stroke did something
+  EXPECT_LE(maxError, 1e-5);
+}
+
+TEST_F(EditorTest, IntensityAndSmoothingMatchFp64Reference) {
+  const std::string json = spotLog(
+      R"({"frame":0,"brush":"intensity","magnitude":0.5,"radius":0.1,"samples":[{"vertex":300}]},)"
+      R"({"frame":0,"brush":"smooth","radius":0.12,"strength":0.7,"iterations":5,"samples":[{"vertex":300}]})");
+  Session gpu(context(), json, "static/spot.glb");
+  Session cpu(context(), json, "static/spot.glb", true);
+  for (std::size_t i = 0; i < 2; ++i) {
+    gpu.editor.apply(i);
+    cpu.editor.apply(i);
+    const std::vector<float> og = gpu.editor.keyframeOffsets(0, 0);
+    const std::vector<float> oc = cpu.editor.keyframeOffsets(0, 0);
+    double maxError = 0.0;
+    for (std::size_t v = 0; v < og.size(); ++v)
+      maxError = std::max(maxError, std::abs(double(og[v]) - double(oc[v])));
+    EXPECT_LE(maxError, 1e-6) << "after stroke " << i;
+  }
+}
+
+// Eq. 5: outside D the offset is exactly the previous one, bit for bit.
+TEST_F(EditorTest, VerticesOutsideRegionKeepTheirOffsetBitForBit) {
+  const std::string json = spotLog(
+      R"({"frame":0,"brush":"intensity","magnitude":0.3,"radius":0.3,"samples":[{"vertex":100}]},)"
+      R"({"frame":0,"brush":"dark","radius":0.06,"band":0.04,"samples":[{"vertex":100},{"vertex":140}]},)"
+      R"({"frame":0,"brush":"smooth","radius":0.05,"iterations":3,"samples":[{"vertex":100},{"vertex":140}]})");
+  Session s(context(), json, "static/spot.glb");
+  s.editor.apply(0);
+  for (std::size_t i = 1; i < 3; ++i) {
+    const std::vector<float> before = s.editor.keyframeOffsets(0, 0);
+    s.editor.apply(i);
+    const std::vector<float> after = s.editor.keyframeOffsets(0, 0);
+    const std::set<std::uint32_t> region(s.editor.lastRegion().begin(),
+                                         s.editor.lastRegion().end());
+    ASSERT_FALSE(region.empty());
+    std::size_t changedInside = 0;
+    for (std::size_t v = 0; v < before.size(); ++v) {
+      if (region.count(static_cast<std::uint32_t>(v))) {
+        changedInside += before[v] != after[v];
+        continue;
+      }
+      ASSERT_EQ(std::memcmp(&before[v], &after[v], sizeof(float)), 0)
+          << "vertex " << v << " stroke " << i;
+    }
+    EXPECT_GT(changedInside, 0u) << "stroke " << i;
+  }
+}
+
+// Section 3.2: a frame between keyframes is the linear blend of the two.
+TEST_F(EditorTest, MidFrameIsLinearBlendOfKeyframes) {
+  const std::string json =
+      R"({"locshade":1,"units":"diagonal","strokes":[)"
+      R"({"frame":0,"brush":"intensity","magnitude":0.4,"radius":0.1,"samples":[{"vertex":500}]},)"
+      R"({"frame":40,"brush":"intensity","magnitude":-0.3,"radius":0.1,"samples":[{"vertex":900}]}]})";
+  Session s(context(), json, "CesiumMan/CesiumMan.gltf");
+  s.editor.apply(0);
+  s.editor.apply(1);
+  ASSERT_EQ(s.editor.keyframes(), (std::vector<int>{0, 40}));
+  const std::vector<float> k0 = s.editor.keyframeOffsets(0, 0);
+  const std::vector<float> k1 = s.editor.keyframeOffsets(0, 1);
+  // Keyframe 40 was seeded from keyframe 0 (the only one at that point).
+  EXPECT_FLOAT_EQ(k1[500], k0[500]);
+  for (int frame : {10, 20, 30}) {
+    const auto bindings = s.editor.offsetsAt(frame);
+    ASSERT_EQ(bindings.size(), 1u);
+    const auto blended = bindings[0].buffer->as<float>();
+    const double t = frame / 40.0;
+    double maxError = 0.0;
+    for (std::size_t v = 0; v < k0.size(); ++v)
+      maxError = std::max(maxError, std::abs(double(blended[v]) - ((1 - t) * k0[v] + t * k1[v])));
+    EXPECT_LE(maxError, 1e-6) << "frame " << frame;
+  }
+  // Held before the first and after the last keyframe.
+  const auto after = s.editor.offsetsAt(80)[0].buffer->as<float>();
+  for (std::size_t v = 0; v < k1.size(); ++v) ASSERT_EQ(after[v], k1[v]);
+}
+
+// Section 3.4: smoothing lowers the Dirichlet energy of the offset over C and
+// leaves everything outside C unchanged.
+TEST_F(EditorTest, SmoothingLowersDirichletEnergy) {
+  const std::string json = spotLog(
+      R"({"frame":0,"brush":"dark","radius":0.06,"band":0.03,"samples":[{"vertex":100},{"vertex":140}]},)"
+      R"({"frame":0,"brush":"smooth","radius":0.1,"strength":0.5,"iterations":4,"samples":[{"vertex":100},{"vertex":140}]})");
+  Session s(context(), json, "static/spot.glb");
+  s.editor.apply(0);
+  const std::vector<float> before = s.editor.keyframeOffsets(0, 0);
+  s.editor.apply(1);
+  const std::vector<float> after = s.editor.keyframeOffsets(0, 0);
+  const mesh::Topology& topo = s.editor.topology(0);
+  const std::set<std::uint32_t> c(s.editor.lastRegion().begin(), s.editor.lastRegion().end());
+  auto energy = [&](const std::vector<float>& o) {
+    double e = 0.0;
+    for (const glm::uvec2& edge : topo.edges) {
+      const std::uint32_t a = topo.representative[edge.x], b = topo.representative[edge.y];
+      if (!c.count(a) && !c.count(b)) continue;
+      e += (double(o[a]) - o[b]) * (double(o[a]) - o[b]);
+    }
+    return e;
+  };
+  EXPECT_LT(energy(after), 0.8 * energy(before));
+  for (std::size_t v = 0; v < before.size(); ++v)
+    if (!c.count(static_cast<std::uint32_t>(v))) {
+      ASSERT_EQ(before[v], after[v]) << "vertex " << v;
+    }
+}
+
+// Region fidelity of every boundary stroke of the sample logs: with
+// refinement, >= 99% of C's area in the intended state and region error <= 1%;
+// with refine off (the paper's result) no refinement pass runs.
+TEST_F(EditorTest, SampleStrokesHonourThePaintedRegion) {
+  const std::vector<std::pair<std::string, std::string>> samples = {
+      {"lee-shade-below-eye.json", "LeePerrySmith/LeePerrySmith.glb"},
+      {"lee-remove-dark.json", "LeePerrySmith/LeePerrySmith.glb"},
+      {"lee-light-region.json", "LeePerrySmith/LeePerrySmith.glb"},
+      {"cesiumman-animated.json", "CesiumMan/CesiumMan.gltf"}};
+  for (const auto& [logName, asset] : samples) {
+    const std::string json = readFile(testing::sourceDir() / "strokes" / logName);
+    Session refined(context(), json, asset);
+    for (std::size_t i = 0; i < refined.log.strokes.size(); ++i) {
+      const StrokeRecord r = refined.editor.apply(i);
+      if (!edit::isBoundary(refined.log.strokes[i].brush)) continue;
+      EXPECT_GE(r.fracCOk, 0.99) << logName << " stroke " << i;
+      EXPECT_LE(r.regionError, 0.01) << logName << " stroke " << i;
+      EXPECT_LE(r.residual, 1e-6) << logName << " stroke " << i;
+    }
+    std::string paperJson = json;
+    paperJson.insert(paperJson.find('{') + 1, "\"refine\":false,");
+    Session paper(context(), paperJson, asset);
+    for (std::size_t i = 0; i < paper.log.strokes.size(); ++i) {
+      const StrokeRecord r = paper.editor.apply(i);
+      if (edit::isBoundary(paper.log.strokes[i].brush)) {
+        EXPECT_EQ(r.refinePasses, 0u) << logName;
+      }
+    }
+  }
+}
+
+// Screen samples that hit nothing, and indices out of range, are refused
+// with the stroke and field named.
+TEST_F(EditorTest, BadSamplesNameTheStroke) {
+  EXPECT_THROW(
+      {
+        try {
+          Session s(
+              context(),
+              spotLog(R"({"frame":0,"brush":"dark","radius":0.05,"samples":[{"vertex":999999}]})"),
+              "static/spot.glb");
+        } catch (const Error& e) {
+          EXPECT_NE(std::string(e.what()).find("strokes[0].samples[0].vertex"), std::string::npos)
+              << e.what();
+          throw;
+        }
+      },
+      Error);
+  Session s(
+      context(),
+      spotLog(R"({"frame":0,"brush":"dark","radius":0.05,"samples":[{"screen":[0.01,0.01]}]})"),
+      "static/spot.glb");
+  try {
+    s.editor.apply(0);
+    ADD_FAILURE() << "a ray into the background was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("strokes[0].samples[0].screen"), std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace locshade::replay
