@@ -15,6 +15,9 @@ foreach(src ${test_sources})
   # GPU-level suites compare against images on disk: they get the whole engine.
   if(module MATCHES "^(render|replay|gpu)$")
     target_link_libraries(${name} PRIVATE locshade_engine locshade_testing)
+    # CLI tests run the real binary.
+    add_dependencies(${name} locshade-replay)
+    target_compile_definitions(${name} PRIVATE LOCSHADE_REPLAY_BINARY="$<TARGET_FILE:locshade-replay>")
   else()
     target_link_libraries(${name} PRIVATE locshade_${module} locshade_testing)
   endif()

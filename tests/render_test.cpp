@@ -1,9 +1,6 @@
 // GPU per-frame passes against their fp64 CPU twins, and golden frames.
 #include <gtest/gtest.h>
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -13,6 +10,7 @@
 #include "render/renderer.h"
 #include "scene/load.h"
 #include "testing/assets.h"
+#include "testing/golden.h"
 #include "testing/gpu.h"
 
 namespace locshade {
@@ -149,50 +147,6 @@ TEST_F(RenderTest, RigidPrimitivesSkipDeformPass) {
   EXPECT_LE(compareWithReference(renderer, posed).lambert, 1e-5);
 }
 
-// Golden frames: a per-pixel fail threshold of 0.02 (about 5 of 255 levels,
-// above lavapipe's rounding noise at toon band edges) on more than 0.5% of the
-// pixels fails; any pixel off by more than 0.5 over more than 0.05% fails too.
-// Regenerate with: LOCSHADE_REGENERATE_GOLDENS=1 ctest -R Golden
-// (the driver the goldens were made with is recorded in tests/golden/DRIVER).
-constexpr float kPixelFail = 0.02f;
-constexpr double kFailFraction = 0.005;
-
-void compareGolden(const std::string& name, const render::FrameImage& image,
-                   const std::string& driver) {
-  const auto goldenDir = testing::sourceDir() / "tests" / "golden";
-  const auto golden = goldenDir / (name + ".png");
-  const auto driverFile = goldenDir / "DRIVER";
-  const io::ImageView view{image.width, image.height, false, image.pixels};
-  if (std::getenv("LOCSHADE_REGENERATE_GOLDENS")) {
-    std::filesystem::create_directories(goldenDir);
-    io::writeImage(golden, view);
-    std::ofstream(driverFile) << driver << "\n";
-    return;
-  }
-  ASSERT_TRUE(std::filesystem::exists(golden)) << "missing golden " << golden;
-  std::string recorded;
-  std::getline(std::ifstream(driverFile), recorded);
-  ASSERT_EQ(recorded, driver) << "goldens were made with '" << recorded << "' but this is '"
-                              << driver
-                              << "': regenerate with LOCSHADE_REGENERATE_GOLDENS=1 ctest -R Golden";
-  const auto actualPath = testing::tempDir() / (name + ".png");
-  io::writeImage(actualPath, view);
-  OIIO::ImageBuf expected(golden.string());
-  OIIO::ImageBuf actual(actualPath.string());
-  const auto result = OIIO::ImageBufAlgo::compare(actual, expected, kPixelFail, 0.5f);
-  const double failFraction = double(result.nfail) / double(image.width * image.height);
-  if (failFraction > kFailFraction || result.error) {
-    const auto diffPath =
-        std::filesystem::temp_directory_path() / ("locshade-diff-" + name + ".png");
-    OIIO::ImageBuf diff = OIIO::ImageBufAlgo::absdiff(actual, expected);
-    diff = OIIO::ImageBufAlgo::mul(diff, 4.0f);
-    diff.write(diffPath.string());
-    ADD_FAILURE() << name << ": " << result.nfail << " pixels (" << 100.0 * failFraction
-                  << "%) differ by more than " << kPixelFail << ", max " << result.maxerror
-                  << "; diff image " << diffPath;
-  }
-}
-
 TEST_F(RenderTest, GoldenFramesOfSkinnedAsset) {
   const scene::Scene scene = scene::load(testing::asset("CesiumMan/CesiumMan.gltf"));
   render::RenderSettings settings;
@@ -209,8 +163,9 @@ TEST_F(RenderTest, GoldenFramesOfSkinnedAsset) {
     for (std::size_t p = 3; p < image.pixels.size(); p += 4) opaque += image.pixels[p] == 255;
     EXPECT_GT(opaque, 320u * 240u / 50);
     EXPECT_LT(opaque, 320u * 240u);
-    compareGolden("CesiumMan_frame" + std::to_string(frame), image,
-                  context().info().driverName + " " + context().info().driverInfo);
+    testing::compareGolden("CesiumMan_frame" + std::to_string(frame),
+                           io::ImageView{image.width, image.height, false, image.pixels},
+                           context().info().driverName + " " + context().info().driverInfo);
   }
 }
 

@@ -140,6 +140,7 @@ ReplayResult runReplay(const ReplayOptions& options) {
     queue.finish();
   }
   result.framesMs = msSince(framesStart);
+  result.validationMessages = context.validationMessages();
 
   if (options.exportPath) {
     writeEditedScene(*options.exportPath, scene, shot, editor);

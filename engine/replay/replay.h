@@ -84,6 +84,8 @@ struct ReplayResult {
   std::vector<FrameRecord> frames;
   std::vector<std::filesystem::path> outputs;
   std::vector<std::string> notes;
+  // Messages of the Vulkan validation layer (only with options.validation).
+  std::vector<std::string> validationMessages;
   double loadMs = 0.0, strokesMs = 0.0, framesMs = 0.0, totalMs = 0.0;
 };
 

@@ -1,0 +1,413 @@
+// The edited-scene export: a self-contained .glb that scene::load reads back,
+// whose offset attributes give the editor's offsets bit for bit, and that
+// Khronos glTF-Validator accepts without new errors (when Node.js has it).
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <iterator>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "edit/stroke_log.h"
+#include "render/renderer.h"
+#include "replay/editor.h"
+#include "replay/import.h"
+#include "replay/replay.h"
+#include "replay/report.h"
+#include "replay/shot.h"
+#include "scene/load.h"
+#include "testing/assets.h"
+#include "testing/gpu.h"
+
+namespace locshade::replay {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// A fresh folder for the running test, unique to this process: CTest runs
+// this binary several times at once (one per validation mode), and
+// testing::tempDir() is named after the test alone.
+fs::path freshDir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string name = std::string(info->test_suite_name()) + "-" + info->name();
+  std::replace(name.begin(), name.end(), '/', '-');
+  const fs::path dir =
+      fs::temp_directory_path() / ("locshade-export-" + std::to_string(::getpid())) / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+void writeText(const fs::path& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+std::vector<unsigned char> readBytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The JSON chunk of a .glb, checking the container as it goes.
+json glbJson(const fs::path& path) {
+  const auto bytes = readBytes(path);
+  EXPECT_GE(bytes.size(), 20u);
+  if (bytes.size() < 20) return {};
+  std::uint32_t header[5];
+  std::memcpy(header, bytes.data(), sizeof header);
+  EXPECT_EQ(std::memcmp(bytes.data(), "glTF", 4), 0);
+  EXPECT_EQ(header[1], 2u);
+  EXPECT_EQ(header[2], bytes.size());
+  EXPECT_EQ(header[3] % 4, 0u);
+  EXPECT_EQ(std::memcmp(bytes.data() + 16, "JSON", 4), 0);
+  return json::parse(bytes.begin() + 20, bytes.begin() + 20 + header[3]);
+}
+
+// A stroke log replayed by hand, so the test can compare against the Editor.
+struct EditedShot {
+  edit::StrokeLog log;
+  scene::Scene scene;
+  Shot shot;
+  ReplayOptions options;
+  std::unique_ptr<render::Renderer> renderer;
+  std::unique_ptr<Editor> editor;
+
+  EditedShot(gpu::Context& context, const fs::path& strokes, const fs::path& scenePath)
+      : log(edit::loadStrokeLog(strokes)),
+        scene(scene::load(scenePath)),
+        shot(resolveShot(log, scene, 16.0 / 9.0)) {
+    options.strokes = strokes;
+    options.scene = scenePath;
+    render::RenderSettings settings;
+    settings.width = 64;
+    settings.height = 36;
+    renderer = std::make_unique<render::Renderer>(context, scene, settings);
+    editor = std::make_unique<Editor>(context, *renderer, shot, options);
+    editor->validate();
+    for (std::size_t i = 0; i < log.strokes.size(); ++i) editor->apply(i);
+  }
+
+  // Editor::keyframeOffsets trimmed to vertexCount * columns.
+  std::vector<float> offsets(std::size_t instance, std::size_t keyframe) const {
+    auto o = editor->keyframeOffsets(instance, keyframe);
+    if (!o.empty()) {
+      o.resize(scene.primitive(scene.instances[instance]).vertexCount() * editor->columns().size());
+    }
+    return o;
+  }
+};
+
+bool bitEqual(const std::vector<float>& a, const std::vector<float>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+}
+
+// Checks that `exported` reads back with the editor's offsets bit for bit;
+// returns how many instances carry offsets.
+std::size_t expectOffsetsRoundTrip(const EditedShot& edited, const fs::path& exported) {
+  const scene::Scene reloaded = scene::load(exported);
+  EXPECT_EQ(reloaded.instances.size(), edited.scene.instances.size());
+  const auto imported = readEditedOffsets(reloaded);
+  EXPECT_TRUE(imported.has_value());
+  if (!imported || reloaded.instances.size() != edited.scene.instances.size()) return 0;
+  EXPECT_EQ(imported->keyframes, edited.editor->keyframes());
+  EXPECT_EQ(imported->columns, edited.editor->columns());
+  EXPECT_EQ(imported->fps, edited.shot.fps);
+  EXPECT_EQ(imported->animation, edited.shot.animation);
+  std::size_t editedCount = 0;
+  for (std::size_t i = 0; i < reloaded.instances.size(); ++i) {
+    // The geometry is the input's.
+    const auto& before = edited.scene.primitive(edited.scene.instances[i]);
+    const auto& after = reloaded.primitive(reloaded.instances[i]);
+    EXPECT_EQ(after.positions, before.positions) << "instance " << i;
+    EXPECT_EQ(after.baseColors, before.baseColors) << "instance " << i;
+    EXPECT_EQ(after.indices, before.indices) << "instance " << i;
+    const auto& got = imported->offsets[i];
+    if (edited.offsets(i, 0).empty()) {
+      EXPECT_TRUE(got.empty()) << "instance " << i << " is unedited";
+      continue;
+    }
+    ++editedCount;
+    EXPECT_EQ(got.size(), edited.editor->keyframes().size()) << "instance " << i;
+    for (std::size_t k = 0; k < got.size(); ++k) {
+      EXPECT_TRUE(bitEqual(got[k], edited.offsets(i, k))) << "instance " << i << " keyframe " << k;
+    }
+  }
+  return editedCount;
+}
+
+// The `_LOCSHADE_OFFSET_` attribute names of a primitive.
+std::set<std::string> offsetNames(const json& primitive) {
+  std::set<std::string> names;
+  for (const auto& [name, accessor] : primitive.at("attributes").items()) {
+    if (name.starts_with("_LOCSHADE_OFFSET_")) names.insert(name);
+  }
+  return names;
+}
+
+std::set<std::string> expectedNames(std::size_t count) {
+  std::set<std::string> names;
+  for (std::size_t n = 0; n < count; ++n) names.insert("_LOCSHADE_OFFSET_" + std::to_string(n));
+  return names;
+}
+
+// Khronos glTF-Validator's errors on `file` ("CODE at POINTER: message"), or
+// nullopt when Node.js or the gltf-validator package is not installed.
+std::optional<std::multiset<std::string>> validatorErrors(const fs::path& file) {
+  if (std::system("command -v node >/dev/null 2>&1") != 0) return std::nullopt;
+  const fs::path dir = fs::temp_directory_path() / "locshade-validator";
+  fs::create_directories(dir);
+  const std::string stem =
+      std::to_string(::getpid()) + "-" + std::to_string(std::hash<std::string>{}(file.string()));
+  const fs::path script = dir / (stem + ".js");
+  writeText(script, R"(
+const fs = require('fs');
+const path = require('path');
+let validator;
+try { validator = require('gltf-validator'); } catch (e) { process.exit(2); }
+const [file, out] = process.argv.slice(2);
+const external = (uri) => new Promise((resolve, reject) => {
+  fs.readFile(path.resolve(path.dirname(file), decodeURIComponent(uri)),
+              (error, data) => error ? reject(error.toString()) : resolve(new Uint8Array(data)));
+});
+validator.validateBytes(new Uint8Array(fs.readFileSync(file)),
+                        {uri: file, maxIssues: 0, externalResourceFunction: external})
+  .then((report) => fs.writeFileSync(out, JSON.stringify(report)))
+  .catch((error) => { console.error(error); process.exit(3); });
+)");
+  const fs::path out = dir / (stem + ".json");
+  const fs::path err = dir / (stem + ".err");
+  const std::string command = "NODE_PATH=\"$(npm root -g 2>/dev/null)\" node '" + script.string() +
+                              "' '" + file.string() + "' '" + out.string() + "' 2>'" +
+                              err.string() + "'";
+  const int status = std::system(command.c_str());
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 2) return std::nullopt;
+  EXPECT_EQ(status, 0) << "the validator failed on " << file << "; see " << err;
+  std::multiset<std::string> errors;
+  if (status != 0) return errors;
+  const json report = json::parse(readBytes(out));
+  for (const json& m : report.at("issues").at("messages")) {
+    if (m.at("severity") == 0) {
+      errors.insert(m.at("code").get<std::string>() + " at " + m.value("pointer", "") + ": " +
+                    m.at("message").get<std::string>());
+    }
+  }
+  EXPECT_EQ(report.at("issues").at("numErrors"), errors.size());
+  return errors;
+}
+
+// Expects the validator to find no error in `exported` that is not already
+// in `input` (0 errors for a valid input); false when it is not installed.
+bool expectNoNewErrors(const fs::path& input, const fs::path& exported) {
+  const auto before = validatorErrors(input);
+  const auto after = validatorErrors(exported);
+  if (!before || !after) return false;
+  std::string added;
+  std::size_t count = 0;
+  for (const auto& e : *after) {
+    if (after->count(e) > before->count(e)) added += "\n  " + e, ++count;
+  }
+  EXPECT_EQ(count, 0u) << exported << " has errors its input has not:" << added;
+  return true;
+}
+
+// Two keyframes of an animated, skinned scene, each painting one column.
+const char* kAnimatedStrokes = R"({"locshade": 1, "units": "diagonal",
+  "shading": {"threshold": 0.45, "specular_threshold": 0.85, "shininess": 20},
+  "strokes": [
+    {"frame": 0, "brush": "intensity", "magnitude": 0.4, "radius": 0.1, "samples": [{"vertex": 100}]},
+    {"frame": 20, "brush": "intensity", "channel": "specular", "magnitude": -0.3, "radius": 0.1,
+     "samples": [{"vertex": 200}]}]})";
+
+// Three nodes share one quad (a point primitive comes first in the mesh, so
+// the kept triangle primitive is glTF primitive 1); external .bin and .png.
+void writeSharedQuad(const fs::path& dir) {
+  const float positions[] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
+  const float normals[] = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
+  const float uvs[] = {0, 1, 1, 1, 1, 0, 0, 0};
+  const std::uint16_t indices[] = {0, 1, 2, 0, 2, 3};
+  std::ofstream bin(dir / "quad.bin", std::ios::binary);
+  bin.write(reinterpret_cast<const char*>(positions), sizeof positions);
+  bin.write(reinterpret_cast<const char*>(normals), sizeof normals);
+  bin.write(reinterpret_cast<const char*>(uvs), sizeof uvs);
+  bin.write(reinterpret_cast<const char*>(indices), sizeof indices);
+  bin.close();
+  const unsigned char png[] = {
+      0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0x00, 0x00, 0x00, 0x0d, 0x49, 0x48,
+      0x44, 0x52, 0x00, 0x00, 0x00, 0x01, 0x00, 0x00, 0x00, 0x01, 0x08, 0x02, 0x00, 0x00,
+      0x00, 0x90, 0x77, 0x53, 0xde, 0x00, 0x00, 0x00, 0x0c, 0x49, 0x44, 0x41, 0x54, 0x78,
+      0x9c, 0x63, 0x38, 0xd0, 0xe0, 0x00, 0x00, 0x03, 0x84, 0x01, 0x81, 0x66, 0x5e, 0xe1,
+      0x61, 0x00, 0x00, 0x00, 0x00, 0x49, 0x45, 0x4e, 0x44, 0xae, 0x42, 0x60, 0x82};
+  std::ofstream(dir / "tex.png", std::ios::binary)
+      .write(reinterpret_cast<const char*>(png), sizeof png);
+  writeText(dir / "quad.gltf", R"({
+  "asset": {"version": "2.0"},
+  "scene": 0,
+  "scenes": [{"nodes": [0, 1, 2]}],
+  "nodes": [{"name": "left", "mesh": 0, "translation": [-2, 0, 0]},
+            {"name": "middle", "mesh": 0},
+            {"name": "right", "mesh": 0, "translation": [2, 0, 0]}],
+  "meshes": [{"name": "quad", "primitives": [
+    {"attributes": {"POSITION": 0}, "mode": 0},
+    {"attributes": {"POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2}, "indices": 3, "material": 0}]}],
+  "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
+  "textures": [{"source": 0}],
+  "images": [{"uri": "tex.png"}],
+  "buffers": [{"uri": "quad.bin", "byteLength": 140}],
+  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 96, "byteStride": 12, "target": 34962},
+                  {"buffer": 0, "byteOffset": 96, "byteLength": 32, "target": 34962},
+                  {"buffer": 0, "byteOffset": 128, "byteLength": 12, "target": 34963}],
+  "accessors": [
+    {"bufferView": 0, "byteOffset": 0, "componentType": 5126, "count": 4, "type": "VEC3",
+     "min": [0, 0, 0], "max": [1, 1, 0]},
+    {"bufferView": 0, "byteOffset": 48, "componentType": 5126, "count": 4, "type": "VEC3"},
+    {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC2"},
+    {"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"}]
+})");
+}
+
+class ReplayExport : public locshade::testing::GpuTest {};
+
+// Skinned and animated: CesiumMan (data: URI buffer, JPEG in a bufferView;
+// the bundled copy has 210 validator errors of its own, non-normalised
+// weights) and Fox (.glb, PNG in a bufferView, valid).
+class ReplayExportAnimated : public ReplayExport,
+                             public ::testing::WithParamInterface<const char*> {};
+
+TEST_P(ReplayExportAnimated, RoundTripsBitForBit) {
+  const fs::path dir = freshDir();
+  writeText(dir / "strokes.json", kAnimatedStrokes);
+  const fs::path input = locshade::testing::asset(GetParam());
+  const EditedShot edited(context(), dir / "strokes.json", input);
+  ASSERT_EQ(edited.editor->keyframes(), (std::vector<int>{0, 20}));
+  ASSERT_EQ(edited.editor->columns().size(), 2u);
+  const fs::path out = dir / "edited.glb";
+  writeEditedScene(out, edited.scene, edited.shot, *edited.editor);
+
+  EXPECT_EQ(expectOffsetsRoundTrip(edited, out), 1u);
+  const json gltf = glbJson(out);
+  const json& primitive = gltf.at("meshes").at(0).at("primitives").at(0);
+  EXPECT_EQ(offsetNames(primitive), expectedNames(4));  // 2 keyframes x 2 columns
+  EXPECT_EQ(gltf.at("buffers").size(), 1u);
+  EXPECT_FALSE(gltf.at("buffers").at(0).contains("uri"));
+  for (const json& image : gltf.at("images")) EXPECT_FALSE(image.contains("uri"));
+
+  const json& extras = gltf.at("extras").at("locshade");
+  EXPECT_EQ(extras.at("version"), 1);
+  EXPECT_EQ(extras.at("attribute_prefix"), "_LOCSHADE_OFFSET_");
+  EXPECT_EQ(extras.at("fps"), 24.0);
+  EXPECT_EQ(extras.at("animation"), 0);
+  EXPECT_EQ(extras.at("keyframes"), json::parse(R"([{"frame": 0, "time": 0.0},
+                                                    {"frame": 20, "time": 0.8333333333333334}])"));
+  EXPECT_EQ(extras.at("columns"), json::parse(R"([{"light": 0, "channel": "diffuse"},
+                                                   {"light": 0, "channel": "specular"}])"));
+  EXPECT_EQ(extras.at("shading"), json::parse(R"({"threshold": 0.45, "specular_threshold": 0.85,
+                                                   "shininess": 20.0, "tone": "toon"})"));
+  ASSERT_EQ(extras.at("lights").size(), 1u);
+  EXPECT_EQ(extras.at("lights").at(0).at("source"), "default");
+  EXPECT_EQ(extras.at("lights").at(0).at("keys").size(), 2u);
+
+  // The accessors carry their exact range.
+  const json& accessor =
+      gltf.at("accessors")
+          .at(primitive.at("attributes").at("_LOCSHADE_OFFSET_0").get<std::size_t>());
+  const auto column0 = edited.offsets(0, 0);
+  float lo = column0[0], hi = column0[0];
+  for (std::size_t v = 0; v < column0.size(); v += 2)
+    lo = std::min(lo, column0[v]), hi = std::max(hi, column0[v]);
+  EXPECT_EQ(accessor.at("min").at(0).get<float>(), lo);
+  EXPECT_EQ(accessor.at("max").at(0).get<float>(), hi);
+  EXPECT_GT(hi, 0.0f);
+  if (!expectNoNewErrors(input, out))
+    GTEST_SKIP() << "Node.js with the gltf-validator package is not installed";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Assets, ReplayExportAnimated, ::testing::Values("CesiumMan/CesiumMan.gltf", "Fox/Fox.glb"),
+    [](const auto& param) {
+      return std::string(param.param).substr(0, std::string(param.param).find('/'));
+    });
+
+TEST_F(ReplayExport, SharedMeshIsCopiedPerDistinctEdit) {
+  const fs::path dir = freshDir();
+  writeSharedQuad(dir);
+  const fs::path input = dir / "quad.gltf";
+  writeText(dir / "strokes.json", R"({"locshade": 1, "strokes": [
+    {"frame": 0, "brush": "intensity", "target": "left", "magnitude": 0.4, "radius": 2,
+     "samples": [{"vertex": 0}]},
+    {"frame": 0, "brush": "intensity", "target": "right", "magnitude": -0.3, "radius": 2,
+     "samples": [{"vertex": 2}]}]})");
+  const EditedShot edited(context(), dir / "strokes.json", input);
+  ASSERT_EQ(edited.scene.instances.size(), 3u);
+  const fs::path out = dir / "out" / "edited.glb";  // the folder is created
+  writeEditedScene(out, edited.scene, edited.shot, *edited.editor);
+
+  EXPECT_EQ(expectOffsetsRoundTrip(edited, out), 2u);
+  const json gltf = glbJson(out);
+  // left keeps mesh 0 (edited), middle gets a plain copy, right an edited copy.
+  ASSERT_EQ(gltf.at("meshes").size(), 3u);
+  EXPECT_EQ(gltf.at("nodes").at(0).at("mesh"), 0);
+  EXPECT_EQ(gltf.at("nodes").at(1).at("mesh"), 1);
+  EXPECT_EQ(gltf.at("nodes").at(2).at("mesh"), 2);
+  for (std::size_t m = 0; m < 3; ++m) {
+    const json& prims = gltf.at("meshes").at(m).at("primitives");
+    EXPECT_TRUE(offsetNames(prims.at(0)).empty()) << "the point primitive stays unedited";
+    EXPECT_EQ(offsetNames(prims.at(1)), m == 1 ? expectedNames(0) : expectedNames(1))
+        << "mesh " << m;
+  }
+  ASSERT_EQ(gltf.at("images").size(), 1u);
+  EXPECT_EQ(gltf.at("images").at(0).at("mimeType"), "image/png");
+  EXPECT_TRUE(gltf.at("images").at(0).contains("bufferView"));
+  if (!expectNoNewErrors(input, out))
+    GTEST_SKIP() << "Node.js with the gltf-validator package is not installed";
+}
+
+// runReplay writes the export; replaying onto that export and exporting
+// again replaces its offsets instead of adding to them.
+TEST_F(ReplayExport, ReplayWritesAndReexportsStaticGlb) {
+  const fs::path dir = freshDir();
+  writeText(dir / "strokes.json", R"({"locshade": 1, "units": "diagonal", "strokes": [
+    {"frame": 0, "brush": "intensity", "magnitude": 0.4, "radius": 0.1, "samples": [{"vertex": 100}]}]})");
+  ReplayOptions options;
+  options.strokes = dir / "strokes.json";
+  options.scene = locshade::testing::asset("static/spot.glb");
+  options.outDir = dir / "run";
+  options.width = 64;
+  options.height = 36;
+  options.writeFrames = false;
+  options.exportPath = dir / "first.glb";
+  runReplay(options);
+  const scene::Scene first = scene::load(dir / "first.glb");
+  const auto imported = readEditedOffsets(first);
+  ASSERT_TRUE(imported.has_value());
+  ASSERT_EQ(imported->offsets.size(), 1u);
+  EXPECT_EQ(imported->offsets[0].size(), 1u);
+
+  options.scene = dir / "first.glb";
+  options.exportPath = dir / "second.glb";
+  runReplay(options);
+  const json gltf = glbJson(dir / "second.glb");
+  EXPECT_EQ(offsetNames(gltf.at("meshes").at(0).at("primitives").at(0)), expectedNames(1));
+  const auto again = readEditedOffsets(scene::load(dir / "second.glb"));
+  ASSERT_TRUE(again.has_value());
+  EXPECT_TRUE(bitEqual(again->offsets.at(0).at(0), imported->offsets[0][0]));
+  // The input scene itself carries no offsets.
+  EXPECT_FALSE(readEditedOffsets(scene::load(locshade::testing::asset("static/spot.glb"))));
+  if (!expectNoNewErrors(options.scene, dir / "second.glb"))
+    GTEST_SKIP() << "Node.js with the gltf-validator package is not installed";
+}
+
+}  // namespace
+}  // namespace locshade::replay
