@@ -69,7 +69,7 @@ struct ToonPush {
   mat4 viewProjModel;  // clip from the positions buffer's space
   ivec4 diffuseSlot;   // per light: column of the offset buffer, -1 unedited
   ivec4 specularSlot;  // per light: column of the offset buffer, -1 unedited
-  uvec4 counts;        // x: light count, y: offset columns, z: view mode, w: unused
+  uvec4 counts;        // x: light count, y: offset columns, z: view mode, w: encode sRGB
 };
 
 // Points each rbf_eval invocation accumulates against every centre it loads

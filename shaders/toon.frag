@@ -11,7 +11,8 @@
 // dark-brush stroke over a highlight darkens it too.
 #include "layout.h"
 
-layout(std430, binding = 4) readonly buffer Frame { FrameData frame; };
+// A uniform block: read per fragment, see PipelineLayout's uniformMask.
+layout(std140, binding = 4) uniform Frame { FrameData frame; };
 layout(push_constant) uniform Push { ToonPush pc; };
 
 layout(location = 0) in vec4 inColor;
@@ -30,13 +31,22 @@ vec3 shade(vec4 diffuse, vec4 specular) {
   bool continuous = frame.counts.y == kToneContinuous;
   vec3 light = vec3(0.0);
   vec3 highlight = vec3(0.0);
-  for (uint l = 0u; l < pc.counts.x; ++l) {
-    vec3 c = frame.lights[l].color.rgb;
-    float lit = continuous ? clamp(diffuse[l], 0.0, 1.0) : (diffuse[l] >= d0 ? 1.0 : 0.0);
-    float hl = continuous ? pow(clamp(specular[l], 0.0, 1.0), shininess)
-                          : (specular[l] >= ds ? 1.0 : 0.0);
-    light += lit * c;
-    highlight += lit * hl * c;
+  // The tone is uniform: branch once outside the loop so toon frames never
+  // pay for pow() (llvmpipe evaluates both sides of a select).
+  if (continuous) {
+    for (uint l = 0u; l < pc.counts.x; ++l) {
+      vec3 c = frame.lights[l].color.rgb;
+      float lit = clamp(diffuse[l], 0.0, 1.0);
+      light += lit * c;
+      highlight += lit * pow(clamp(specular[l], 0.0, 1.0), shininess) * c;
+    }
+  } else {
+    for (uint l = 0u; l < pc.counts.x; ++l) {
+      vec3 c = frame.lights[l].color.rgb;
+      float lit = diffuse[l] >= d0 ? 1.0 : 0.0;
+      light += lit * c;
+      highlight += (lit * (specular[l] >= ds ? 1.0 : 0.0)) * c;
+    }
   }
   return inColor.rgb * (ambient + (1.0 - ambient) * light) + highlight * frame.specular.rgb;
 }
@@ -64,5 +74,11 @@ void main() {
       color = mix(color, vec3(0.05, 0.55, 0.1), line);
     }
   }
-  fragColor = vec4(clamp(color, 0.0, 1.0), 1.0);
+  color = clamp(color, 0.0, 1.0);
+  // 8-bit frames go to a UNORM target holding sRGB-encoded values (llvmpipe's
+  // sRGB attachment encode costs about as much as the whole toon shader).
+  if (pc.counts.w != 0u) {
+    color = mix(color * 12.92, 1.055 * pow(color, vec3(1.0 / 2.4)) - 0.055, step(0.0031308, color));
+  }
+  fragColor = vec4(color, 1.0);
 }

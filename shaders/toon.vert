@@ -9,7 +9,8 @@ layout(std430, binding = 0) readonly buffer Pos { float pos[]; };
 layout(std430, binding = 1) readonly buffer Terms { float terms[]; };
 layout(std430, binding = 2) readonly buffer Offsets { float offsets[]; };  // [vertex][column]
 layout(std430, binding = 3) readonly buffer Colors { vec4 colors[]; };
-layout(std430, binding = 4) readonly buffer Frame { FrameData frame; };
+// A uniform block: read per fragment, see PipelineLayout's uniformMask.
+layout(std140, binding = 4) uniform Frame { FrameData frame; };
 layout(push_constant) uniform Push { ToonPush pc; };
 
 layout(location = 0) out vec4 outColor;

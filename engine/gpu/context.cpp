@@ -360,11 +360,12 @@ VkDescriptorSet Context::transientDescriptorSet(VkDescriptorSetLayout layout) {
   constexpr std::uint32_t kSets = 1024;
   for (;; ++currentPool_) {
     if (currentPool_ == descriptorPools_.size()) {
-      VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kSets * 16};
+      const VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kSets * 16},
+                                             {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kSets}};
       VkDescriptorPoolCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
       info.maxSets = kSets;
-      info.poolSizeCount = 1;
-      info.pPoolSizes = &size;
+      info.poolSizeCount = 2;
+      info.pPoolSizes = sizes;
       VkDescriptorPool pool = VK_NULL_HANDLE;
       VK_CHECK(vkCreateDescriptorPool(device_, &info, nullptr, &pool));
       descriptorPools_.push_back(pool);

@@ -10,12 +10,17 @@
 namespace locshade::gpu {
 
 PipelineLayout::PipelineLayout(Context& context, std::uint32_t bindings, std::uint32_t pushBytes,
-                               VkShaderStageFlags stages)
-    : context_(context), bindings_(bindings), pushBytes_(pushBytes), stages_(stages) {
+                               VkShaderStageFlags stages, std::uint32_t uniformMask)
+    : context_(context),
+      bindings_(bindings),
+      pushBytes_(pushBytes),
+      uniformMask_(uniformMask),
+      stages_(stages) {
   std::vector<VkDescriptorSetLayoutBinding> slots(bindings);
   for (std::uint32_t i = 0; i < bindings; ++i) {
     slots[i].binding = i;
-    slots[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    slots[i].descriptorType = (uniformMask >> i) & 1u ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER
+                                                      : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
     slots[i].descriptorCount = 1;
     slots[i].stageFlags = stages;
   }
@@ -57,7 +62,8 @@ void PipelineLayout::bind(VkCommandBuffer cb, VkPipelineBindPoint point,
     writes[i].dstSet = set;
     writes[i].dstBinding = i;
     writes[i].descriptorCount = 1;
-    writes[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    writes[i].descriptorType = (uniformMask_ >> i) & 1u ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER
+                                                        : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
     writes[i].pBufferInfo = &infos[i];
   }
   if (!writes.empty())

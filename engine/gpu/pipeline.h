@@ -21,8 +21,11 @@ class Context;
 // push-constant range of `pushBytes`.
 class PipelineLayout {
  public:
+  // uniformMask: bit i makes binding i a uniform buffer instead of a storage
+  // buffer (small per-frame blocks read per fragment: llvmpipe bounds-checks
+  // every storage load but reads uniform blocks as constants, ~3x faster).
   PipelineLayout(Context& context, std::uint32_t bindings, std::uint32_t pushBytes,
-                 VkShaderStageFlags stages);
+                 VkShaderStageFlags stages, std::uint32_t uniformMask = 0);
   ~PipelineLayout();
   PipelineLayout(const PipelineLayout&) = delete;
   PipelineLayout& operator=(const PipelineLayout&) = delete;
@@ -37,6 +40,7 @@ class PipelineLayout {
   Context& context_;
   std::uint32_t bindings_;
   std::uint32_t pushBytes_;
+  std::uint32_t uniformMask_;
   VkShaderStageFlags stages_;
   VkDescriptorSetLayout setLayout_ = VK_NULL_HANDLE;
   VkPipelineLayout layout_ = VK_NULL_HANDLE;

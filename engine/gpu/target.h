@@ -1,7 +1,7 @@
 #pragma once
 // An offscreen colour + depth target and the host buffer it is read back
-// into. Headless: no swapchain. Colour is 8-bit sRGB (PNG frames) or 16-bit
-// float linear (EXR frames).
+// into. Headless: no swapchain. Colour is 8-bit UNORM holding sRGB-encoded
+// values (PNG frames; the shader encodes) or 16-bit float linear (EXR).
 #include <vulkan/vulkan.h>
 
 #include <cstdint>

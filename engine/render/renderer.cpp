@@ -39,7 +39,7 @@ struct Renderer::Raster {
 
   Raster(gpu::Context& context, VkFormat colorFormat)
       : layout(context, 5, sizeof(layout::ToonPush),
-               VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT),
+               VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 1u << 4),
         device(context.device()) {
     gpu::ShaderModule vert(device, locshade_spv_toon_vert);
     gpu::ShaderModule frag(device, locshade_spv_toon_frag);
@@ -115,13 +115,14 @@ Renderer::Renderer(gpu::Context& context, const scene::Scene& scene, const Rende
       scene_(scene),
       settings_(settings),
       gpuScene_(context, scene),
-      frameData_(context, sizeof(layout::FrameData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "frame"),
+      frameData_(context, sizeof(layout::FrameData),
+                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, "frame"),
       deform_(context, locshade_spv_deform_comp, 10, sizeof(layout::DeformPush), "deform"),
       terms_(context, locshade_spv_terms_comp, 4, sizeof(layout::TermsPush), "terms"),
       raster_(std::make_unique<Raster>(
-          context, settings.floatColor ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R8G8B8A8_SRGB)),
+          context, settings.floatColor ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R8G8B8A8_UNORM)),
       target_(context, settings.width, settings.height,
-              settings.floatColor ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R8G8B8A8_SRGB) {
+              settings.floatColor ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R8G8B8A8_UNORM) {
   VkPhysicalDeviceProperties props;
   vkGetPhysicalDeviceProperties(context.physicalDevice(), &props);
   if (props.limits.timestampComputeAndGraphics) {
@@ -246,6 +247,7 @@ void Renderer::recordRaster(VkCommandBuffer cb, const FrameState& frame) {
     }
     push.counts.x = lights;
     push.counts.z = static_cast<std::uint32_t>(frame.view);
+    push.counts.w = settings_.floatColor ? 0u : 1u;
     raster_->layout.bind(cb, VK_PIPELINE_BIND_POINT_GRAPHICS,
                          {&b.shadedPos(), &b.terms, offsets, &b.colors, &frameData_}, &push,
                          sizeof(push));

@@ -1,12 +1,396 @@
+// The edited-scene export (README, "Edited scene export"): the input glTF as
+// written, made self-contained in one .glb, plus one float vertex attribute
+// per (keyframe, column) on every edited primitive and the shot's metadata in
+// the root's extras.locshade.
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <optional>
+#include <span>
+#include <string>
+#include <system_error>
+#include <vector>
+
 #include "error.h"
+#include "io/atomic_file.h"
+#include "replay/gltf_source.h"
 #include "replay/report.h"
 
 namespace locshade::replay {
+namespace {
 
-void writeEditedScene(const std::filesystem::path& path, const scene::Scene&, const Shot&,
-                      const Editor&) {
-  throw Error("--export " + path.string() + ": the edited-scene export is not built yet",
-              Error::Kind::Runtime);
+namespace fs = std::filesystem;
+using detail::GltfSource;
+using nlohmann::json;
+
+constexpr int kArrayBuffer = 34962;  // bufferView.target of vertex attributes
+constexpr int kFloat = 5126;         // accessor.componentType FLOAT
+
+// Per keyframe, the instance's offsets laid out [vertex][column]; empty when
+// the instance is unedited.
+using InstanceOffsets = std::vector<std::vector<float>>;
+
+// The new BIN chunk; every range starts 4-byte aligned.
+struct BinBuilder {
+  std::vector<unsigned char> bytes;
+
+  std::size_t append(std::span<const unsigned char> data) {
+    const std::size_t at = bytes.size();
+    bytes.insert(bytes.end(), data.begin(), data.end());
+    bytes.resize((bytes.size() + 3) & ~std::size_t{3}, 0);
+    return at;
+  }
+};
+
+std::span<const unsigned char> asBytes(std::span<const float> values) {
+  return {reinterpret_cast<const unsigned char*>(values.data()), values.size_bytes()};
+}
+
+// Appends a bufferView over `data` (in buffer 0); returns its index.
+std::size_t addBufferView(json& gltf, BinBuilder& bin, std::span<const unsigned char> data,
+                          std::optional<int> target) {
+  json view = {{"buffer", 0}, {"byteOffset", bin.append(data)}, {"byteLength", data.size()}};
+  if (target) view["target"] = *target;
+  json& views = gltf["bufferViews"];
+  views.push_back(std::move(view));
+  return views.size() - 1;
+}
+
+// Every buffer (GLB BIN chunk, data: URI, contained external file), as the
+// loader read it, goes into the one new buffer; bufferViews are re-pointed.
+void mergeBuffers(GltfSource& src, BinBuilder& bin) {
+  std::vector<std::size_t> base;
+  for (const auto& buffer : src.model.buffers) base.push_back(bin.append(buffer.data));
+  if (!src.json.contains("bufferViews")) return;
+  for (json& view : src.json["bufferViews"]) {
+    const auto b = view.at("buffer").get<std::size_t>();
+    if (b >= base.size())
+      throw Error(src.name + ": bufferViews: buffer " + std::to_string(b) + " does not exist");
+    view["buffer"] = 0;
+    view["byteOffset"] = base[b] + view.value("byteOffset", std::size_t{0});
+  }
+}
+
+bool startsWith(std::span<const unsigned char> bytes, std::size_t at, std::string_view magic) {
+  return bytes.size() >= at + magic.size() &&
+         std::memcmp(bytes.data() + at, magic.data(), magic.size()) == 0;
+}
+
+// The image's media type from its bytes, else as the file declared it.
+std::string mimeTypeOf(std::span<const unsigned char> bytes, const std::string& declared) {
+  if (startsWith(bytes, 0, "\x89PNG\r\n\x1a\n")) return "image/png";
+  if (startsWith(bytes, 0, "\xff\xd8\xff")) return "image/jpeg";
+  if (startsWith(bytes, 0, "RIFF") && startsWith(bytes, 8, "WEBP")) return "image/webp";
+  if (startsWith(bytes, 0, "\xabKTX 20\xbb")) return "image/ktx2";
+  return declared;
+}
+
+// External and data: URI images become bufferViews of the new buffer.
+void embedImages(GltfSource& src, BinBuilder& bin) {
+  if (!src.json.contains("images")) return;
+  json& images = src.json["images"];
+  for (std::size_t i = 0; i < images.size() && i < src.model.images.size(); ++i) {
+    json& image = images[i];
+    if (!image.contains("uri")) continue;
+    const tinygltf::Image& read = src.model.images[i];
+    const std::string where = src.name + ": images[" + std::to_string(i) + "]";
+    if (read.image.empty()) {
+      std::string why;
+      for (const auto& refusal : src.refusals) why += "; " + refusal;
+      throw Error(where + ".uri: could not be read" + why);
+    }
+    const std::string mime = mimeTypeOf(read.image, read.mimeType);
+    if (mime.empty()) throw Error(where + ": unknown image format, cannot embed it in the .glb");
+    image.erase("uri");
+    image["bufferView"] = addBufferView(src.json, bin, read.image, std::nullopt);
+    image["mimeType"] = mime;
+  }
+}
+
+// A re-export replaces the offsets of an earlier export.
+void stripOldOffsets(json& gltf) {
+  if (!gltf.contains("meshes")) return;
+  for (json& mesh : gltf["meshes"]) {
+    if (!mesh.contains("primitives")) continue;
+    for (json& prim : mesh["primitives"]) {
+      if (!prim.contains("attributes") || !prim["attributes"].is_object()) continue;
+      json& attributes = prim["attributes"];
+      for (auto it = attributes.begin(); it != attributes.end();) {
+        it = it.key().starts_with(detail::kOffsetPrefix) ? attributes.erase(it) : std::next(it);
+      }
+    }
+  }
+}
+
+std::vector<InstanceOffsets> gatherOffsets(const scene::Scene& scene, const Editor& editor) {
+  const std::size_t columns = editor.columns().size();
+  std::vector<InstanceOffsets> all(scene.instances.size());
+  for (std::size_t i = 0; i < scene.instances.size(); ++i) {
+    const std::size_t need = scene.primitive(scene.instances[i]).vertexCount() * columns;
+    for (std::size_t k = 0; k < editor.keyframes().size(); ++k) {
+      std::vector<float> offsets = editor.keyframeOffsets(i, k);
+      if (offsets.empty()) break;  // unedited instance
+      if (offsets.size() < need) {
+        throw Error("--export: instance " + std::to_string(i) + " keyframe " + std::to_string(k) +
+                        " has " + std::to_string(offsets.size()) + " offsets, expected " +
+                        std::to_string(need),
+                    Error::Kind::Runtime);
+      }
+      offsets.resize(need);
+      all[i].push_back(std::move(offsets));
+    }
+  }
+  return all;
+}
+
+// What a node draws: per kept (triangle) primitive of its mesh, its offsets
+// or null when unedited.
+using Variant = std::vector<const InstanceOffsets*>;
+
+bool sameOffsets(const InstanceOffsets* a, const InstanceOffsets* b) {
+  if (!a || !b) return a == b;
+  if (a->size() != b->size()) return false;
+  for (std::size_t k = 0; k < a->size(); ++k) {
+    const auto& x = (*a)[k];
+    const auto& y = (*b)[k];
+    if (x.size() != y.size() || std::memcmp(x.data(), y.data(), x.size() * sizeof(float)) != 0)
+      return false;
+  }
+  return true;
+}
+
+bool sameVariant(const Variant& a, const Variant& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(), sameOffsets);
+}
+
+// One float SCALAR attribute per (keyframe, column) on glTF primitive `prim`.
+void addOffsetAttributes(json& gltf, BinBuilder& bin, json& prim, const InstanceOffsets& offsets,
+                         std::size_t columns) {
+  for (std::size_t k = 0; k < offsets.size(); ++k) {
+    const std::size_t vertices = offsets[k].size() / columns;
+    for (std::size_t c = 0; c < columns; ++c) {
+      std::vector<float> column(vertices);
+      for (std::size_t v = 0; v < vertices; ++v) column[v] = offsets[k][v * columns + c];
+      const auto [lo, hi] = std::minmax_element(column.begin(), column.end());
+      const std::size_t n = k * columns + c;
+      json accessor = {{"bufferView", addBufferView(gltf, bin, asBytes(column), kArrayBuffer)},
+                       {"componentType", kFloat},
+                       {"count", vertices},
+                       {"type", "SCALAR"},
+                       {"min", {*lo}},
+                       {"max", {*hi}},
+                       {"name", "locshade offset " + std::to_string(n)}};
+      json& accessors = gltf["accessors"];
+      accessors.push_back(std::move(accessor));
+      prim["attributes"][detail::offsetAttribute(n)] = accessors.size() - 1;
+    }
+  }
+}
+
+// Per node, what it draws (all null for a node without edits).
+std::vector<Variant> nodeVariants(const scene::Scene& scene,
+                                  const std::vector<InstanceOffsets>& offsets) {
+  std::vector<Variant> variants(scene.nodes.size());
+  for (std::size_t n = 0; n < scene.nodes.size(); ++n) {
+    const int mesh = scene.nodes[n].mesh;
+    if (mesh < 0) continue;
+    variants[n].assign(scene.meshes[static_cast<std::size_t>(mesh)].primitives.size(), nullptr);
+  }
+  for (std::size_t i = 0; i < scene.instances.size(); ++i) {
+    if (offsets[i].empty()) continue;
+    const scene::Instance& inst = scene.instances[i];
+    variants[static_cast<std::size_t>(inst.node)][static_cast<std::size_t>(inst.primitive)] =
+        &offsets[i];
+  }
+  return variants;
+}
+
+// Nodes whose mesh is edited get the attributes on it. Nodes sharing a mesh
+// share it while their edits are bit-identical; the first node (by index)
+// keeps the mesh, a node with different edits gets a copy (node.mesh
+// re-pointed), an unedited one a copy without attributes.
+void addEdits(GltfSource& src, BinBuilder& bin, const scene::Scene& scene,
+              const std::vector<InstanceOffsets>& offsets, std::size_t columns) {
+  if (!src.json.contains("meshes") || !src.json.contains("nodes")) return;
+  const std::vector<Variant> nodeVariant = nodeVariants(scene, offsets);
+  json& meshes = src.json["meshes"];
+  const json original = meshes;  // copies start from the un-edited meshes
+  std::vector<std::vector<std::pair<Variant, std::size_t>>> used(scene.meshes.size());
+  for (std::size_t n = 0; n < scene.nodes.size(); ++n) {
+    const int mesh = scene.nodes[n].mesh;
+    if (mesh < 0) continue;
+    auto& variants = used[static_cast<std::size_t>(mesh)];
+    const Variant& want = nodeVariant[n];
+    const auto found = std::find_if(variants.begin(), variants.end(),
+                                    [&](const auto& v) { return sameVariant(v.first, want); });
+    std::size_t target = static_cast<std::size_t>(mesh);
+    if (found != variants.end()) {
+      target = found->second;
+    } else {
+      if (!variants.empty()) {
+        meshes.push_back(original[static_cast<std::size_t>(mesh)]);
+        target = meshes.size() - 1;
+      }
+      variants.emplace_back(want, target);
+      for (std::size_t p = 0; p < want.size(); ++p) {
+        if (!want[p]) continue;
+        const std::size_t gp = detail::gltfPrimitiveIndex(src.model, mesh, static_cast<int>(p));
+        addOffsetAttributes(src.json, bin, meshes[target]["primitives"][gp], *want[p], columns);
+      }
+    }
+    src.json["nodes"][n]["mesh"] = target;
+  }
+}
+
+json vec3(const glm::dvec3& v) {
+  return {v.x, v.y, v.z};
+}
+
+// Nodes carrying a KHR_lights_punctual light, in render::sceneLights order.
+std::vector<int> lightNodes(const scene::Scene& scene) {
+  std::vector<int> found;
+  std::vector<int> stack(scene.roots.rbegin(), scene.roots.rend());
+  while (!stack.empty()) {
+    const int n = stack.back();
+    stack.pop_back();
+    const scene::Node& node = scene.nodes[static_cast<std::size_t>(n)];
+    if (node.light >= 0) found.push_back(n);
+    stack.insert(stack.end(), node.children.rbegin(), node.children.rend());
+  }
+  return found;
+}
+
+// The shot's lights as shaded at each keyframe (frame 0 when there is none).
+json lightsJson(const Shot& shot, const std::vector<int>& keyframes) {
+  const std::vector<int> frames = keyframes.empty() ? std::vector<int>{0} : keyframes;
+  const std::vector<int> nodes = lightNodes(*shot.scene);
+  const char* source = shot.log->lights ? "log" : nodes.empty() ? "default" : "scene";
+  json lights = json::array();
+  for (const int frame : frames) {
+    const scene::Pose pose = shot.poseAt(frame);
+    const render::FrameState state = shot.frameState(frame, pose);
+    for (std::size_t l = 0; l < state.lights.size(); ++l) {
+      const render::LightState& light = state.lights[l];
+      using Type = render::LightState::Type;
+      if (lights.size() <= l) {
+        json entry = {{"source", source},
+                      {"type", light.type == Type::Point  ? "point"
+                               : light.type == Type::Spot ? "spot"
+                                                          : "directional"},
+                      {"keys", json::array()}};
+        if (std::string(source) == "scene" && l < nodes.size()) entry["node"] = nodes[l];
+        lights.push_back(std::move(entry));
+      }
+      json key = {{"frame", frame}, {"color", vec3(light.color)}};
+      if (light.type != Type::Point) key["direction"] = vec3(light.direction);
+      if (light.type != Type::Directional) key["position"] = vec3(light.position);
+      lights[l]["keys"].push_back(std::move(key));
+    }
+  }
+  return lights;
+}
+
+json locshadeExtras(const Shot& shot, const Editor& editor) {
+  json keyframes = json::array();
+  for (const int frame : editor.keyframes()) {
+    keyframes.push_back({{"frame", frame}, {"time", double(frame) / shot.fps}});
+  }
+  json columns = json::array();
+  for (const auto& [light, channel] : editor.columns()) {
+    columns.push_back({{"light", light}, {"channel", channel == 1 ? "specular" : "diffuse"}});
+  }
+  const edit::Shading& s = shot.log->shading;
+  return {{"version", 1},
+          {"attribute_prefix", detail::kOffsetPrefix},
+          {"attribute_index", "keyframe * columns.length + column"},
+          {"fps", shot.fps},
+          {"animation", shot.animation >= 0 ? json(shot.animation) : json(nullptr)},
+          {"frame_count", shot.frameCount},
+          {"keyframes", std::move(keyframes)},
+          {"interpolation", "linear between keyframes, held before the first and after the last"},
+          {"columns", std::move(columns)},
+          {"lights", lightsJson(shot, editor.keyframes())},
+          {"shading",
+           {{"threshold", s.threshold},
+            {"specular_threshold", s.specularThreshold},
+            {"shininess", s.shininess},
+            {"tone", edit::describe(s.tone)}}}};
+}
+
+void setRootExtras(json& gltf, json locshade) {
+  json& extras = gltf["extras"];
+  if (!extras.is_object()) extras = json{{"original", extras}};  // extras may be any value
+  extras["locshade"] = std::move(locshade);
+}
+
+void appendU32(std::string& out, std::uint32_t value) {
+  std::array<char, 4> bytes{};
+  std::memcpy(bytes.data(), &value, sizeof value);  // glTF is little-endian, as the host
+  out.append(bytes.data(), bytes.size());
+}
+
+// GLB container: header, JSON chunk (space padded), BIN chunk (zero padded).
+std::string glbBytes(const json& gltf, const std::vector<unsigned char>& bin, bool withBin,
+                     const fs::path& path) {
+  std::string text = gltf.dump();
+  text.resize((text.size() + 3) & ~std::size_t{3}, ' ');
+  const std::uint64_t total = 12 + 8 + text.size() + (withBin ? 8 + bin.size() : 0);
+  if (total > std::numeric_limits<std::uint32_t>::max()) {
+    throw Error("--export " + path.string() + ": " + std::to_string(total) +
+                    " bytes is over the GLB limit of 4 GiB",
+                Error::Kind::Runtime);
+  }
+  std::string out;
+  out.reserve(static_cast<std::size_t>(total));
+  out.append("glTF");
+  appendU32(out, 2);
+  appendU32(out, static_cast<std::uint32_t>(total));
+  appendU32(out, static_cast<std::uint32_t>(text.size()));
+  out.append("JSON");
+  out.append(text);
+  if (withBin) {
+    appendU32(out, static_cast<std::uint32_t>(bin.size()));
+    out.append("BIN");
+    out.push_back('\0');
+    out.append(reinterpret_cast<const char*>(bin.data()), bin.size());
+  }
+  return out;
+}
+
+}  // namespace
+
+void writeEditedScene(const fs::path& path, const scene::Scene& scene, const Shot& shot,
+                      const Editor& editor) {
+  GltfSource src = detail::readGltfSource(scene.source);
+  detail::requireSameMeshes(src, scene);
+  const std::vector<InstanceOffsets> offsets = gatherOffsets(scene, editor);
+  const bool hadBuffers = src.json.contains("buffers");
+  BinBuilder bin;
+  try {
+    mergeBuffers(src, bin);
+    embedImages(src, bin);
+    stripOldOffsets(src.json);
+    addEdits(src, bin, scene, offsets, editor.columns().size());
+    const bool withBin = hadBuffers || !bin.bytes.empty();
+    src.json.erase("buffers");
+    if (withBin) src.json["buffers"] = json::array({{{"byteLength", bin.bytes.size()}}});
+    setRootExtras(src.json, locshadeExtras(shot, editor));
+    const std::string glb = glbBytes(src.json, bin.bytes, withBin, path);
+    if (path.has_parent_path()) {
+      std::error_code ec;
+      fs::create_directories(path.parent_path(), ec);
+      if (ec)
+        throw Error("--export " + path.string() + ": cannot create its folder: " + ec.message(),
+                    Error::Kind::Runtime);
+    }
+    io::writeFileAtomically(path, glb);
+  } catch (const json::exception& e) {
+    throw Error(src.name + ": " + e.what());
+  }
 }
 
 }  // namespace locshade::replay

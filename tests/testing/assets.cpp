@@ -1,6 +1,7 @@
 #include "testing/assets.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 namespace locshade::testing {
 
@@ -14,7 +15,8 @@ std::filesystem::path asset(const std::string& relative) {
 
 std::filesystem::path tempDir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  std::string name = "locshade-test";
+  // The pid keeps parallel CTest runs of one test (core, sync, gpuav) apart.
+  std::string name = "locshade-test-" + std::to_string(::getpid());
   if (info) name += std::string("-") + info->test_suite_name() + "-" + info->name();
   auto dir = std::filesystem::temp_directory_path() / name;
   std::filesystem::remove_all(dir);

@@ -1,0 +1,101 @@
+#include "replay/import.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <string>
+
+#include "error.h"
+#include "replay/gltf_source.h"
+#include "scene/load_accessor.h"
+#include "scene/load_context.h"
+
+namespace locshade::replay {
+namespace {
+
+using nlohmann::json;
+namespace sd = scene::detail;
+
+// The header fields of extras.locshade (types checked by nlohmann's get).
+ImportedOffsets readHeader(const json& extras, const std::string& where) {
+  if (extras.value("version", 0) != 1) {
+    throw Error(where + ".version: only version 1 is supported");
+  }
+  ImportedOffsets out;
+  out.fps = extras.at("fps").get<double>();
+  const json& animation = extras.at("animation");
+  out.animation = animation.is_null() ? -1 : animation.get<int>();
+  for (const json& key : extras.at("keyframes"))
+    out.keyframes.push_back(key.at("frame").get<int>());
+  if (!std::is_sorted(out.keyframes.begin(), out.keyframes.end()) ||
+      std::adjacent_find(out.keyframes.begin(), out.keyframes.end()) != out.keyframes.end()) {
+    throw Error(where + ".keyframes: frames must be strictly increasing");
+  }
+  for (const json& column : extras.at("columns")) {
+    const std::string channel = column.at("channel").get<std::string>();
+    if (channel != "diffuse" && channel != "specular") {
+      throw Error(where + ".columns: channel '" + channel + "' is not diffuse or specular");
+    }
+    out.columns.emplace_back(column.at("light").get<int>(), channel == "specular" ? 1 : 0);
+  }
+  return out;
+}
+
+// The offsets of one primitive, or empty when it has no offset attribute.
+std::vector<std::vector<float>> readPrimitive(const sd::LoadContext& ctx,
+                                              const tinygltf::Primitive& prim,
+                                              const std::string& where, std::size_t vertices,
+                                              std::size_t keyframes, std::size_t columns) {
+  const auto& attributes = prim.attributes;
+  const bool any = std::any_of(attributes.begin(), attributes.end(), [](const auto& a) {
+    return a.first.starts_with(detail::kOffsetPrefix);
+  });
+  if (!any) return {};
+  std::vector<std::vector<float>> out(keyframes, std::vector<float>(vertices * columns));
+  for (std::size_t k = 0; k < keyframes; ++k) {
+    for (std::size_t c = 0; c < columns; ++c) {
+      const std::string name = detail::offsetAttribute(k * columns + c);
+      const auto it = attributes.find(name);
+      if (it == attributes.end()) ctx.fail(where, name + " is missing");
+      const auto values = sd::readAccessor(ctx, it->second, where + "." + name,
+                                           TINYGLTF_TYPE_SCALAR, sd::ComponentRule::Float);
+      if (values.count != vertices) {
+        ctx.fail(where + "." + name, std::to_string(values.count) + " values for " +
+                                         std::to_string(vertices) + " vertices");
+      }
+      for (std::size_t v = 0; v < vertices; ++v) {
+        out[k][v * columns + c] = static_cast<float>(values.values[v]);  // exact: read as float
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::optional<ImportedOffsets> readEditedOffsets(const scene::Scene& scene) {
+  const detail::GltfSource src = detail::readGltfSource(scene.source);
+  detail::requireSameMeshes(src, scene);
+  const auto extras = src.json.find("extras");
+  if (extras == src.json.end() || !extras->is_object() || !extras->contains("locshade")) {
+    return std::nullopt;
+  }
+  ImportedOffsets out;
+  try {
+    out = readHeader(extras->at("locshade"), src.name + ": extras.locshade");
+  } catch (const json::exception& e) {
+    throw Error(src.name + ": extras.locshade: " + e.what());
+  }
+  const sd::LoadContext ctx{src.model, src.name, src.refusals};
+  for (const scene::Instance& inst : scene.instances) {
+    const std::size_t p = detail::gltfPrimitiveIndex(src.model, inst.mesh, inst.primitive);
+    const std::string where = "meshes[" + std::to_string(inst.mesh) + "].primitives[" +
+                              std::to_string(p) + "].attributes";
+    out.offsets.push_back(readPrimitive(
+        ctx, src.model.meshes[static_cast<std::size_t>(inst.mesh)].primitives[p], where,
+        scene.primitive(inst).vertexCount(), out.keyframes.size(), out.columns.size()));
+  }
+  return out;
+}
+
+}  // namespace locshade::replay

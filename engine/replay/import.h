@@ -1,0 +1,30 @@
+#pragma once
+// Reading an edited-scene export back (README, "Edited scene export"): the
+// per-keyframe offsets it carries, as the Editor laid them out.
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "scene/scene.h"
+
+namespace locshade::replay {
+
+struct ImportedOffsets {
+  double fps = 24.0;
+  int animation = -1;                        // -1: the rest pose
+  std::vector<int> keyframes;                // ascending frames
+  std::vector<std::pair<int, int>> columns;  // (light, channel): channel 0 diffuse, 1 specular
+  // Per instance of the scene, per keyframe: vertexCount * columns.size()
+  // floats laid out [glTF vertex][column] (Editor::keyframeOffsets); empty
+  // when the instance carries no offsets.
+  std::vector<std::vector<std::vector<float>>> offsets;
+};
+
+// The offsets of `scene`, loaded by scene::load from an export; nullopt when
+// the file has no extras.locshade. Re-reads scene.source through the
+// loader's containment gate. Throws locshade::Error naming the file and field
+// when extras.locshade or an offset attribute is malformed (wrong type or
+// count, a missing attribute, a non-finite value).
+std::optional<ImportedOffsets> readEditedOffsets(const scene::Scene& scene);
+
+}  // namespace locshade::replay
