@@ -52,10 +52,15 @@ void printProfile(const ReplayResult& result) {
   std::printf("%6s %6s %-9s %7s %7s %6s %8s %8s %8s %8s %8s %9s %9s\n", "stroke", "frame", "brush",
               "#C", "#Verts", "|w|", "solve", "eval", "smooth", "transfer", "total", "frac_C_ok",
               "region_err");
-  for (const auto& s : result.strokes)
-    std::printf("%6zu %6d %-9s %7zu %7zu %6zu %8.3f %8.3f %8.3f %8.3f %8.3f %9.4f %9.4f\n", s.index,
-                s.frame, s.brush.c_str(), s.cVertices, s.dVertices, s.constraints, s.solveMs,
-                s.evalMs, s.smoothMs, s.transferMs, s.totalMs, s.fracCOk, s.regionError);
+  for (const auto& s : result.strokes) {
+    // Region fidelity applies to the boundary brushes only.
+    char fidelity[64] = "        -         -";
+    if (s.brush == "light" || s.brush == "dark")
+      std::snprintf(fidelity, sizeof(fidelity), "%9.4f %9.4f", s.fracCOk, s.regionError);
+    std::printf("%6zu %6d %-9s %7zu %7zu %6zu %8.3f %8.3f %8.3f %8.3f %8.3f %s\n", s.index, s.frame,
+                s.brush.c_str(), s.cVertices, s.dVertices, s.constraints, s.solveMs, s.evalMs, s.smoothMs,
+                s.transferMs, s.totalMs, fidelity);
+  }
   std::printf("(milliseconds; #Verts = vertices in the stroke region D, |w| = RBF weights)\n");
 }
 

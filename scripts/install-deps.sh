@@ -18,7 +18,17 @@ for p in "${packages[@]}"; do
   fi
 done
 
+# Khronos glTF-Validator checks the edited-scene export in the tests when
+# Node.js is present; a failed install only skips that check.
+install_validator() {
+  if command -v npm >/dev/null 2>&1 && ! npm ls -g gltf-validator >/dev/null 2>&1; then
+    npm install -g --silent gltf-validator@2.0.0-dev.3.10 >/dev/null 2>&1 ||
+      echo "install-deps: npm could not install gltf-validator; the export test will skip it" >&2
+  fi
+}
+
 if [ ${#missing[@]} -eq 0 ]; then
+  install_validator
   exit 0
 fi
 
@@ -30,3 +40,4 @@ fi
 export DEBIAN_FRONTEND=noninteractive
 apt-get update -qq
 apt-get install -y -qq --no-install-recommends "${missing[@]}"
+install_validator

@@ -24,8 +24,9 @@ json strokeJson(const StrokeRecord& s) {
           {"refine_passes", s.refinePasses},
           {"residual", s.residual},
           {"condition", s.condition},
-          {"frac_C_ok", s.fracCOk},
-          {"region_error", s.regionError},
+          // Region fidelity applies to the boundary brushes only.
+          {"frac_C_ok", s.brush == "light" || s.brush == "dark" ? json(s.fracCOk) : json(nullptr)},
+          {"region_error", s.brush == "light" || s.brush == "dark" ? json(s.regionError) : json(nullptr)},
           {"skipped", s.skipped},
           {"note", s.note},
           {"ms",
