@@ -1,6 +1,7 @@
 // scene::load: bundled assets, containment of external URIs, and malformed
 // files that must give a locshade::Error naming what is wrong.
 #include "scene/load.h"
+#include "scene/pose.h"
 
 #include <gtest/gtest.h>
 
@@ -445,6 +446,51 @@ TEST(SceneLoad, CubicSplineOutputNeedsThreeElementsPerKey) {
   const auto file = writeGltf(locshade::testing::tempDir(), animated({0, 1}, "CUBICSPLINE", 6));
   EXPECT_EQ(load(file).animations.at(0).samplers.at(0).values.size(), 18u);
   expectError(animated({0, 1}, "CUBICSPLINE", 2), "does not match 2 keys x 3");
+}
+
+// Sampling through the loader: a glTF written here with one translation
+// channel per interpolation, checked against hand-computed values at frames
+// of a 24 fps replay (frame f = time f / 24), including the held ends.
+json sampledAnimation(const char* interpolation, const std::vector<float>& values) {
+  GltfBuilder b = triangleBuilder();
+  const std::vector<float> times = {0.0f, 1.0f};
+  const int input = b.addAccessor(times, kFloat, "SCALAR", times.size());
+  const int output = b.addAccessor(values, kFloat, "VEC3", values.size() / 3);
+  b.doc()["animations"] = {
+      {{"samplers", {{{"input", input}, {"output", output}, {"interpolation", interpolation}}}},
+       {"channels", {{{"sampler", 0}, {"target", {{"node", 0}, {"path", "translation"}}}}}}}};
+  return b.finish();
+}
+
+double translationXAt(const Scene& scene, int frame) {
+  const locshade::scene::Pose pose =
+      locshade::scene::evaluatePose(scene, 0, locshade::scene::frameTime(frame, 24.0));
+  return pose.local[0][3][0];
+}
+
+TEST(SceneLoad, SampledAnimationMatchesHandComputedValues) {
+  const auto dir = locshade::testing::tempDir();
+  // LINEAR from x = 0 at t = 0 to x = 2 at t = 1: x(t) = 2t.
+  const Scene linear =
+      load(writeGltf(dir, sampledAnimation("LINEAR", {0, 0, 0, 2, 0, 0}), "linear.gltf"));
+  EXPECT_NEAR(translationXAt(linear, 6), 0.5, 1e-6);   // t = 0.25
+  EXPECT_NEAR(translationXAt(linear, 12), 1.0, 1e-6);  // t = 0.5
+  EXPECT_NEAR(translationXAt(linear, 48), 2.0, 1e-6);  // held after the last key
+  // STEP: the value of the key at or before t.
+  const Scene step =
+      load(writeGltf(dir, sampledAnimation("STEP", {0, 0, 0, 2, 0, 0}), "step.gltf"));
+  EXPECT_NEAR(translationXAt(step, 23), 0.0, 1e-6);
+  EXPECT_NEAR(translationXAt(step, 24), 2.0, 1e-6);
+  // CUBICSPLINE with (in-tangent, value, out-tangent) per key: p0 = 0,
+  // m0 = 3, p1 = 1, m1 = 0, td = 1: p(s) = (2s^3 - 3s^2 + 1) p0 + (s^3 - 2s^2 + s) m0
+  //   + (-2s^3 + 3s^2) p1 + (s^3 - s^2) m1; at s = 0.5: 0.375 + 0.5 = 0.875.
+  const Scene cubic = load(writeGltf(
+      dir, sampledAnimation("CUBICSPLINE", {9, 9, 9, 0, 0, 0, 3, 0, 0, 0, 0, 0, 1, 0, 0, 9, 9, 9}),
+      "cubic.gltf"));
+  EXPECT_NEAR(translationXAt(cubic, 12), 0.875, 1e-6);
+  EXPECT_NEAR(translationXAt(cubic, 6),
+              0.25 * 0.25 * 0.25 * -2 + 3 * 0.0625 + 3 * (0.015625 - 0.125 + 0.25), 1e-6);
+  EXPECT_NEAR(translationXAt(cubic, 0), 0.0, 1e-6);
 }
 
 // ---- containment -----------------------------------------------------------
