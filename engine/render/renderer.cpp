@@ -277,20 +277,7 @@ void Renderer::readTimestamps(FrameTimings& t, bool raster) {
   }
 }
 
-void Renderer::computePasses(const FrameState& frame, FrameTimings* timings) {
-  FrameTimings t;
-  const auto start = std::chrono::steady_clock::now();
-  writeFrameData(frame);
-  writePerFrameInputs(frame, t.uploadedBytes);
-  t.uploadedBytes += sizeof(layout::FrameData);
-  context_.submit([&](VkCommandBuffer cb) { recordCompute(cb, frame, t); });
-  t.submitWaitMs =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  readTimestamps(t, false);
-  if (timings) *timings = t;
-}
-
-FrameImage Renderer::render(const FrameState& frame, FrameTimings* timings) {
+FrameTimings Renderer::runFrame(const FrameState& frame, bool raster) {
   FrameTimings t;
   const auto start = std::chrono::steady_clock::now();
   writeFrameData(frame);
@@ -298,11 +285,21 @@ FrameImage Renderer::render(const FrameState& frame, FrameTimings* timings) {
   t.uploadedBytes += sizeof(layout::FrameData);
   context_.submit([&](VkCommandBuffer cb) {
     recordCompute(cb, frame, t);
-    recordRaster(cb, frame);
+    if (raster) recordRaster(cb, frame);
   });
   t.submitWaitMs =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  readTimestamps(t, true);
+  readTimestamps(t, raster);
+  return t;
+}
+
+void Renderer::computePasses(const FrameState& frame, FrameTimings* timings) {
+  const FrameTimings t = runFrame(frame, false);
+  if (timings) *timings = t;
+}
+
+FrameImage Renderer::render(const FrameState& frame, FrameTimings* timings) {
+  const FrameTimings t = runFrame(frame, true);
   FrameImage image;
   image.width = settings_.width;
   image.height = settings_.height;

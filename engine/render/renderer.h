@@ -95,6 +95,8 @@ class Renderer {
 
  private:
   struct Raster;
+  // Uploads the frame's inputs, records the passes, submits and waits.
+  FrameTimings runFrame(const FrameState& frame, bool raster);
   void writeFrameData(const FrameState& frame);
   void writePerFrameInputs(const FrameState& frame, std::uint64_t& uploaded);
   void recordCompute(VkCommandBuffer cb, const FrameState& frame, FrameTimings& t);
