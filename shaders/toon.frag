@@ -15,6 +15,10 @@
 layout(std140, binding = 4) uniform Frame { FrameData frame; };
 layout(push_constant) uniform Push { ToonPush pc; };
 
+// The variant: --view mode and tone (specialization constants, Renderer::Raster).
+layout(constant_id = 0) const uint kView = kViewToon;
+layout(constant_id = 1) const uint kTone = kToneToon;
+
 layout(location = 0) in vec4 inColor;
 layout(location = 1) in vec4 inDiffuse;
 layout(location = 2) in vec4 inSpecular;
@@ -28,7 +32,7 @@ vec3 shade(vec4 diffuse, vec4 specular) {
   float ds = frame.shading.y;
   float shininess = frame.shading.z;
   float ambient = frame.shading.w;
-  bool continuous = frame.counts.y == kToneContinuous;
+  const bool continuous = kTone == kToneContinuous;
   vec3 light = vec3(0.0);
   vec3 highlight = vec3(0.0);
   // The tone is uniform: branch once outside the loop so toon frames never
@@ -58,7 +62,7 @@ vec3 heat(float o) {
 }
 
 void main() {
-  uint view = frame.counts.z;
+  const uint view = kView;
   vec3 color;
   if (view == kViewUnedited) {
     color = shade(inRawDiffuse, inRawSpecular);

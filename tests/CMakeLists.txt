@@ -34,3 +34,8 @@ foreach(src ${test_sources})
     endforeach()
   endif()
 endforeach()
+
+# Test-only compute shaders (tests/shaders/): the deliberate hazard and
+# out-of-bounds read gpu_validation_test expects the validation modes to report.
+locshade_add_shaders(locshade_test_shaders shaders/test_copy.comp shaders/test_read_at.comp)
+target_link_libraries(gpu_validation_test PRIVATE locshade_test_shaders)

@@ -9,6 +9,7 @@
 #include "render/reference_terms.h"
 #include "render/renderer.h"
 #include "scene/load.h"
+#include "shaders/layout.h"
 #include "testing/assets.h"
 #include "testing/golden.h"
 #include "testing/gpu.h"
@@ -145,6 +146,35 @@ TEST_F(RenderTest, RigidPrimitivesSkipDeformPass) {
   EXPECT_EQ(timings.deformDispatches, 0u);
   EXPECT_EQ(timings.termDispatches, scene.instances.size());
   EXPECT_LE(compareWithReference(renderer, posed).lambert, 1e-5);
+}
+
+// Unchanged inputs are neither uploaded nor recomputed: the same frame twice
+// uploads nothing and dispatches no pass the second time, with equal pixels.
+TEST_F(RenderTest, UnchangedInputsAreNotRecomputed) {
+  const scene::Scene scene = scene::load(testing::asset("CesiumMan/CesiumMan.gltf"));
+  render::RenderSettings settings;
+  settings.width = 64;
+  settings.height = 64;
+  render::Renderer renderer(context(), scene, settings);
+  Posed posed = poseAt(scene, 9, renderer.aspect());
+  posed.frame.pose = &posed.pose;
+  render::FrameTimings first, second;
+  const render::FrameImage a = renderer.render(posed.frame, &first);
+  const render::FrameImage b = renderer.render(posed.frame, &second);
+  EXPECT_EQ(first.deformDispatches, 1u);
+  EXPECT_GT(first.uploadedBytes, sizeof(gpu::layout::FrameData));
+  EXPECT_EQ(second.deformDispatches, 0u);
+  EXPECT_EQ(second.termDispatches, 0u);
+  EXPECT_EQ(second.passesSkipped, 2u);
+  EXPECT_EQ(second.uploadedBytes, sizeof(gpu::layout::FrameData));  // counted, not rewritten
+  EXPECT_EQ(a.pixels, b.pixels);
+  // A new pose is uploaded and deformed again.
+  Posed next = poseAt(scene, 10, renderer.aspect());
+  next.frame.pose = &next.pose;
+  render::FrameTimings third;
+  renderer.render(next.frame, &third);
+  EXPECT_EQ(third.deformDispatches, 1u);
+  EXPECT_LE(compareWithReference(renderer, next).position, 1e-5);
 }
 
 TEST_F(RenderTest, GoldenFramesOfSkinnedAsset) {

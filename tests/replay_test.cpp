@@ -125,6 +125,19 @@ TEST(ReplayTest, ChunksEqualOneRun) {
   }
 }
 
+// A frame whose pose, camera, lights and offsets equal the previous frame's
+// is copied, not rendered: past the walk's end (frame 48) the pose is held.
+TEST(ReplayTest, HeldFramesAreReusedNotRerendered) {
+  const auto out = testing::tempDir() / "held";
+  ReplayOptions o = sampleOptions("cesiumman-animated.json", "CesiumMan/CesiumMan.gltf", out);
+  o.frames = parseFrames("46-52");
+  const ReplayResult r = replayClean(o);
+  ASSERT_EQ(r.frames.size(), 7u);
+  for (const FrameRecord& f : r.frames) EXPECT_EQ(f.reused, f.frame > 48) << "frame " << f.frame;
+  EXPECT_EQ(readBytes(out / frameFileName(48, ImageFormat::Png)),
+            readBytes(out / frameFileName(52, ImageFormat::Png)));
+}
+
 // An invalid log is refused before anything is written.
 TEST(ReplayTest, InvalidInputWritesNothing) {
   const auto dir = testing::tempDir();

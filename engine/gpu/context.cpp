@@ -56,6 +56,16 @@ std::string versionString(std::uint32_t v) {
          "." + std::to_string(VK_API_VERSION_PATCH(v));
 }
 
+// NaN/Inf checks after each pass: always in debug builds, else with validation.
+bool checkFiniteByDefault(Validation validation) {
+#ifdef NDEBUG
+  return validation != Validation::Off;
+#else
+  (void)validation;
+  return true;
+#endif
+}
+
 }  // namespace
 
 std::string DeviceInfo::describe() const {
@@ -63,7 +73,9 @@ std::string DeviceInfo::describe() const {
          versionString(apiVersion);
 }
 
-Context::Context(const ContextOptions& options) : validation_(options.validation) {
+Context::Context(const ContextOptions& options)
+    : validation_(options.validation),
+      checkFinite_(options.checkFinite.value_or(checkFiniteByDefault(options.validation))) {
   try {
     createInstance(options.validation);
     std::string wanted = options.deviceName;

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <functional>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,10 @@ struct ContextOptions {
   // LOCSHADE_DEVICE environment variable if set, else by capability: a
   // discrete GPU, else an integrated one, else any (lavapipe).
   std::string deviceName;
+  // Check the output buffers of every GPU pass for NaN and Inf once it has
+  // finished (gpu/finite.h). Unset: on when validation is on or in builds
+  // without NDEBUG (debug and test builds), off in release runs.
+  std::optional<bool> checkFinite;
 };
 
 struct DeviceInfo {
@@ -53,6 +58,8 @@ class Context {
   VkQueue queue() const { return queue_; }
   const DeviceInfo& info() const { return info_; }
   Validation validation() const { return validation_; }
+  // Whether passes check their outputs for NaN/Inf (ContextOptions::checkFinite).
+  bool checkFinite() const { return checkFinite_; }
 
   // Messages the validation layer sent so far (warnings and errors).
   std::vector<std::string> validationMessages() const;
@@ -88,6 +95,7 @@ class Context {
                                                   void* user);
 
   Validation validation_ = Validation::Off;
+  bool checkFinite_ = false;
   VkInstance instance_ = VK_NULL_HANDLE;
   VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
   VkPhysicalDevice physical_ = VK_NULL_HANDLE;

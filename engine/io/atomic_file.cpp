@@ -1,8 +1,12 @@
 #include "io/atomic_file.h"
 
+#include <signal.h>
+#include <sys/types.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
+#include <charconv>
 #include <cstdio>
 #include <string>
 
@@ -15,6 +19,46 @@ std::filesystem::path temporaryPathFor(const std::filesystem::path& path) {
   const std::string name = ".tmp-" + std::to_string(::getpid()) + "-" +
                            std::to_string(counter.fetch_add(1)) + "-" + path.filename().string();
   return path.parent_path() / name;
+}
+
+namespace {
+
+// Parses "<digits>-" at the front of `s` into `value` and drops it from `s`.
+bool takeNumber(std::string_view& s, unsigned long& value) {
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
+  if (ec != std::errc() || end == s.data() || end == s.data() + s.size() || *end != '-')
+    return false;
+  s.remove_prefix(static_cast<std::size_t>(end - s.data()) + 1);
+  return true;
+}
+
+bool processIsAlive(unsigned long pid) {
+  if (pid == 0 || pid > 0x3fffffffUL) return false;
+  const auto id = static_cast<pid_t>(pid);
+  if (id == ::getpid()) return false;  // ours from an earlier life of this pid: nothing written yet
+  return ::kill(id, 0) == 0 || errno == EPERM;
+}
+
+}  // namespace
+
+std::size_t removeStaleTemporaries(const std::filesystem::path& dir,
+                                   const std::function<bool(std::string_view name)>& isOutput) {
+  std::size_t removed = 0;
+  std::error_code ec;
+  for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    std::string_view rest = name;
+    constexpr std::string_view kPrefix = ".tmp-";
+    if (!rest.starts_with(kPrefix)) continue;
+    rest.remove_prefix(kPrefix.size());
+    unsigned long pid = 0, counter = 0;
+    if (!takeNumber(rest, pid) || !takeNumber(rest, counter) || !isOutput(rest)) continue;
+    std::error_code typeError;
+    if (!it->is_regular_file(typeError) || processIsAlive(pid)) continue;
+    std::error_code removeError;
+    if (std::filesystem::remove(it->path(), removeError)) ++removed;
+  }
+  return removed;
 }
 
 void writeAtomically(const std::filesystem::path& path,

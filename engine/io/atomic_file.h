@@ -2,6 +2,7 @@
 // Nothing half-written: every output is written to a temporary file beside
 // its destination and renamed over it only once complete, so a failed or
 // killed run never leaves a truncated file behind.
+#include <cstddef>
 #include <filesystem>
 #include <functional>
 #include <string_view>
@@ -20,5 +21,13 @@ void writeFileAtomically(const std::filesystem::path& path, std::string_view byt
 // The temporary name used for `path`: same folder, so rename stays atomic;
 // a ".tmp-" prefix so a leftover from a killed run is recognisable.
 std::filesystem::path temporaryPathFor(const std::filesystem::path& path);
+
+// Removes what killed runs left in `dir`: temporaries ".tmp-PID-N-NAME" of
+// this scheme whose NAME satisfies isOutput and whose PID is no live process
+// on this machine, or is this process (call it before writing any output).
+// A live run's temporaries (another chunk writing the same folder) are kept.
+// Returns how many files were removed; failures to remove are ignored.
+std::size_t removeStaleTemporaries(const std::filesystem::path& dir,
+                                   const std::function<bool(std::string_view name)>& isOutput);
 
 }  // namespace locshade::io

@@ -33,6 +33,15 @@ struct InstanceBuffers {
   gpu::Buffer nrm;            // deformed normals, world space (deforming only)
   gpu::Buffer terms;          // [vertex][light][2]: L.N, H.N (sized for kMaxLights)
 
+  // What the buffers above hold now, so unchanged inputs are neither uploaded
+  // again nor recomputed (a held pose, a static mesh under a fixed light).
+  std::vector<glm::mat4> lastJoints;
+  std::vector<float> lastWeights;
+  glm::mat4 lastModel{0.0f};
+  bool inputsChanged = true;  // joints or weights written this frame
+  bool deformValid = false;   // pos/nrm hold the deformation of the last inputs
+  bool termsValid = false;    // terms hold the shading of the current geometry and frame data
+
   // The positions/normals the shading passes read: deformed (world space)
   // or rest (mesh space, with the instance matrix).
   const gpu::Buffer& shadedPos() const { return deforms() ? pos : restPos; }

@@ -1,10 +1,12 @@
 #include "render/renderer.h"
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdint>
 
 #include "gpu/check.h"
+#include "render/check_outputs.h"
 #include "shaders/deform_comp.h"
 #include "shaders/layout.h"
 #include "shaders/terms_comp.h"
@@ -37,7 +39,10 @@ struct Renderer::Raster {
   VkDevice device;
   VkPipeline pipeline = VK_NULL_HANDLE;
 
-  Raster(gpu::Context& context, VkFormat colorFormat)
+  // view and tone are specialization constants 0 and 1 of both stages: each
+  // variant compiles only its own branch, and the varyings it never reads are
+  // removed when the stages are linked.
+  Raster(gpu::Context& context, VkFormat colorFormat, std::uint32_t view, std::uint32_t tone)
       : layout(context, 5, sizeof(layout::ToonPush),
                VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 1u << 4),
         device(context.device()) {
@@ -51,6 +56,12 @@ struct Renderer::Raster {
     stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
     stages[1].module = frag.handle();
     stages[1].pName = "main";
+    const std::array<std::uint32_t, 2> constants{view, tone};
+    const std::array<VkSpecializationMapEntry, 2> entries{
+        {{0, 0, sizeof(std::uint32_t)}, {1, sizeof(std::uint32_t), sizeof(std::uint32_t)}}};
+    VkSpecializationInfo specialization{static_cast<std::uint32_t>(entries.size()), entries.data(),
+                                        sizeof(constants), constants.data()};
+    for (auto& st : stages) st.pSpecializationInfo = &specialization;
 
     VkPipelineVertexInputStateCreateInfo vertexInput{
         VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
@@ -119,8 +130,6 @@ Renderer::Renderer(gpu::Context& context, const scene::Scene& scene, const Rende
                  VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, "frame"),
       deform_(context, locshade_spv_deform_comp, 10, sizeof(layout::DeformPush), "deform"),
       terms_(context, locshade_spv_terms_comp, 4, sizeof(layout::TermsPush), "terms"),
-      raster_(std::make_unique<Raster>(
-          context, settings.floatColor ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R8G8B8A8_UNORM)),
       target_(context, settings.width, settings.height,
               settings.floatColor ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R8G8B8A8_UNORM) {
   VkPhysicalDeviceProperties props;
@@ -157,7 +166,13 @@ void Renderer::writeFrameData(const FrameState& frame) {
   data.shading = glm::vec4(frame.shading.threshold, frame.shading.specularThreshold,
                            frame.shading.shininess, frame.shading.shadeLevel);
   data.specular = glm::vec4(frame.shading.specularColor, 0.0f);
-  frameData_.write(&data, sizeof(data));
+  const auto* bytes = reinterpret_cast<const std::uint8_t*>(&data);
+  frameDataChanged_ = lastFrameData_.size() != sizeof(data) ||
+                      !std::equal(bytes, bytes + sizeof(data), lastFrameData_.begin());
+  if (frameDataChanged_) {
+    frameData_.write(&data, sizeof(data));
+    lastFrameData_.assign(bytes, bytes + sizeof(data));
+  }
 }
 
 // Joint matrices and morph weights of this frame's pose.
@@ -165,18 +180,27 @@ void Renderer::writePerFrameInputs(const FrameState& frame, std::uint64_t& uploa
   for (std::size_t i = 0; i < scene_.instances.size(); ++i) {
     const scene::Instance& inst = scene_.instances[i];
     InstanceBuffers& b = gpuScene_.instances()[i];
+    b.inputsChanged = false;
     if (b.skinned) {
       const int skin = scene_.nodes[static_cast<std::size_t>(inst.node)].skin;
-      const std::vector<glm::mat4> joints = scene::jointMatrices(scene_, *frame.pose, skin);
-      b.jointMatrices.write(std::span<const glm::mat4>(joints));
-      uploaded += joints.size() * sizeof(glm::mat4);
+      std::vector<glm::mat4> joints = scene::jointMatrices(scene_, *frame.pose, skin);
+      if (joints != b.lastJoints) {
+        b.jointMatrices.write(std::span<const glm::mat4>(joints));
+        uploaded += joints.size() * sizeof(glm::mat4);
+        b.lastJoints = std::move(joints);
+        b.inputsChanged = true;
+      }
     }
     if (b.morphTargets > 0) {
       const auto& w = frame.pose->weights[static_cast<std::size_t>(inst.node)];
       std::vector<float> weights(b.morphTargets, 0.0f);
       for (std::size_t t = 0; t < weights.size() && t < w.size(); ++t) weights[t] = w[t];
-      b.morphWeights.write(std::span<const float>(weights));
-      uploaded += weights.size() * sizeof(float);
+      if (weights != b.lastWeights) {
+        b.morphWeights.write(std::span<const float>(weights));
+        uploaded += weights.size() * sizeof(float);
+        b.lastWeights = std::move(weights);
+        b.inputsChanged = true;
+      }
     }
   }
 }
@@ -192,6 +216,13 @@ void Renderer::recordCompute(VkCommandBuffer cb, const FrameState& frame, FrameT
     if (!b.deforms()) continue;  // rigid primitives are never dispatched
     layout::DeformPush push{};
     push.model = scene::instanceMatrix(scene_, *frame.pose, scene_.instances[i]);
+    if (b.deformValid && !b.inputsChanged && push.model == b.lastModel) {
+      ++t.passesSkipped;  // same joints, weights and matrix: pos/nrm already hold the result
+      continue;
+    }
+    b.lastModel = push.model;
+    b.deformValid = true;
+    b.termsValid = false;
     push.counts =
         glm::uvec4(b.vertexCount, b.morphTargets, b.skinned ? 1u : 0u, b.morphNormals ? 1u : 0u);
     deform_.dispatch(cb,
@@ -211,6 +242,15 @@ void Renderer::recordCompute(VkCommandBuffer cb, const FrameState& frame, FrameT
     layout::TermsPush push{};
     push.model = b.deforms() ? glm::mat4(1.0f)
                              : scene::instanceMatrix(scene_, *frame.pose, scene_.instances[i]);
+    if (!b.deforms()) {
+      if (push.model != b.lastModel) b.termsValid = false;
+      b.lastModel = push.model;
+    }
+    if (b.termsValid && !frameDataChanged_) {
+      ++t.passesSkipped;  // same geometry, lights and eye: the terms are current
+      continue;
+    }
+    b.termsValid = true;
     push.counts = glm::uvec4(b.vertexCount, lights, 0u, 0u);
     terms_.dispatch(cb, {&b.shadedPos(), &b.shadedNrm(), &frameData_, &b.terms}, &push,
                     gpu::groupsFor(b.vertexCount, layout::kGroupSize));
@@ -220,13 +260,24 @@ void Renderer::recordCompute(VkCommandBuffer cb, const FrameState& frame, FrameT
   if (queries_) vkCmdWriteTimestamp(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, queries_, 2);
 }
 
+const Renderer::Raster& Renderer::rasterFor(const FrameState& frame) {
+  const std::uint32_t view = static_cast<std::uint32_t>(frame.view);
+  const std::uint32_t tone = frame.shading.continuous ? layout::kToneContinuous : layout::kToneToon;
+  std::unique_ptr<Raster>& slot = rasters_[{view, tone}];
+  if (!slot)
+    slot = std::make_unique<Raster>(
+        context_, settings_.floatColor ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R8G8B8A8_UNORM, view, tone);
+  return *slot;
+}
+
 void Renderer::recordRaster(VkCommandBuffer cb, const FrameState& frame) {
   const glm::dmat4 viewProj =
       projectionMatrix(frame.camera, aspect(), frame.bounds) * viewMatrix(frame.camera);
   const auto lights =
       static_cast<std::uint32_t>(std::min<std::size_t>(frame.lights.size(), layout::kMaxLights));
   target_.begin(cb);
-  vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, raster_->pipeline);
+  const Raster& raster = rasterFor(frame);
+  vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, raster.pipeline);
   for (std::size_t i = 0; i < scene_.instances.size(); ++i) {
     const InstanceBuffers& b = gpuScene_.instances()[i];
     if (b.indexCount == 0) continue;
@@ -248,7 +299,7 @@ void Renderer::recordRaster(VkCommandBuffer cb, const FrameState& frame) {
     push.counts.x = lights;
     push.counts.z = static_cast<std::uint32_t>(frame.view);
     push.counts.w = settings_.floatColor ? 0u : 1u;
-    raster_->layout.bind(cb, VK_PIPELINE_BIND_POINT_GRAPHICS,
+    raster.layout.bind(cb, VK_PIPELINE_BIND_POINT_GRAPHICS,
                          {&b.shadedPos(), &b.terms, offsets, &b.colors, &frameData_}, &push,
                          sizeof(push));
     vkCmdBindIndexBuffer(cb, b.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
@@ -289,6 +340,7 @@ FrameTimings Renderer::runFrame(const FrameState& frame, bool raster) {
   });
   t.submitWaitMs =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  checkComputeOutputs(context_, gpuScene_, frame.lights.size());  // NaN/Inf (gpu/finite.h)
   readTimestamps(t, raster);
   return t;
 }

@@ -3,6 +3,7 @@
 // raster -> readback, recorded into one command buffer per frame with GPU
 // timestamps between the passes.
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -65,6 +66,7 @@ struct FrameTimings {
   double submitWaitMs = 0.0;  // CPU wall time of record + submit + wait
   std::uint32_t deformDispatches = 0;
   std::uint32_t termDispatches = 0;
+  std::uint32_t passesSkipped = 0;  // deform/terms dispatches whose inputs had not changed
   std::uint64_t uploadedBytes = 0;  // per-frame uploads (joint matrices, weights, frame data)
 };
 
@@ -101,6 +103,7 @@ class Renderer {
   void writePerFrameInputs(const FrameState& frame, std::uint64_t& uploaded);
   void recordCompute(VkCommandBuffer cb, const FrameState& frame, FrameTimings& t);
   void recordRaster(VkCommandBuffer cb, const FrameState& frame);
+  const Raster& rasterFor(const FrameState& frame);
   void readTimestamps(FrameTimings& t, bool raster);
 
   gpu::Context& context_;
@@ -108,9 +111,12 @@ class Renderer {
   RenderSettings settings_;
   GpuScene gpuScene_;
   gpu::Buffer frameData_;
+  std::vector<std::uint8_t> lastFrameData_;  // what frameData_ holds
+  bool frameDataChanged_ = true;
   gpu::ComputePipeline deform_;
   gpu::ComputePipeline terms_;
-  std::unique_ptr<Raster> raster_;
+  // Toon pipelines per (view mode, tone), created on first use.
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::unique_ptr<Raster>> rasters_;
   gpu::RenderTarget target_;
   VkQueryPool queries_ = VK_NULL_HANDLE;
   double timestampPeriodNs_ = 0.0;

@@ -13,6 +13,7 @@
 #include "edit/footprint.h"
 #include "edit/rbf.h"
 #include "error.h"
+#include "gpu/finite.h"
 #include "gpu/pipeline.h"
 #include "mesh/bvh.h"
 #include "scene/pose.h"
@@ -187,20 +188,20 @@ struct Editor::Impl {
   // ---- keyframes ----------------------------------------------------------
 
   // Blends keyframes around `frame` of instance `e` into `out` (recorded).
+  // The keyframes around `frame` and the blend weight (held at the ends).
+  std::tuple<std::size_t, std::size_t, double> blendKey(int frame) const {
+    if (keyframes.empty() || frame <= keyframes.front()) return {0, 0, 0.0};
+    if (frame >= keyframes.back()) return {keyframes.size() - 1, keyframes.size() - 1, 0.0};
+    const auto b = static_cast<std::size_t>(
+        std::upper_bound(keyframes.begin(), keyframes.end(), frame) - keyframes.begin());
+    const std::size_t a = b - 1;
+    return {a, b, double(frame - keyframes[a]) / double(keyframes[b] - keyframes[a])};
+  }
+
   void recordBlend(VkCommandBuffer cb, const EditedInstance& e, int frame, const gpu::Buffer& out,
                    std::size_t count) const {
-    std::size_t a = 0, b = 0;
-    float t = 0.0f;
-    if (frame <= keyframes.front()) {
-      a = b = 0;
-    } else if (frame >= keyframes.back()) {
-      a = b = keyframes.size() - 1;
-    } else {
-      b = static_cast<std::size_t>(std::upper_bound(keyframes.begin(), keyframes.end(), frame) -
-                                   keyframes.begin());
-      a = b - 1;
-      t = static_cast<float>(double(frame - keyframes[a]) / double(keyframes[b] - keyframes[a]));
-    }
+    const auto [a, b, weight] = blendKey(frame);
+    const auto t = static_cast<float>(weight);
     layout::BlendPush push{};
     push.params.x = t;
     push.counts.x = static_cast<std::uint32_t>(count);
@@ -225,6 +226,11 @@ struct Editor::Impl {
           seeded.emplace_back(i, std::move(buffer));
         }
       });
+      for (const auto& [i, buffer] : seeded)
+        gpu::checkFinite(context, buffer, buffer.size() / sizeof(float),
+                         "blend (keyframe " + std::to_string(frame) + " seed, instance " +
+                             std::to_string(i) + ")",
+                         columns.size());
     }
     keyframes.insert(it, frame);
     for (auto& [i, buffer] : seeded)
@@ -440,6 +446,8 @@ struct Editor::Impl {
                    gpu::groupsFor(invocations, layout::kGroupSize));
       gpu::passBarrier(cb);
     });
+    gpu::checkFinite(context, keys, keys.size() / sizeof(float),
+                     "rbf_eval (instance " + std::to_string(instance) + ")", columnsCount);
   }
 
   // ---- brushes -------------------------------------------------------------
@@ -531,8 +539,9 @@ struct Editor::Impl {
                            gpu::groupsFor(entries.size(), layout::kGroupSize));
         gpu::passBarrier(cb);
       });
+      gpu::checkFinite(context, keys, keys.size() / sizeof(float),
+                       "intensity (instance " + std::to_string(instance) + ")", columnsCount);
     }
-    (void)instance;
     rec.evalMs = msSince(t);
   }
 
@@ -597,8 +606,10 @@ struct Editor::Impl {
           gpu::passBarrier(cb);
         }
       });
+      const std::string which = " (instance " + std::to_string(instance) + ")";
+      gpu::checkFinite(context, result, count, "smooth" + which);
+      gpu::checkFinite(context, keys, keys.size() / sizeof(float), "scatter" + which, columnsCount);
     }
-    (void)instance;
     rec.smoothMs = msSince(t);
   }
 
@@ -734,6 +745,11 @@ std::vector<render::OffsetBinding> Editor::offsetsAt(int frame, double* blendMs)
   });
   for (std::size_t i = 0; i < impl_->edited.size(); ++i) {
     if (!impl_->edited[i]) continue;
+    const gpu::Buffer& current = impl_->edited[i]->current;
+    gpu::checkFinite(
+        impl_->context, current, current.size() / sizeof(float),
+        "blend (frame " + std::to_string(frame) + ", instance " + std::to_string(i) + ")",
+        impl_->columns.size());
     render::OffsetBinding& b = bindings[i];
     b.buffer = &impl_->edited[i]->current;
     b.columns = static_cast<std::uint32_t>(impl_->columns.size());
@@ -745,6 +761,10 @@ std::vector<render::OffsetBinding> Editor::offsetsAt(int frame, double* blendMs)
   }
   if (blendMs) *blendMs = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
   return bindings;
+}
+
+std::tuple<std::size_t, std::size_t, double> Editor::blendKey(int frame) const {
+  return impl_->blendKey(frame);
 }
 
 std::vector<float> Editor::keyframeOffsets(std::size_t instance, std::size_t keyframe) const {

@@ -5,6 +5,7 @@
 // instances no stroke edits get no buffers and no blend pass.
 #include <cstdint>
 #include <memory>
+#include <tuple>
 #include <vector>
 
 #include "mesh/topology.h"
@@ -32,6 +33,10 @@ class Editor {
   // returns the bindings for FrameState::offsets (empty when nothing is
   // edited). Runs one blend dispatch per edited instance.
   std::vector<render::OffsetBinding> offsetsAt(int frame, double* blendMs = nullptr);
+
+  // Which keyframes `frame` blends and with what weight: (a, b, t). Two
+  // frames with the same key have the same offsets. (0, 0, 0) when unedited.
+  std::tuple<std::size_t, std::size_t, double> blendKey(int frame) const;
 
   // Offsets of keyframe `k` of instance `i` (column-major per vertex:
   // [vertex][column]), read back; empty when the instance is unedited.

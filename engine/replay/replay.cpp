@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <thread>
+#include <tuple>
 
 #include "edit/stroke_log.h"
 #include "error.h"
@@ -60,6 +61,27 @@ render::FrameImage sideBySide(const render::FrameImage& left, const render::Fram
   return out;
 }
 
+// Everything a frame's image depends on besides the fixed scene and settings:
+// the posed nodes and weights, camera, lights and the keyframe blend. Equal
+// signatures give equal images, so such a frame is copied, not re-rendered.
+std::vector<double> frameSignature(const scene::Pose& pose, const render::FrameState& state,
+                                   const std::tuple<std::size_t, std::size_t, double>& blend) {
+  std::vector<double> s;
+  for (const glm::mat4& m : pose.world)
+    for (int c = 0; c < 4; ++c)
+      for (int r = 0; r < 4; ++r) s.push_back(m[c][r]);
+  for (const auto& w : pose.weights) s.insert(s.end(), w.begin(), w.end());
+  const render::CameraState& cam = state.camera;
+  s.insert(s.end(), {cam.eye.x, cam.eye.y, cam.eye.z, cam.target.x, cam.target.y, cam.target.z,
+                     cam.up.x, cam.up.y, cam.up.z, cam.yfov, cam.znear, cam.zfar});
+  for (const render::LightState& l : state.lights)
+    s.insert(s.end(), {double(static_cast<std::uint32_t>(l.type)), l.position.x, l.position.y,
+                       l.position.z, l.direction.x, l.direction.y, l.direction.z, l.color.x,
+                       l.color.y, l.color.z, l.cosOuter, l.cosInner, l.range});
+  s.insert(s.end(), {double(std::get<0>(blend)), double(std::get<1>(blend)), std::get<2>(blend)});
+  return s;
+}
+
 }  // namespace
 
 std::string frameFileName(int frame, ImageFormat format) {
@@ -107,26 +129,48 @@ ReplayResult runReplay(const ReplayOptions& options) {
   result.keyframes = editor.keyframes();
 
   const std::vector<int> frames = selectFrames(options.frames, shot.frameCount, result.keyframes);
-  if (options.writeFrames) std::filesystem::create_directories(options.outDir);
+  if (options.writeFrames) {
+    std::filesystem::create_directories(options.outDir);
+    // Temporaries of frames and reports that a killed run left (io/atomic_file.h).
+    io::removeStaleTemporaries(options.outDir, [](std::string_view name) {
+      if (name == "report.json") return true;
+      if (name.size() <= 10 || !name.starts_with("frame.") ||
+          !(name.ends_with(".png") || name.ends_with(".exr")))
+        return false;
+      const std::string_view digits = name.substr(6, name.size() - 10);
+      return !digits.empty() && digits.find_first_not_of("0123456789") == std::string_view::npos;
+    });
+  }
   const auto framesStart = Clock::now();
   result.frames.resize(frames.size());
   {
     // Two writers overlap encoding with rendering; four frames in flight
     // bound the memory (4 x 3.7 MB at 720p).
     io::ImageQueue queue(2, 4);
+    std::vector<double> lastSignature;
+    render::FrameImage lastImage;
     for (std::size_t i = 0; i < frames.size(); ++i) {
       FrameRecord& record = result.frames[i];
       record.frame = frames[i];
       const auto frameStart = Clock::now();
       const scene::Pose pose = shot.poseAt(frames[i]);
       render::FrameState state = shot.frameState(frames[i], pose);
-      state.offsets = editor.offsetsAt(frames[i], &record.blendMs);
-      state.view = renderView(options.view);
-      render::FrameImage image = renderer.render(state, &record.gpu);
-      if (options.view == View::BeforeAfter) {
-        state.view = render::ViewMode::Unedited;
-        const render::FrameImage before = renderer.render(state);
-        image = sideBySide(before, image);
+      std::vector<double> signature = frameSignature(pose, state, editor.blendKey(frames[i]));
+      render::FrameImage image;
+      if (!lastImage.pixels.empty() && signature == lastSignature) {
+        image = lastImage;  // same pose, view, lights and offsets: same pixels
+        record.reused = true;
+      } else {
+        state.offsets = editor.offsetsAt(frames[i], &record.blendMs);
+        state.view = renderView(options.view);
+        image = renderer.render(state, &record.gpu);
+        if (options.view == View::BeforeAfter) {
+          state.view = render::ViewMode::Unedited;
+          const render::FrameImage before = renderer.render(state);
+          image = sideBySide(before, image);
+        }
+        lastImage = image;
+        lastSignature = std::move(signature);
       }
       record.renderMs = msSince(frameStart);
       if (options.writeFrames) {

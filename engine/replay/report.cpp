@@ -26,7 +26,8 @@ json strokeJson(const StrokeRecord& s) {
           {"condition", s.condition},
           // Region fidelity applies to the boundary brushes only.
           {"frac_C_ok", s.brush == "light" || s.brush == "dark" ? json(s.fracCOk) : json(nullptr)},
-          {"region_error", s.brush == "light" || s.brush == "dark" ? json(s.regionError) : json(nullptr)},
+          {"region_error",
+           s.brush == "light" || s.brush == "dark" ? json(s.regionError) : json(nullptr)},
           {"skipped", s.skipped},
           {"note", s.note},
           {"ms",
@@ -53,6 +54,7 @@ json frameJson(const FrameRecord& f) {
             {"render", f.renderMs},
             {"write", f.writeMs}}},
           {"deform_dispatches", f.gpu.deformDispatches},
+          {"passes_skipped", f.gpu.passesSkipped},
           {"uploaded_bytes", f.gpu.uploadedBytes}};
 }
 
@@ -103,7 +105,9 @@ std::string reportJson(const ReplayResult& r, const ReplayOptions& o) {
                    {"strokes_ms", r.strokesMs},
                    {"frames_ms", r.framesMs},
                    {"total_ms", r.totalMs},
-                   {"frames_rendered", r.frames.size()},
+                   {"frames", r.frames.size()},
+                   {"frames_reused", std::count_if(r.frames.begin(), r.frames.end(),
+                                                   [](const FrameRecord& f) { return f.reused; })},
                    {"median_frame_render_ms", median(renderMs)},
                    {"median_frame_write_ms", median(writeMs)}}}};
   return report.dump(2) + "\n";

@@ -1,0 +1,30 @@
+#pragma once
+// No NaN or Inf in any buffer: a check of a pass's output buffer once the
+// pass has finished (after Context::submit returned), reading the host-mapped
+// memory in place. Enabled per context (ContextOptions::checkFinite: debug and
+// test builds, and every run with validation), free when disabled.
+#include <cstddef>
+#include <string_view>
+
+#include "gpu/context.h"
+
+namespace locshade::gpu {
+
+class Buffer;
+
+// Throws locshade::Error (Kind::Runtime) when any of the first `floatCount`
+// floats of `buffer` is NaN or Inf. The message names `pass`, the first bad
+// index and its value, the vertex and component when `floatsPerVertex` > 0,
+// and how many floats are bad, e.g. "GPU pass terms (instance 0) wrote a
+// non-finite value: float 0 of 6546 is nan (vertex 0, component 0 of 2);
+// 3273 non-finite floats in all (a NaN or Inf among the pass's inputs?)".
+void checkFinite(const Buffer& buffer, std::size_t floatCount, std::string_view pass,
+                 std::size_t floatsPerVertex = 0);
+
+// The same, only when context.checkFinite().
+inline void checkFinite(const Context& context, const Buffer& buffer, std::size_t floatCount,
+                        std::string_view pass, std::size_t floatsPerVertex = 0) {
+  if (context.checkFinite()) checkFinite(buffer, floatCount, pass, floatsPerVertex);
+}
+
+}  // namespace locshade::gpu
