@@ -13,6 +13,7 @@ endif()
 option(LOCSHADE_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 option(LOCSHADE_TESTS "Build the GoogleTest suite" ON)
 option(LOCSHADE_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(LOCSHADE_BENCH "Build the benchmarks (bench/)" ON)
 
 find_package(Vulkan REQUIRED COMPONENTS glslangValidator)
 find_package(glm REQUIRED)
@@ -37,9 +38,20 @@ include(cmake/modules.cmake)
 add_subdirectory(shaders)
 add_subdirectory(engine)
 add_subdirectory(cli)
+if(LOCSHADE_BENCH)
+  add_subdirectory(bench)
+endif()
 
 if(LOCSHADE_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
+
+# --- fuzzing (scripts/fuzz.sh): libFuzzer targets in tests/fuzz, clang only ---
+option(LOCSHADE_FUZZ "Build the libFuzzer targets (clang; ASan + UBSan)" OFF)
+if(LOCSHADE_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
+endif()
+# --- end fuzzing ---

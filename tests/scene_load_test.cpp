@@ -9,6 +9,7 @@
 #include <cstring>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -552,6 +553,52 @@ TEST(SceneLoad, SymlinkPointingOutIsRefused) {
   EXPECT_NO_THROW(load(externalBufferGltf(root / "asset", "inside.bin")));
 }
 
+// ---- loadFromMemory ----------------------------------------------------------
+
+std::vector<unsigned char> readBytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(SceneLoad, FromMemoryMatchesLoadingTheFile) {
+  for (const char* path : {"BoxAnimated/BoxAnimated.glb", "SimpleSkin/SimpleSkin.gltf"}) {
+    SCOPED_TRACE(path);
+    const Scene fromFile = load(locshade::testing::asset(path));
+    const Scene fromMemory =
+        locshade::scene::loadFromMemory(readBytes(locshade::testing::asset(path)), "mem.glb");
+    EXPECT_EQ(fromMemory.source, fs::path("mem.glb"));
+    ASSERT_EQ(fromMemory.meshes.size(), fromFile.meshes.size());
+    for (std::size_t m = 0; m < fromFile.meshes.size(); ++m) {
+      ASSERT_EQ(fromMemory.meshes[m].primitives.size(), fromFile.meshes[m].primitives.size());
+      for (std::size_t p = 0; p < fromFile.meshes[m].primitives.size(); ++p) {
+        EXPECT_EQ(fromMemory.meshes[m].primitives[p].positions,
+                  fromFile.meshes[m].primitives[p].positions);
+        EXPECT_EQ(fromMemory.meshes[m].primitives[p].indices,
+                  fromFile.meshes[m].primitives[p].indices);
+      }
+    }
+    EXPECT_EQ(fromMemory.instances.size(), fromFile.instances.size());
+    EXPECT_EQ(fromMemory.animations.size(), fromFile.animations.size());
+  }
+}
+
+TEST(SceneLoad, FromMemoryResolvesUrisOnlyInItsFolder) {
+  const auto dir = locshade::testing::tempDir();
+  writeBin(dir / "data.bin");
+  const std::string text = triangleBuilder().finish("data.bin").dump();
+  const std::vector<unsigned char> bytes(text.begin(), text.end());
+  EXPECT_EQ(locshade::scene::loadFromMemory(bytes, "mem.gltf", dir).instances.size(), 1u);
+  try {
+    locshade::scene::loadFromMemory(bytes, "mem.gltf");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(e.kind(), Error::Kind::InvalidInput);
+    EXPECT_NE(message.find("mem.gltf"), std::string::npos) << message;
+    EXPECT_NE(message.find("no asset folder"), std::string::npos) << message;
+  }
+}
+
 TEST(SceneLoad, MissingMainFileIsARuntimeError) {
   try {
     load(locshade::testing::tempDir() / "absent.gltf");
@@ -584,6 +631,21 @@ TEST(SceneLoad, HugeAccessorCountOverrunsItsView) {
   json doc = triangleBuilder().finish();
   doc["accessors"][0]["count"] = std::uint64_t{1} << 62;
   expectError(doc, "count 4611686018427387904 at byteOffset 0 (stride 12) overruns bufferView 0");
+}
+
+// Found by fuzzing (tests/fuzz/crashes/gltf/oom-zero-filled-accessors.gltf):
+// accessors without a bufferView read as zeros, so 541 bytes asked for ~8 GiB.
+TEST(SceneLoad, ZeroFilledAccessorsOverTheTotalCapAreAnError) {
+  constexpr std::size_t kCount = 44739240;  // VEC3: 134217720 values, just under the cap
+  static_assert(kCount * 3 <= locshade::scene::kMaxAccessorValues);
+  json doc = {{"asset", {{"version", "2.0"}}}};
+  for (int i = 0; i < 4; ++i) {
+    doc["accessors"].push_back({{"componentType", kFloat}, {"count", kCount}, {"type", "VEC3"}});
+    doc["meshes"].push_back({{"primitives", {{{"attributes", {{"POSITION", i}}}}}}});
+    doc["nodes"].push_back({{"mesh", i}});
+  }
+  doc["scenes"] = {{{"nodes", {0, 1, 2, 3}}}};
+  expectError(doc, "accessors[1]: count 44739240: the accessors without a bufferView declare over");
 }
 
 TEST(SceneLoad, BufferViewBeyondItsBufferIsAnError) {

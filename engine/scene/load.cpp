@@ -4,6 +4,7 @@
 #include <array>
 #include <cstring>
 #include <exception>
+#include <span>
 #include <string_view>
 
 #include "error.h"
@@ -36,7 +37,7 @@ std::vector<unsigned char> readMainFile(const fs::path& file, const std::string&
   return bytes;
 }
 
-bool isGlb(const std::vector<unsigned char>& bytes) {
+bool isGlb(std::span<const unsigned char> bytes) {
   return bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
 }
 
@@ -57,7 +58,7 @@ std::string trimmed(std::string text) {
 // are captured undecoded. Its err text on success is ignored: it also flags
 // valid files (a skin without inverseBindMatrices), and every field we use is
 // checked again by the conversion.
-tinygltf::Model parseModel(const std::vector<unsigned char>& bytes, const std::string& name,
+tinygltf::Model parseModel(std::span<const unsigned char> bytes, const std::string& name,
                            detail::FileGate& gate) {
   tinygltf::TinyGLTF loader;
   loader.SetFsCallbacks(detail::gateCallbacks(gate));
@@ -79,9 +80,12 @@ tinygltf::Model parseModel(const std::vector<unsigned char>& bytes, const std::s
   return model;
 }
 
-void checkShape(const std::vector<unsigned char>& bytes, const std::string& name) {
-  const std::span<const unsigned char> all(bytes);
-  if (auto problem = detail::jsonShapeProblem(isGlb(bytes) ? detail::glbJsonChunk(all) : all)) {
+void checkShape(std::span<const unsigned char> bytes, const std::string& name) {
+  if (bytes.size() > kMaxFileBytes) {
+    throw Error(name + ": is " + std::to_string(bytes.size()) + " bytes, over the cap of " +
+                std::to_string(kMaxFileBytes));
+  }
+  if (auto problem = detail::jsonShapeProblem(isGlb(bytes) ? detail::glbJsonChunk(bytes) : bytes)) {
     throw Error(name + ": " + *problem);
   }
 }
@@ -97,6 +101,7 @@ void checkRequiredExtensions(const LoadContext& ctx) {
 
 Scene convert(const LoadContext& ctx, const fs::path& file) {
   checkRequiredExtensions(ctx);
+  detail::checkAccessorTotal(ctx);
   for (std::size_t i = 0; i < ctx.model.bufferViews.size(); ++i) {
     detail::bufferViewBytes(ctx, static_cast<int>(i), "bufferViews");
   }
@@ -116,6 +121,14 @@ Scene convert(const LoadContext& ctx, const fs::path& file) {
   return scene;
 }
 
+// The shared path of load and loadFromMemory: `gate` holds the folder.
+Scene loadBytes(std::span<const unsigned char> bytes, const std::string& name,
+                detail::FileGate& gate, const fs::path& source) {
+  const tinygltf::Model model = parseModel(bytes, name, gate);
+  const LoadContext ctx{model, name, gate.refusals};
+  return convert(ctx, source);
+}
+
 }  // namespace
 
 Scene load(const fs::path& file) {
@@ -128,9 +141,20 @@ Scene load(const fs::path& file) {
   } catch (const fs::filesystem_error& e) {
     throw Error(name + ": cannot resolve its folder: " + e.what(), Error::Kind::Runtime);
   }
-  const tinygltf::Model model = parseModel(bytes, name, gate);
-  const LoadContext ctx{model, name, gate.refusals};
-  return convert(ctx, file);
+  return loadBytes(bytes, name, gate, file);
+}
+
+Scene loadFromMemory(std::span<const unsigned char> bytes, const std::string& name,
+                     const fs::path& folder) {
+  checkShape(bytes, name);
+  detail::FileGate gate;
+  try {
+    gate = detail::makeFolderGate(folder);
+  } catch (const fs::filesystem_error& e) {
+    throw Error(name + ": cannot resolve the folder " + folder.string() + ": " + e.what(),
+                Error::Kind::Runtime);
+  }
+  return loadBytes(bytes, name, gate, name);
 }
 
 }  // namespace locshade::scene

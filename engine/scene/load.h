@@ -4,6 +4,8 @@
 // are read only from inside the asset's own folder.
 #include <cstdint>
 #include <filesystem>
+#include <span>
+#include <string>
 
 #include "scene/scene.h"
 
@@ -45,12 +47,25 @@ namespace locshade::scene {
 // read). Never prints. Assumes a little-endian host, as glTF data is.
 Scene load(const std::filesystem::path& file);
 
+// The same load from bytes in memory (load(file) is this on the file's bytes
+// and folder; .gltf and .glb told apart by the magic). `name` stands for the
+// file in messages and becomes Scene::source. External URIs resolve inside
+// `folder` under the containment rules above; with an empty folder every
+// external URI is refused (data: URIs and the GLB BIN chunk still load).
+// Throws as load; Kind::Runtime when `folder` cannot be resolved.
+Scene loadFromMemory(std::span<const unsigned char> bytes, const std::string& name,
+                     const std::filesystem::path& folder = {});
+
 // Caps that keep a hostile file from exhausting memory.
 inline constexpr std::uint64_t kMaxFileBytes = std::uint64_t{1} << 30;  // any file read: 1 GiB
 inline constexpr std::uint64_t kMaxJsonStringBytes = std::uint64_t{1}
                                                      << 29;  // a data: URI: 512 MiB
 inline constexpr int kMaxJsonDepth = 128;  // nested arrays/objects (tinygltf recurses)
 inline constexpr std::uint64_t kMaxAccessorValues = std::uint64_t{1} << 27;  // count * components
-inline constexpr std::uint64_t kMaxImagePixels = std::uint64_t{1} << 26;     // e.g. 8192 x 8192
+// The sum of count * components over every accessor decoded in one load (an
+// accessor read twice counts twice): accessors without a bufferView read as
+// zeros, so without it a few hundred bytes of JSON could ask for gigabytes.
+inline constexpr std::uint64_t kMaxTotalAccessorValues = kMaxAccessorValues;
+inline constexpr std::uint64_t kMaxImagePixels = std::uint64_t{1} << 26;  // e.g. 8192 x 8192
 
 }  // namespace locshade::scene

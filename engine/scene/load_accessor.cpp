@@ -275,6 +275,24 @@ std::span<const unsigned char> bufferViewBytes(const LoadContext& ctx, int index
   return {view.data, static_cast<std::size_t>(view.length)};
 }
 
+void checkAccessorTotal(const LoadContext& ctx) {
+  std::uint64_t total = 0;
+  for (std::size_t i = 0; i < ctx.model.accessors.size(); ++i) {
+    const auto& a = ctx.model.accessors[i];
+    const auto components = static_cast<std::uint64_t>(typeComponents(a.type));
+    // Views bound the others (readAccessor checks their ranges); an unknown
+    // type fails when the accessor is read.
+    if (a.bufferView != -1 || components == 0) continue;
+    if (a.count > (kMaxTotalAccessorValues - total) / components) {
+      ctx.fail(item("accessors", i), "count " + std::to_string(a.count) +
+                                         ": the accessors without a bufferView declare over " +
+                                         std::to_string(kMaxTotalAccessorValues) +
+                                         " zero values in all");
+    }
+    total += a.count * components;
+  }
+}
+
 AccessorValues readAccessor(const LoadContext& ctx, int index, const std::string& where, int type,
                             ComponentRule rule) {
   const std::size_t i = ctx.ref(index, ctx.model.accessors.size(), where, "accessors");
@@ -294,6 +312,11 @@ AccessorValues readAccessor(const LoadContext& ctx, int index, const std::string
     ctx.fail(name, "count " + std::to_string(a.count) + " exceeds the cap of " +
                        std::to_string(kMaxAccessorValues) + " values");
   }
+  if (a.count * components > kMaxTotalAccessorValues - ctx.accessorValues) {
+    ctx.fail(name, "count " + std::to_string(a.count) + ": the accessors would decode over " +
+                       std::to_string(kMaxTotalAccessorValues) + " values in all");
+  }
+  ctx.accessorValues += a.count * components;
   out.values.assign(a.count * components, 0.0);
   if (dense.first != nullptr) {
     readElements(dense.first, dense.stride, out.count, out.components, a.componentType,

@@ -34,11 +34,17 @@ struct AccessorValues {
 std::span<const unsigned char> bufferViewBytes(const LoadContext& ctx, int index,
                                                const std::string& where);
 
+// Checks, before anything is decoded, that the accessors without a
+// bufferView (zeros, then sparse values) hold at most kMaxTotalAccessorValues
+// values in all.
+void checkAccessorTotal(const LoadContext& ctx);
+
 // Decodes accessor `index`, referenced from field `where` (e.g.
 // "meshes[0].primitives[1].attributes.POSITION"). `type` is a TINYGLTF_TYPE_*
 // or kAnyOutputType. Throws on a bad reference, type, component type, byte
 // range (64-bit, overflow-safe, byteStride honoured), sparse index (must be
-// in range and strictly increasing), over kMaxAccessorValues values, or a
+// in range and strictly increasing), over kMaxAccessorValues values (or
+// kMaxTotalAccessorValues with those decoded before, counted in ctx), or a
 // non-finite float. A missing bufferView reads as zeros (then sparse applies).
 AccessorValues readAccessor(const LoadContext& ctx, int index, const std::string& where, int type,
                             ComponentRule rule);

@@ -14,6 +14,8 @@ struct LoadContext {
   const tinygltf::Model& model;
   std::string file;                   // as the caller named it, for messages
   std::vector<std::string> refusals;  // why external URIs were refused (see FileGate)
+  // Values decoded so far by readAccessor, held under kMaxTotalAccessorValues.
+  mutable std::uint64_t accessorValues = 0;
 
   // Throws locshade::Error "<file>: <where>: <what>".
   [[noreturn]] void fail(const std::string& where, const std::string& what) const;

@@ -80,6 +80,7 @@ std::optional<fs::path> resolve(FileGate& gate, const std::string& joined) {
     gate.refusals.push_back("refused '" + uri + "': " + why);
     return std::nullopt;
   };
+  if (gate.folder.empty()) return refuse("no asset folder (loaded from memory)");
   if (auto why = lexicalRefusal(uri)) return refuse(*why);
   std::error_code ec;
   const fs::path real = fs::canonical(gate.folder / uri, ec);
@@ -140,8 +141,13 @@ bool readRegularFile(const fs::path& path, std::uint64_t cap, bool followLinks,
 }
 
 FileGate makeGate(const fs::path& file) {
+  return makeFolderGate(fs::absolute(file).parent_path());
+}
+
+FileGate makeFolderGate(const fs::path& folder) {
   FileGate gate;
-  gate.folder = fs::canonical(fs::absolute(file).parent_path());
+  if (folder.empty()) return gate;
+  gate.folder = fs::canonical(fs::absolute(folder));
   gate.baseDir = gate.folder.string();
   if (gate.baseDir.empty() || gate.baseDir.back() != '/') gate.baseDir += '/';
   return gate;

@@ -19,13 +19,16 @@ bool readRegularFile(const std::filesystem::path& path, std::uint64_t cap, bool 
 
 // The folder external URIs must resolve into.
 struct FileGate {
-  std::filesystem::path folder;       // canonical asset folder
-  std::string baseDir;                // folder with a trailing '/', tinygltf's base_dir
+  std::filesystem::path folder;       // canonical asset folder; empty: refuse every URI
+  std::string baseDir;                // folder with a trailing '/', tinygltf's base_dir ("")
   std::vector<std::string> refusals;  // "refused '<uri>': <why>", one per refusal
 };
 
 // A gate for the folder holding `file` (the folder must exist).
 FileGate makeGate(const std::filesystem::path& file);
+// A gate for `folder` (which must exist); an empty folder gives a gate that
+// refuses every URI.
+FileGate makeFolderGate(const std::filesystem::path& folder);
 
 // tinygltf callbacks bound to `gate` (which must outlive the load): FileExists
 // and ReadWholeFile accept only contained regular files under kMaxFileBytes,
