@@ -4,9 +4,13 @@ add_executable(locshade-bench-strokes
   bench_common.cpp
   bench_meshes.cpp
   bench_pipeline.cpp
+  bench_loop.cpp
   bench_plot.cpp)
 target_include_directories(locshade-bench-strokes PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(locshade-bench-strokes PRIVATE locshade_engine locshade_oiio CLI11::CLI11
-  Threads::Threads)
+locshade_add_shaders(locshade_bench_shaders rbf_eval_ssbo.comp)
+target_link_libraries(locshade-bench-strokes PRIVATE locshade_engine locshade_bench_shaders
+  locshade_oiio CLI11::CLI11 Threads::Threads)
 target_compile_definitions(locshade-bench-strokes PRIVATE
   LOCSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The yardstick loop: sqrt without errno, so the compiler vectorises it.
+set_source_files_properties(bench_loop.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)

@@ -4,13 +4,12 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <thread>
 
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "error.h"
 #include "shaders/layout.h"
-#include "shaders/rbf_eval_comp.h"
+#include "shaders/rbf_eval_ssbo_comp.h"
 
 namespace locshade::bench {
 
@@ -84,42 +83,36 @@ double maxResidual(const edit::RbfFit& fit, std::span<const edit::ConstraintPoin
 
 GpuEvaluator::GpuEvaluator(gpu::Context& context)
     : context_(context),
-      rbf_(context, locshade_spv_rbf_eval_comp, 4, sizeof(layout::RbfPush), "bench rbf_eval") {}
+      pass_(context),
+      ssbo_(context, locshade_spv_rbf_eval_ssbo_comp, 4, sizeof(layout::RbfPush),
+            "bench rbf_eval_ssbo") {}
 
 void GpuEvaluator::evaluate(const gpu::Buffer& positions, const glm::dmat4& model,
                             const edit::RbfFit& fit, std::span<const glm::uvec2> targets,
                             gpu::Buffer& out, std::uint32_t columns, std::uint32_t column) {
-  std::vector<glm::vec4> centres(fit.centres.size());
-  for (std::size_t i = 0; i < centres.size(); ++i)
-    centres[i] =
-        glm::vec4(glm::vec3(fit.centres[i] - fit.centre), static_cast<float>(fit.weights[i]));
-  gpu::Buffer centreBuffer = uploadBuffer(context_, std::span<const glm::vec4>(centres), "centres");
-  gpu::Buffer targetBuffer = uploadBuffer(context_, targets, "targets");
-  layout::RbfPush push{};
-  push.model = glm::mat4(glm::translate(glm::dmat4(1.0), -fit.centre) * model);
-  push.poly = glm::vec4(fit.polyCentred);
-  push.counts = glm::uvec4(static_cast<std::uint32_t>(targets.size()),
-                           static_cast<std::uint32_t>(centres.size()), column, columns);
-  const std::uint32_t invocations = gpu::groupsFor(targets.size(), layout::kRbfPointsPerInvocation);
-  context_.submit([&](VkCommandBuffer cb) {
-    rbf_.dispatch(cb, {&positions, &targetBuffer, &centreBuffer, &out}, &push,
-                  gpu::groupsFor(invocations, layout::kGroupSize));
-    gpu::passBarrier(cb);
-  });
+  pass_.evaluate(positions, model, fit, targets, out, columns, column);
 }
 
 void GpuEvaluator::dispatch(const gpu::Buffer& positions, const gpu::Buffer& targets,
-                            const gpu::Buffer& centres, gpu::Buffer& out, const glm::mat4& model,
-                            const glm::vec4& poly, std::uint32_t targetCount,
-                            std::uint32_t centreCount) {
+                            const replay::RbfCentres& centres, gpu::Buffer& out,
+                            const glm::mat4& model, std::uint32_t targetCount) {
+  context_.submit([&](VkCommandBuffer cb) {
+    pass_.record(cb, positions, glm::dmat4(model), targets, targetCount, centres, out, 1, 0);
+  });
+}
+
+void GpuEvaluator::dispatchSsbo(const gpu::Buffer& positions, const gpu::Buffer& targets,
+                                const gpu::Buffer& centres, gpu::Buffer& out,
+                                const glm::mat4& model, const glm::vec4& poly,
+                                std::uint32_t targetCount, std::uint32_t centreCount) {
   layout::RbfPush push{};
   push.model = model;
   push.poly = poly;
   push.counts = glm::uvec4(targetCount, centreCount, 0u, 1u);
   const std::uint32_t invocations = gpu::groupsFor(targetCount, layout::kRbfPointsPerInvocation);
   context_.submit([&](VkCommandBuffer cb) {
-    rbf_.dispatch(cb, {&positions, &targets, &centres, &out}, &push,
-                  gpu::groupsFor(invocations, layout::kGroupSize));
+    ssbo_.dispatch(cb, {&positions, &targets, &centres, &out}, &push,
+                   gpu::groupsFor(invocations, layout::kGroupSize));
     gpu::passBarrier(cb);
   });
 }
@@ -238,63 +231,6 @@ std::vector<edit::ConstraintPoint> farthestSubset(std::span<const edit::Constrai
     if (best < 0.0) break;
   }
   return out;
-}
-
-namespace {
-
-// Points [begin, end): 8 at a time against every centre (the shader's
-// register blocking), so the compiler vectorises across points without
-// reassociating any sum; built for AVX2 where the CPU has it (lavapipe's
-// JIT uses 256-bit vectors too) and for baseline x86-64 otherwise.
-__attribute__((target_clones("avx2", "default"))) void sumRange(const glm::vec3* points,
-                                                                const glm::vec4* centres,
-                                                                std::size_t centreCount, float* out,
-                                                                std::size_t begin,
-                                                                std::size_t end) {
-  constexpr std::size_t kBlock = 8;
-  std::size_t i = begin;
-  for (; i + kBlock <= end; i += kBlock) {
-    float px[kBlock], py[kBlock], pz[kBlock], sum[kBlock];
-    for (std::size_t k = 0; k < kBlock; ++k) {
-      px[k] = points[i + k].x;
-      py[k] = points[i + k].y;
-      pz[k] = points[i + k].z;
-      sum[k] = 0.0f;
-    }
-    for (std::size_t j = 0; j < centreCount; ++j) {
-      const glm::vec4 c = centres[j];
-      for (std::size_t k = 0; k < kBlock; ++k) {
-        const float dx = px[k] - c.x, dy = py[k] - c.y, dz = pz[k] - c.z;
-        sum[k] += c.w * std::sqrt(dx * dx + dy * dy + dz * dz);
-      }
-    }
-    for (std::size_t k = 0; k < kBlock; ++k) out[i + k] = sum[k];
-  }
-  for (; i < end; ++i) {
-    float sum = 0.0f;
-    for (std::size_t j = 0; j < centreCount; ++j) {
-      const glm::vec4 c = centres[j];
-      const float dx = points[i].x - c.x, dy = points[i].y - c.y, dz = points[i].z - c.z;
-      sum += c.w * std::sqrt(dx * dx + dy * dy + dz * dz);
-    }
-    out[i] = sum;
-  }
-}
-
-}  // namespace
-
-void cpuSumFp32(std::span<const glm::vec3> points, std::span<const glm::vec4> centres,
-                std::span<float> out, unsigned threads) {
-  threads = std::max(1u, threads);
-  const std::size_t n = points.size();
-  const auto work = [&](std::size_t begin, std::size_t end) {
-    sumRange(points.data(), centres.data(), centres.size(), out.data(), begin, end);
-  };
-  std::vector<std::thread> pool;
-  for (unsigned k = 1; k < threads; ++k)
-    pool.emplace_back(work, n * k / threads, n * (k + 1) / threads);
-  work(0, n / threads);
-  for (std::thread& th : pool) th.join();
 }
 
 }  // namespace locshade::bench

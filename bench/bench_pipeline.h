@@ -22,12 +22,13 @@
 #include "gpu/context.h"
 #include "gpu/pipeline.h"
 #include "mesh/topology.h"
+#include "replay/rbf_pass.h"
 
 namespace locshade::bench {
 
-// The GPU evaluation of a fit, as the editor does it: centres (relative to
-// the fit's centre, in double) and targets uploaded to fresh buffers, one
-// dispatch of rbf_eval, one submit + wait.
+// The GPU evaluation of a fit, as the editor does it (replay::RbfPass:
+// centres in uniform-buffer chunks, targets uploaded to fresh buffers, one
+// submit + wait), and the storage-buffer shader it replaced, for comparison.
 class GpuEvaluator {
  public:
   explicit GpuEvaluator(gpu::Context& context);
@@ -38,16 +39,23 @@ class GpuEvaluator {
   void evaluate(const gpu::Buffer& positions, const glm::dmat4& model, const edit::RbfFit& fit,
                 std::span<const glm::uvec2> targets, gpu::Buffer& out, std::uint32_t columns = 1,
                 std::uint32_t column = 0);
-  // The dispatch alone on buffers already uploaded (record + submit + wait):
-  // centres as vec4(x − origin, w), targets as above, u = model · p.
+  // The editor's dispatches alone on buffers already uploaded (record +
+  // submit + wait); u = model · p, one column.
   void dispatch(const gpu::Buffer& positions, const gpu::Buffer& targets,
-                const gpu::Buffer& centres, gpu::Buffer& out, const glm::mat4& model,
-                const glm::vec4& poly, std::uint32_t targetCount, std::uint32_t centreCount);
+                const replay::RbfCentres& centres, gpu::Buffer& out, const glm::mat4& model,
+                std::uint32_t targetCount);
+  // The same with bench/rbf_eval_ssbo.comp: centres as vec4(x − origin, w)
+  // in a storage buffer, one dispatch.
+  void dispatchSsbo(const gpu::Buffer& positions, const gpu::Buffer& targets,
+                    const gpu::Buffer& centres, gpu::Buffer& out, const glm::mat4& model,
+                    const glm::vec4& poly, std::uint32_t targetCount, std::uint32_t centreCount);
+  const replay::RbfPass& pass() const { return pass_; }
   gpu::Context& context() { return context_; }
 
  private:
   gpu::Context& context_;
-  gpu::ComputePipeline rbf_;
+  replay::RbfPass pass_;
+  gpu::ComputePipeline ssbo_;
 };
 
 // What a stroke reads: the welded graph, posed positions, the shading term

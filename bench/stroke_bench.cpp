@@ -47,8 +47,9 @@ struct Settings {
   std::string sections = "loop,table1,full,scaling,variants";
   std::size_t table1Vertices = 300'000;
   bool quick = false;
-  double budgetMs = 4000.0;  // per measurement: fewer repetitions above it
-  std::string filter;        // only strokes whose name contains it
+  double budgetMs = 4000.0;    // per measurement: fewer repetitions above it
+  std::string filter;          // only strokes whose name contains it
+  std::string malloc = "cli";  // cli: as locshade-replay; tuned: + M_MMAP_THRESHOLD
   std::string device;
 };
 
@@ -613,9 +614,11 @@ void sweep(gpu::Context& context, GpuEvaluator& gpu, const SweepStroke& st, cons
 
 // GPU pass against a plain two-thread C++ loop over the same fp32 sum.
 void sectionLoop(gpu::Context& context, GpuEvaluator& gpu, const Settings& s, Results& results) {
-  printHeader("RBF sum: rbf_eval.comp vs a two-thread C++ loop (fp32, same points and centres)");
-  std::printf("%-16s %10s %12s %12s %12s %8s %10s\n", "points x centres", "loop 2t ms",
-              "gpu pass ms", "gpu+upload", "as editor", "ratio", "max|diff|");
+  printHeader(
+      "RBF sum: rbf_eval.comp vs a two-thread C++ loop (fp32, same points and centres); target "
+      "<= 3x");
+  std::printf("%-16s %10s %12s %12s %12s %8s %10s %12s %8s\n", "points x centres", "loop 2t ms",
+              "gpu pass ms", "gpu+upload", "as editor", "ratio", "max|diff|", "ssbo pass", "ratio");
   const std::pair<std::size_t, std::size_t> sizes[] = {
       {2011, 68}, {8001, 114}, {31921, 311}, {22318, 2940}, {128000, 1000}};
   std::mt19937 rng(7);
@@ -642,24 +645,32 @@ void sectionLoop(gpu::Context& context, GpuEvaluator& gpu, const Settings& s, Re
       fit.centres.emplace_back(c.x, c.y, c.z);
       fit.weights.push_back(c.w);
     }
-    std::vector<double> tLoop, tPass, tUpload, tEditor;
+    const replay::RbfCentres uploaded = gpu.pass().upload(fit);
+    const auto n32 = static_cast<std::uint32_t>(np);
+    std::vector<double> tLoop, tPass, tUpload, tEditor, tSsbo;
     const std::size_t reps = s.reps;
+    double diff = 0.0;
+    const auto res = out.as<float>();
+    const auto check = [&] {
+      for (std::size_t i = 0; i < np; ++i)
+        diff = std::max(diff, double(std::abs(res[i] - loopOut[i])));
+    };
     for (std::size_t r = 0; r <= reps; ++r) {
       auto t = Clock::now();
       cpuSumFp32(points, centres, loopOut, 2);
       const double loopMs = msSince(t);
       t = Clock::now();
-      gpu.dispatch(pos, tb, cb, out, glm::mat4(1.0f), glm::vec4(0.0f),
-                   static_cast<std::uint32_t>(np), static_cast<std::uint32_t>(nc));
+      gpu.dispatch(pos, tb, uploaded, out, glm::mat4(1.0f), n32);
       const double passMs = msSince(t);
+      if (r == 0) check();
       t = Clock::now();
-      {
-        gpu::Buffer cb2(context, bytes(16 * nc), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "centres");
-        cb2.write(centres.data(), 16 * nc);
-        gpu.dispatch(pos, tb, cb2, out, glm::mat4(1.0f), glm::vec4(0.0f),
-                     static_cast<std::uint32_t>(np), static_cast<std::uint32_t>(nc));
-      }
+      gpu.dispatch(pos, tb, gpu.pass().upload(fit), out, glm::mat4(1.0f), n32);
       const double uploadMs = msSince(t);
+      t = Clock::now();
+      gpu.dispatchSsbo(pos, tb, cb, out, glm::mat4(1.0f), glm::vec4(0.0f), n32,
+                       static_cast<std::uint32_t>(nc));
+      const double ssboMs = msSince(t);
+      if (r == 0) check();
       t = Clock::now();
       gpu.evaluate(pos, glm::dmat4(1.0), fit, targets, out);
       const double editorMs = msSince(t);
@@ -667,15 +678,13 @@ void sectionLoop(gpu::Context& context, GpuEvaluator& gpu, const Settings& s, Re
       tLoop.push_back(loopMs);
       tPass.push_back(passMs);
       tUpload.push_back(uploadMs);
+      tSsbo.push_back(ssboMs);
       tEditor.push_back(editorMs);
     }
-    double diff = 0.0;
-    const auto res = out.as<float>();
-    for (std::size_t i = 0; i < np; ++i)
-      diff = std::max(diff, double(std::abs(res[i] - loopOut[i])));
-    const double loop = median(tLoop), pass = median(tPass);
-    std::printf("%7zu x %-6zu %10.3f %12.3f %12.3f %12.3f %7.2fx %10.1e\n", np, nc, loop, pass,
-                median(tUpload), median(tEditor), pass / loop, diff);
+    check();
+    const double loop = median(tLoop), pass = median(tPass), ssbo = median(tSsbo);
+    std::printf("%7zu x %-6zu %10.3f %12.3f %12.3f %12.3f %7.2fx %10.1e %12.3f %7.2fx\n", np, nc,
+                loop, pass, median(tUpload), median(tEditor), pass / loop, diff, ssbo, ssbo / loop);
     Row row;
     row.section = "loop";
     row.caseName = std::to_string(np) + "x" + std::to_string(nc);
@@ -692,6 +701,9 @@ void sectionLoop(gpu::Context& context, GpuEvaluator& gpu, const Settings& s, Re
     if (results.csv) results.csv->write(row);
     row.variant = "rbf_eval-as-editor";
     row.ms.evaluation = row.ms.total = median(tEditor);
+    if (results.csv) results.csv->write(row);
+    row.variant = "rbf_eval_ssbo-pass";
+    row.ms.evaluation = row.ms.total = ssbo;
     if (results.csv) results.csv->write(row);
   }
 }
@@ -977,11 +989,19 @@ std::vector<SweepStroke> sampleStrokes(std::vector<std::unique_ptr<SceneRig>>& r
 }
 
 int run(const Settings& s) {
-  mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);  // as locshade-replay: steadier llvmpipe timings
+  // as locshade-replay (steadier llvmpipe timings). Setting it freezes glibc's
+  // mmap threshold at 128 KiB, so every large Eigen matrix of a solve is a
+  // fresh mmap whose pages fault in; "tuned" raises that threshold too.
+  mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
+  if (s.malloc == "tuned") mallopt(M_MMAP_THRESHOLD, 256 * 1024 * 1024);
   gpu::ContextOptions co;
   co.deviceName = s.device;
   gpu::Context context(co);
-  std::cout << "device: " << context.info().describe() << "\n";
+  std::cout << "device: " << context.info().describe() << "\n"
+            << "malloc: "
+            << (s.malloc == "tuned" ? "M_TRIM_THRESHOLD + M_MMAP_THRESHOLD 256 MiB"
+                                    : "M_TRIM_THRESHOLD 256 MiB (as locshade-replay)")
+            << "\n";
   std::cout << "medians in ms of n = " << s.reps << " runs after one warm-up run; fewer where "
             << s.reps << " runs would exceed " << s.budgetMs
             << " ms (n = 3 or 1), and n = 0 where one run exceeds twice that: the warm-up run "
@@ -1095,6 +1115,9 @@ int main(int argc, char** argv) {
   app.add_option("--budget-ms", s.budgetMs, "per measurement; fewer repetitions above it");
   app.add_option("--device", s.device, "Vulkan device name substring");
   app.add_option("--filter", s.filter, "only strokes whose name contains this (table1, variants)");
+  app.add_option("--malloc", s.malloc,
+                 "cli: glibc settings of locshade-replay; tuned: also M_MMAP_THRESHOLD 256 MiB")
+      ->check(CLI::IsMember({"cli", "tuned"}));
   app.add_flag("--quick", s.quick, "5 repetitions, no 1M-vertex mesh");
   CLI11_PARSE(app, argc, argv);
   if (s.quick) s.reps = std::min<std::size_t>(s.reps, 5);

@@ -76,6 +76,9 @@ struct ToonPush {
 // (register blocking: ~7x faster than one point per invocation on lavapipe,
 // see ../shared/guide/pitfalls.md).
 LOCSHADE_CONST kRbfPointsPerInvocation = 8;
+// Centres per rbf_eval dispatch: one uniform buffer of 16 KiB, the smallest
+// maxUniformBufferRange Vulkan allows, so any device takes it.
+LOCSHADE_CONST kRbfCentresPerChunk = 1024;
 
 // rbf_eval.comp push constants. Centres are uploaded relative to the fit's
 // origin (subtracted in double on the CPU) as vec4(x, y, z, weight); `model`
@@ -84,7 +87,8 @@ LOCSHADE_CONST kRbfPointsPerInvocation = 8;
 struct RbfPush {
   mat4 model;   // u = model * p: positions buffer -> world - origin
   vec4 poly;    // P(u) = poly.x + poly.y * u.x + poly.z * u.y + poly.w * u.z, u = p - origin
-  uvec4 counts; // x: target entries, y: centres, z: offset column, w: offset columns
+  uvec4 counts; // x: target entries, y: centres in this chunk, z: offset column, w: offset columns
+  uvec4 flags;  // x: 1 = add to the column's value (a chunk after the first)
 };
 
 // intensity.comp push constants: o += magnitude * (1 - smoothstep(0, radius, d)).

@@ -7,12 +7,18 @@
 // Each invocation accumulates kRbfPointsPerInvocation targets against every
 // centre it loads (register blocking); the sum runs in one fixed order, so the
 // result is bit-identical run to run.
+//
+// The centres come in chunks of kRbfCentresPerChunk through a uniform buffer:
+// llvmpipe reads a storage buffer one lane at a time behind a branch but
+// gathers a uniform buffer, ~4.5x faster for this loop (bench/, section
+// "loop"). A fit with more centres runs one dispatch per chunk; every chunk
+// after the first adds its sum to the column (flags.x = 1, poly = 0).
 #include "common.glsl"
 layout(local_size_x = 64) in;
 
 layout(std430, binding = 0) readonly buffer Pos { float pos[]; };
 layout(std430, binding = 1) readonly buffer Targets { uvec2 targets[]; };
-layout(std430, binding = 2) readonly buffer Centres { vec4 centres[]; };
+layout(std140, binding = 2) uniform Centres { vec4 centres[kRbfCentresPerChunk]; };
 layout(std430, binding = 3) buffer Offsets { float offsets[]; };
 layout(push_constant) uniform Push { RbfPush pc; };
 
@@ -29,14 +35,17 @@ void main() {
     u[j] = (pc.model * vec4(LOAD3(pos, targets[k].y), 1.0)).xyz;
     sum[j] = 0.0;
   }
-  for (uint i = 0u; i < pc.counts.y; ++i) {
+  uint n = min(pc.counts.y, kRbfCentresPerChunk);
+  for (uint i = 0u; i < n; ++i) {
     vec4 c = centres[i];
     for (uint j = 0u; j < K; ++j) sum[j] += c.w * length(u[j] - c.xyz);
   }
   for (uint j = 0u; j < K; ++j) {
     uint k = first + j;
     if (k >= count) break;
-    float p = pc.poly.x + dot(pc.poly.yzw, u[j]);
-    offsets[targets[k].x * pc.counts.w + pc.counts.z] = sum[j] + p;
+    uint at = targets[k].x * pc.counts.w + pc.counts.z;
+    float v = sum[j] + (pc.poly.x + dot(pc.poly.yzw, u[j]));
+    if (pc.flags.x != 0u) v += offsets[at];
+    offsets[at] = v;
   }
 }

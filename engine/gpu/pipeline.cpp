@@ -87,9 +87,9 @@ ShaderModule::~ShaderModule() {
 
 ComputePipeline::ComputePipeline(Context& context, std::span<const std::uint32_t> spirv,
                                  std::uint32_t bindings, std::uint32_t pushBytes,
-                                 const std::string& name)
+                                 const std::string& name, std::uint32_t uniformMask)
     : context_(context),
-      layout_(context, bindings, pushBytes, VK_SHADER_STAGE_COMPUTE_BIT),
+      layout_(context, bindings, pushBytes, VK_SHADER_STAGE_COMPUTE_BIT, uniformMask),
       pushBytes_(pushBytes) {
   ShaderModule module(context.device(), spirv);
   VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};

@@ -62,8 +62,10 @@ class ShaderModule {
 
 class ComputePipeline {
  public:
+  // uniformMask: as for PipelineLayout (bit i: binding i is a uniform buffer).
   ComputePipeline(Context& context, std::span<const std::uint32_t> spirv, std::uint32_t bindings,
-                  std::uint32_t pushBytes, const std::string& name = {});
+                  std::uint32_t pushBytes, const std::string& name = {},
+                  std::uint32_t uniformMask = 0);
   ~ComputePipeline();
   ComputePipeline(const ComputePipeline&) = delete;
   ComputePipeline& operator=(const ComputePipeline&) = delete;

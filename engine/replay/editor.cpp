@@ -16,11 +16,11 @@
 #include "gpu/finite.h"
 #include "gpu/pipeline.h"
 #include "mesh/bvh.h"
+#include "replay/rbf_pass.h"
 #include "scene/pose.h"
 #include "shaders/blend_comp.h"
 #include "shaders/intensity_comp.h"
 #include "shaders/layout.h"
-#include "shaders/rbf_eval_comp.h"
 #include "shaders/scatter_comp.h"
 #include "shaders/smooth_comp.h"
 
@@ -87,7 +87,8 @@ struct Editor::Impl {
       topologies;                                       // per (mesh, prim)
   std::vector<std::unique_ptr<EditedInstance>> edited;  // per instance
 
-  gpu::ComputePipeline rbf, intensity, smooth, scatter, blend;
+  RbfPass rbf;
+  gpu::ComputePipeline intensity, smooth, scatter, blend;
 
   // The pose the renderer's compute passes last ran at, and BVHs built on it.
   std::vector<std::uint32_t> lastRegion;  // glTF vertices the last stroke could write
@@ -102,7 +103,7 @@ struct Editor::Impl {
         options(o),
         log(*s.log),
         scene(*s.scene),
-        rbf(c, locshade_spv_rbf_eval_comp, 4, sizeof(layout::RbfPush), "rbf_eval"),
+        rbf(c),
         intensity(c, locshade_spv_intensity_comp, 2, sizeof(layout::IntensityPush), "intensity"),
         smooth(c, locshade_spv_smooth_comp, 5, sizeof(layout::SmoothPush), "smooth"),
         scatter(c, locshade_spv_scatter_comp, 3, sizeof(layout::ScatterPush), "scatter"),
@@ -424,28 +425,10 @@ struct Editor::Impl {
             static_cast<float>(edit::evaluateRbf(fit, pos.at(t.y)));
       return;
     }
-    std::vector<glm::vec4> centres(fit.centres.size());
-    for (std::size_t i = 0; i < centres.size(); ++i)
-      centres[i] =
-          glm::vec4(glm::vec3(fit.centres[i] - fit.centre), static_cast<float>(fit.weights[i]));
-    gpu::Buffer centreBuffer =
-        uploadBuffer(context, std::span<const glm::vec4>(centres), "centres");
-    gpu::Buffer targetBuffer = uploadBuffer(context, targets, "targets");
     const render::InstanceBuffers& b = renderer.gpuScene().instances()[instance];
     glm::dmat4 model(1.0);
     if (!b.deforms()) model = positions(instance).transform;
-    layout::RbfPush push{};
-    push.model = glm::mat4(glm::translate(glm::dmat4(1.0), -fit.centre) * model);
-    push.poly = glm::vec4(fit.polyCentred);
-    push.counts = glm::uvec4(static_cast<std::uint32_t>(targets.size()),
-                             static_cast<std::uint32_t>(centres.size()), column, columnsCount);
-    const std::uint32_t invocations =
-        gpu::groupsFor(targets.size(), layout::kRbfPointsPerInvocation);
-    context.submit([&](VkCommandBuffer cb) {
-      rbf.dispatch(cb, {&b.shadedPos(), &targetBuffer, &centreBuffer, &keys}, &push,
-                   gpu::groupsFor(invocations, layout::kGroupSize));
-      gpu::passBarrier(cb);
-    });
+    rbf.evaluate(b.shadedPos(), model, fit, targets, keys, columnsCount, column);
     gpu::checkFinite(context, keys, keys.size() / sizeof(float),
                      "rbf_eval (instance " + std::to_string(instance) + ")", columnsCount);
   }
