@@ -1,9 +1,22 @@
 #!/usr/bin/env bash
-# The whole test suite: installs what is missing, builds with warnings as
-# errors, runs every CTest test (GPU suites under the Khronos validation
-# layer in core, synchronization and GPU-assisted modes).
+# The whole test suite, in three stages (each fails the script on any error):
+#  1. install what is missing, build with warnings as errors into ./build, and
+#     run every CTest test (GPU suites under the Khronos validation layer in
+#     core, synchronization and GPU-assisted modes);
+#  2. the same suite built with AddressSanitizer + UBSan (scripts/sanitize.sh,
+#     CMake preset `asan`, into ./build-asan);
+#  3. fuzzing, time-boxed: replays the saved corpus and every past crash, then
+#     fuzzes each target for 60 s (scripts/fuzz.sh, into ./build-fuzz).
+# Usage: scripts/test.sh [--quick]   (--quick: stage 1 only)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+quick=0
+for arg in "$@"; do
+  case "$arg" in
+    --quick) quick=1 ;;
+    *) echo "usage: scripts/test.sh [--quick]" >&2; exit 2 ;;
+  esac
+done
 bash scripts/install-deps.sh
 bash scripts/build.sh
 # Keep Mesa's shader cache inside the build folder (tests must not write
@@ -11,3 +24,9 @@ bash scripts/build.sh
 export MESA_SHADER_CACHE_DIR="$PWD/build/mesa-cache"
 export GLIBC_TUNABLES=glibc.malloc.trim_threshold=268435456
 ctest --test-dir build --output-on-failure -j2 --timeout 600
+if [ "$quick" = 1 ]; then exit 0; fi
+unset GLIBC_TUNABLES
+echo "== test.sh: the suite under AddressSanitizer + UBSan"
+bash scripts/sanitize.sh
+echo "== test.sh: fuzzing (60 s per target)"
+bash scripts/fuzz.sh 60
