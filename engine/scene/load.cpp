@@ -49,9 +49,9 @@ std::string trimmed(std::string text) {
 
 [[noreturn]] void parseFailed(const std::string& name, const std::string& err,
                               const detail::FileGate& gate) {
-  std::string message = name + ": " + (err.empty() ? "not a valid glTF file" : trimmed(err));
+  std::string message = err.empty() ? "not a valid glTF file" : trimmed(err);
   for (const auto& refusal : gate.refusals) message += "; " + refusal;
-  throw Error(message);
+  throw Error(name + ": " + detail::abbreviated(message));  // tinygltf quotes a data: URI whole
 }
 
 // tinygltf parses the JSON and reads external files through `gate`; images
@@ -84,6 +84,10 @@ void checkShape(std::span<const unsigned char> bytes, const std::string& name) {
   if (bytes.size() > kMaxFileBytes) {
     throw Error(name + ": is " + std::to_string(bytes.size()) + " bytes, over the cap of " +
                 std::to_string(kMaxFileBytes));
+  }
+  // The GLB container first: tinygltf trusts its chunk lengths (see glbLayoutProblem).
+  if (isGlb(bytes)) {
+    if (auto problem = detail::glbLayoutProblem(bytes)) throw Error(name + ": " + *problem);
   }
   if (auto problem = detail::jsonShapeProblem(isGlb(bytes) ? detail::glbJsonChunk(bytes) : bytes)) {
     throw Error(name + ": " + *problem);

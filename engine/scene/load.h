@@ -23,7 +23,8 @@ namespace locshade::scene {
 //   depth-first in children order, then primitive order.
 // - normals: NORMAL normalised, or area-weighted from the triangles when
 //   absent; a zero-length normal (given, or a vertex on no triangle or only
-//   degenerate ones) becomes (0, 0, 1).
+//   degenerate ones) or one whose float length overflows (components near
+//   FLT_MAX) becomes (0, 0, 1).
 // - baseColors: baseColorFactor times the base colour texture (sRGB decoded
 //   to linear, bilinear unless the sampler's magFilter is NEAREST, wrap modes
 //   honoured) at the texture's TEXCOORD set; the factor alone without texture
@@ -41,6 +42,11 @@ namespace locshade::scene {
 // file inside the folder of `file` (after resolving symlinks); absolute
 // paths, URI schemes (file:, http:), ".." escapes, directories, devices and
 // files over kMaxFileBytes are refused. Nothing outside the folder is opened.
+//
+// GLB: version 2, the header's length equal to the file size, chunk lengths
+// inside the file (a JSON chunk not padded to 4 bytes is tolerated).
+// Floats: every float read (accessors, and JSON numbers such as node
+// transforms) must be finite, JSON numbers also within the 32-bit float range.
 //
 // Throws locshade::Error naming the file, the field and the value for any
 // malformed or refused input (Kind::Runtime when `file` itself cannot be

@@ -17,14 +17,15 @@ struct LoadContext {
   // Values decoded so far by readAccessor, held under kMaxTotalAccessorValues.
   mutable std::uint64_t accessorValues = 0;
 
-  // Throws locshade::Error "<file>: <where>: <what>".
+  // Throws locshade::Error "<file>: <where>: <what>" (<where> and <what> abbreviated).
   [[noreturn]] void fail(const std::string& where, const std::string& what) const;
 
   // Checks 0 <= value < count for a reference to `array` (e.g. "accessors")
   // stored in field `where`; returns it as an index.
   std::size_t ref(int value, std::size_t count, const std::string& where, const char* array) const;
 
-  // Checks that every value is finite; `where` names the field.
+  // Checks that every value is finite, also as a 32-bit float (|v| <= FLT_MAX);
+  // `where` names the field.
   void requireFinite(const std::vector<double>& values, const std::string& where) const;
 };
 
@@ -33,5 +34,11 @@ std::string item(const char* array, std::size_t index);
 
 // The value as text, for messages ("nan", "1e+30").
 std::string number(double value);
+
+// `text` with every run of more than kMaxMessageWord non-blank characters
+// (a data: URI quoted by tinygltf or by us can be megabytes) cut to its start
+// and "...(N characters)".
+inline constexpr std::size_t kMaxMessageWord = 200;
+std::string abbreviated(const std::string& text);
 
 }  // namespace locshade::scene::detail

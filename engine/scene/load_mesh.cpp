@@ -148,8 +148,11 @@ void renormalizeWeights(const LoadContext& ctx, const std::string& where,
     if (w.x < 0.0f || w.y < 0.0f || w.z < 0.0f || w.w < 0.0f) {
       ctx.fail(where, "vertex " + std::to_string(i) + " has a negative weight");
     }
-    const float sum = w.x + w.y + w.z + w.w;
-    w = sum > 0.0f ? w / sum : glm::vec4(1.0f, 0.0f, 0.0f, 0.0f);
+    // In double: finite weights near FLT_MAX sum to inf in float, and w / inf
+    // would zero them all (tests/scene_hostile_test.cpp, ...NearFloatMax...).
+    const glm::dvec4 d(w);
+    const double sum = d.x + d.y + d.z + d.w;
+    w = sum > 0.0 ? glm::vec4(d / sum) : glm::vec4(1.0f, 0.0f, 0.0f, 0.0f);
   }
 }
 
