@@ -3,7 +3,9 @@
 # io uses scene and edit; replay (the stroke-log runner) uses them all.
 locshade_module(scene DEPS glm::glm TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json stb)
 locshade_module(mesh DEPS locshade_scene)
-locshade_module(edit DEPS locshade_mesh Eigen3::Eigen nlohmann_json::nlohmann_json)
+locshade_module(edit DEPS locshade_mesh Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
+# The fp64 RBF sums: sqrt without errno, so the compiler vectorises them.
+set_source_files_properties(edit/rbf_sum.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 locshade_module(gpu DEPS Vulkan::Vulkan glm::glm locshade_shaders)
 locshade_module(render DEPS locshade_gpu locshade_edit Threads::Threads)
 locshade_module(io DEPS locshade_edit locshade_oiio nlohmann_json::nlohmann_json)

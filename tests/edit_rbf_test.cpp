@@ -444,13 +444,21 @@ TEST(EditRbf, LargeDenseAndGreedy) {
   EXPECT_EQ(dense.polynomialRank, 4);
   expectInterpolates(dense, p, y, 1e-8);
 
-  // points filling a surface at 1e-4 need most centres: greedy switches to dense
+  // points filling a surface at 1e-4 need most centres; the incremental
+  // factor gets there without refitting
   const RbfFit greedy = solveRbfGreedy(p, y, 1e-4);
   expectFinite(greedy);
   EXPECT_LE(greedy.residual, 1e-4);
-  EXPECT_EQ(greedy.method.rfind("greedy, then dense null-space LLT", 0), 0u) << greedy.method;
+  EXPECT_EQ(greedy.method.rfind("greedy null-space incremental LLT", 0), 0u) << greedy.method;
   for (std::size_t i = 0; i < p.size(); ++i)
     ASSERT_NEAR(evaluateRbf(greedy, p[i]), y[i], 1e-4) << "point #" << i;
+
+  // the refitting path switches to one dense solve instead
+  RbfGreedyOptions refit;
+  refit.incremental = false;
+  const RbfFit slow = solveRbfGreedy(p, y, 1e-4, refit);
+  EXPECT_LE(slow.residual, 1e-4);
+  EXPECT_EQ(slow.method.rfind("greedy, then dense null-space LLT", 0), 0u) << slow.method;
 }
 
 // Closed loops on the unit sphere, like the boundaries of painted regions.
@@ -481,9 +489,75 @@ TEST(EditRbf, GreedyOnBoundaryCurvesUsesFewerCentres) {
   expectFinite(fit);
   EXPECT_LE(fit.residual, 1e-3);
   EXPECT_LT(fit.centres.size(), 1500u);
-  EXPECT_EQ(fit.method.rfind("greedy null-space LLT", 0), 0u) << fit.method;
+  EXPECT_EQ(fit.method.rfind("greedy null-space incremental LLT", 0), 0u) << fit.method;
   for (std::size_t i = 0; i < p.size(); ++i)
     ASSERT_NEAR(evaluateRbf(fit, p[i]), y[i], 1e-3) << "point #" << i;
+  // the refitting path reaches the same tolerance
+  RbfGreedyOptions refit;
+  refit.incremental = false;
+  const RbfFit slow = solveRbfGreedy(p, y, 1e-3, refit);
+  EXPECT_LE(slow.residual, 1e-3);
+  EXPECT_EQ(slow.method.rfind("greedy null-space LLT", 0), 0u) << slow.method;
+}
+
+// The anchor basis on hard inputs: coplanar, collinear and near-coplanar
+// points (reduced polynomial bases), a shift far from the origin, points
+// 1e-7 apart, and a regularised fit. Greedy at tolerance 0 takes every point
+// and must agree with the dense orthogonal solve.
+TEST(EditRbf, IncrementalGreedyMatchesDenseOnHardSets) {
+  struct Set {
+    const char* name;
+    std::vector<glm::dvec3> p;
+    double lambda;
+  };
+  std::vector<Set> sets;
+  {
+    auto p = randomPoints(200, 31);
+    for (auto& q : p) q.z = 0.0;
+    sets.push_back({"coplanar", p, 0.0});
+  }
+  {
+    auto p = randomPoints(150, 32);
+    for (auto& q : p) q = glm::dvec3(q.x, 2.0 * q.x, -q.x);
+    sets.push_back({"collinear", p, 0.0});
+  }
+  {
+    auto p = randomPoints(200, 33);
+    for (auto& q : p) q.z *= 1e-9;
+    sets.push_back({"z extent 1e-9", p, 0.0});
+  }
+  {
+    auto p = randomPoints(200, 34);
+    for (auto& q : p) q += glm::dvec3(1e5, -3e5, 2e4);
+    sets.push_back({"shifted 1e5", p, 0.0});
+  }
+  {
+    auto p = randomPoints(100, 35);
+    const auto extra = p;
+    for (const auto& q : extra) p.push_back(q + glm::dvec3(1e-7, 0.0, 0.0));
+    sets.push_back({"pairs 1e-7 apart", p, 0.0});
+  }
+  sets.push_back({"regularised", randomPoints(200, 36), 1e-3});
+  for (const Set& set : sets) {
+    SCOPED_TRACE(set.name);
+    const auto y = smoothValues(set.p);
+    RbfGreedyOptions options;
+    options.initialCentres = 16;
+    options.fit.regularisation = set.lambda;
+    const RbfFit greedy = solveRbfGreedy(set.p, y, 0.0, options);
+    RbfOptions dense;
+    dense.regularisation = set.lambda;
+    const RbfFit reference = solveRbf(set.p, y, dense);
+    expectFinite(greedy);
+    EXPECT_EQ(greedy.polynomialRank, reference.polynomialRank);
+    if (set.lambda == 0.0) {
+      EXPECT_LE(greedy.residual, 1e-6);
+    }
+    for (const auto& q : randomPoints(40, 37)) {
+      const glm::dvec3 x = set.p[0] + q * 0.5;
+      EXPECT_NEAR(evaluateRbf(greedy, x), evaluateRbf(reference, x), 1e-5) << greedy.method;
+    }
+  }
 }
 
 TEST(EditRbf, GreedyWithZeroToleranceMatchesDense) {
@@ -522,6 +596,27 @@ TEST(EditRbf, RejectsBadInput) {
   EXPECT_THROW(solveRbf(inf, std::vector<double>{1.0, 2.0}), Error);
   EXPECT_THROW(solveRbf(p, std::vector<double>{1.0, 2.0}, RbfSolver::NullSpace, -1.0), Error);
   EXPECT_THROW(solveRbfGreedy(p, std::vector<double>{1.0, 2.0}, -1.0), Error);
+}
+
+}  // namespace
+}  // namespace locshade::edit
+
+namespace locshade::edit {
+namespace {
+
+// The batched evaluation (vectorised, two threads) is the scalar one, bit
+// for bit, on batches below and above the threading threshold and of sizes
+// not a multiple of its block.
+TEST(EditRbf, BatchedEvaluationIsBitIdenticalToScalar) {
+  for (std::size_t n : {std::size_t{1}, std::size_t{7}, std::size_t{2001}}) {
+    const auto p = randomPoints(300, 41);
+    const RbfFit fit = solveRbf(p, smoothValues(p));
+    const auto q = randomPoints(n, 42);
+    const std::vector<double> batched = evaluateRbf(fit, q);
+    ASSERT_EQ(batched.size(), n);
+    for (std::size_t i = 0; i < n; ++i)
+      ASSERT_EQ(batched[i], evaluateRbf(fit, q[i])) << "point " << i << " of " << n;
+  }
 }
 
 }  // namespace

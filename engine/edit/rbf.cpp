@@ -10,6 +10,7 @@
 
 #include <Eigen/Dense>
 
+#include "edit/rbf_sum.h"
 #include "error.h"
 
 namespace locshade::edit {
@@ -322,9 +323,8 @@ RbfFit assemble(std::span<const glm::dvec3> points, const Frame& frame, const Co
 // |f(x_i) − y_i| at every input point.
 std::vector<double> residuals(const RbfFit& fit, std::span<const glm::dvec3> points,
                               std::span<const double> values) {
-  std::vector<double> r(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i)
-    r[i] = std::abs(evaluateRbf(fit, points[i]) - values[i]);
+  std::vector<double> r = evaluateRbf(fit, points);
+  for (std::size_t i = 0; i < points.size(); ++i) r[i] = std::abs(r[i] - values[i]);
   return r;
 }
 
@@ -389,6 +389,203 @@ std::vector<std::size_t> farthestPointSample(const std::vector<glm::dvec3>& u, s
   return chosen;
 }
 
+// ---- incremental greedy ----------------------------------------------------
+//
+// The greedy fit grows its centre set every round; refactorising the reduced
+// matrix each time costs Σ m_k³. Instead the null space of Pᵀ is spanned by a
+// basis tied to k anchor points S (chosen by column-pivoted QR of Pᵀ, so P_S
+// is as well conditioned as the points allow): every other centre i carries
+// its own weight and the anchors' weights follow, w_S = Σ_i w_i λ_iᵀ with
+// λ_i = −p_i P_S⁻¹, which satisfies Pᵀw = 0 exactly. In that basis the reduced
+// matrix entry of two non-anchor centres,
+//   B_ij = A_ij + λ_i·a_j + a_i·λ_j + λ_iᵀ A_SS λ_j   (a_i = distances to S),
+// depends on i and j alone, so adding centres appends rows to −B and its
+// Cholesky factor grows by a triangular solve: the whole greedy run costs
+// about one m³/3 factorisation of its final size. −B is positive definite for
+// distinct points (φ = r is conditionally negative definite of order 1);
+// a failed factorisation (points too close for the basis) falls back to
+// refitting each round with the orthogonal null-space method.
+class IncrementalFit {
+ public:
+  IncrementalFit(const Constraints& all, const std::vector<glm::dvec3>& axes, double lambda)
+      : all_(all), axes_(axes), k_(toIndex(axes.size() + 1)), lambda_(lambda) {}
+
+  // Picks the anchors; false when P has no well-conditioned k points.
+  bool chooseAnchors() {
+    const Index l = toIndex(all_.u.size());
+    if (l < k_) return false;
+    MatrixXd pt(k_, l);
+    for (Index i = 0; i < l; ++i) pt.col(i) = row(static_cast<std::size_t>(i)).transpose();
+    const Eigen::ColPivHouseholderQR<MatrixXd> qr(pt);
+    if (qr.rank() < k_) return false;
+    MatrixXd ps(k_, k_);
+    for (Index s = 0; s < k_; ++s) {
+      anchors_.push_back(static_cast<std::size_t>(qr.colsPermutation().indices()(s)));
+      ps.row(s) = row(anchors_.back());
+    }
+    psLu_ = Eigen::FullPivLU<MatrixXd>(ps);
+    if (!psLu_.isInvertible() || psLu_.rcond() < 1e-12) return false;
+    psInvT_ = psLu_.inverse().transpose();
+    ass_.setZero();
+    for (Index s = 0; s < k_; ++s)
+      for (Index t = 0; t < k_; ++t)
+        ass_(s, t) = glm::length(all_.u[anchors_[static_cast<std::size_t>(s)]] -
+                                 all_.u[anchors_[static_cast<std::size_t>(t)]]);
+    ys_.setZero();
+    for (Index s = 0; s < k_; ++s) ys_(s) = all_.y[anchors_[static_cast<std::size_t>(s)]];
+    return true;
+  }
+  const std::vector<std::size_t>& anchors() const { return anchors_; }
+  std::size_t size() const { return members_.size(); }
+
+  // Appends centres (indices into the constraints, none an anchor or already
+  // in). False when −B is not numerically positive definite.
+  bool add(const std::vector<std::size_t>& added) {
+    const Index r = toIndex(members_.size());
+    const Index n = toIndex(added.size());
+    if (n == 0) return true;
+    std::vector<Point> fresh;
+    fresh.reserve(added.size());
+    for (std::size_t i : added) fresh.push_back(point(i));
+    reserve(r + n);
+    // C = −B(new, old), S = −B(new, new)
+    MatrixXd c(n, r);
+    for (Index j = 0; j < r; ++j)
+      for (Index a = 0; a < n; ++a)
+        c(a, j) = -entry(fresh[static_cast<std::size_t>(a)], points_[static_cast<std::size_t>(j)]);
+    MatrixXd snn(n, n);
+    for (Index a = 0; a < n; ++a)
+      for (Index b = 0; b <= a; ++b) {
+        const double v =
+            -entry(fresh[static_cast<std::size_t>(a)], fresh[static_cast<std::size_t>(b)]);
+        snn(a, b) = v;
+        snn(b, a) = v;
+      }
+    if (r > 0) {
+      // L_NR = C L_RR⁻ᵀ, i.e. L_RR L_NRᵀ = Cᵀ
+      MatrixXd x = c.transpose();
+      l_.topLeftCorner(r, r).triangularView<Eigen::Lower>().solveInPlace(x);
+      l_.block(r, 0, n, r) = x.transpose();
+      snn.noalias() -= x.transpose() * x;
+    }
+    const Eigen::LLT<MatrixXd> llt(snn);
+    if (llt.info() != Eigen::Success) return false;
+    l_.block(r, r, n, n) = llt.matrixL();
+    const double d = l_.block(r, r, n, n).diagonal().cwiseAbs().minCoeff();
+    const double dmax = l_.block(r, r, n, n).diagonal().cwiseAbs().maxCoeff();
+    if (!(d > 0.0) || !std::isfinite(dmax)) return false;
+    minDiag_ = std::min(minDiag_, d);
+    maxDiag_ = std::max(maxDiag_, dmax);
+    for (std::size_t a = 0; a < added.size(); ++a) {
+      members_.push_back(added[a]);
+      points_.push_back(fresh[a]);
+    }
+    return true;
+  }
+
+  // Solves for the current centres: the anchors first, then the members in
+  // the order they were added.
+  NormalisedFit solve() const {
+    const Index r = toIndex(members_.size());
+    VectorXd rhs(r);  // −Zᵀy
+    for (Index i = 0; i < r; ++i) {
+      const Point& p = points_[static_cast<std::size_t>(i)];
+      rhs(i) = -(p.y + p.lambda.dot(ys_));
+    }
+    const auto lower = l_.topLeftCorner(r, r).triangularView<Eigen::Lower>();
+    lower.solveInPlace(rhs);
+    lower.transpose().solveInPlace(rhs);  // now w_R
+    NormalisedFit fit;
+    fit.axes = axes_;
+    fit.v.resize(k_ + r);
+    Eigen::Vector4d ws = Eigen::Vector4d::Zero();
+    for (Index i = 0; i < r; ++i) ws += rhs(i) * points_[static_cast<std::size_t>(i)].lambda;
+    fit.v.head(k_) = ws.head(k_);
+    fit.v.tail(r) = rhs;
+    // the anchors' rows of (A − λI)w + Pc = y: P_S c = y_S − ((A − λI)w)_S
+    Eigen::Vector4d aw = ass_ * ws - lambda_ * ws;
+    for (Index i = 0; i < r; ++i) aw += rhs(i) * points_[static_cast<std::size_t>(i)].a;
+    const VectorXd t = (ys_ - aw).head(k_);
+    fit.c = psLu_.solve(t);
+    const double ratio = maxDiag_ / minDiag_;
+    fit.condition = r > 0 ? ratio * ratio : 1.0;
+    fit.method = "null-space incremental LLT";
+    return fit;
+  }
+
+  // The centres in solve() order, as constraint indices.
+  std::vector<std::size_t> order() const {
+    std::vector<std::size_t> o = anchors_;
+    o.insert(o.end(), members_.begin(), members_.end());
+    return o;
+  }
+
+ private:
+  // A centre with what its reduced-matrix entries need. k ≤ 4: the vectors
+  // are padded with zeros, which changes no dot product.
+  struct Point {
+    glm::dvec3 u;
+    double y;
+    Eigen::Vector4d lambda, a, g;  // λ_i, distances to the anchors, A_SS λ_i
+  };
+
+  Eigen::RowVectorXd row(std::size_t i) const {
+    Eigen::RowVectorXd p(k_);
+    p(0) = 1.0;
+    for (std::size_t j = 0; j < axes_.size(); ++j)
+      p(toIndex(j + 1)) = glm::dot(axes_[j], all_.u[i]);
+    return p;
+  }
+
+  Point point(std::size_t i) const {
+    Point p;
+    p.u = all_.u[i];
+    p.y = all_.y[i];
+    p.lambda.setZero();
+    p.a.setZero();
+    // λ = −p P_S⁻¹ (a row), i.e. P_Sᵀ λᵀ = −pᵀ
+    const VectorXd lam = -(psInvT_ * row(i).transpose());
+    for (Index s = 0; s < k_; ++s) {
+      p.lambda(s) = lam(s);
+      p.a(s) = glm::length(all_.u[i] - all_.u[anchors_[static_cast<std::size_t>(s)]]);
+    }
+    p.g = ass_ * p.lambda;
+    return p;
+  }
+
+  // B_ij − λ(δ_ij + λ_i·λ_j): the reduced (A − λI) in the anchor basis.
+  double entry(const Point& i, const Point& j) const {
+    const double aij = glm::length(i.u - j.u);
+    double b = aij + i.lambda.dot(j.a) + i.a.dot(j.lambda) + i.lambda.dot(j.g);
+    if (lambda_ != 0.0) b -= lambda_ * ((&i == &j ? 1.0 : 0.0) + i.lambda.dot(j.lambda));
+    return b;
+  }
+
+  void reserve(Index size) {
+    if (size <= l_.rows()) return;
+    const Index grown = std::max(size, l_.rows() + l_.rows() / 2 + 64);
+    MatrixXd bigger(grown, grown);
+    const Index r = toIndex(members_.size());
+    bigger.topLeftCorner(r, r) = l_.topLeftCorner(r, r);
+    l_.swap(bigger);
+  }
+
+  const Constraints& all_;
+  std::vector<glm::dvec3> axes_;
+  Index k_;
+  double lambda_;
+  std::vector<std::size_t> anchors_;
+  Eigen::FullPivLU<MatrixXd> psLu_;
+  MatrixXd psInvT_;      // P_S⁻ᵀ
+  Eigen::Matrix4d ass_;  // A_SS, padded with zeros
+  Eigen::Vector4d ys_;   // y_S, padded with zeros
+  std::vector<std::size_t> members_;
+  std::vector<Point> points_;
+  MatrixXd l_;
+  double minDiag_ = std::numeric_limits<double>::infinity();
+  double maxDiag_ = 0.0;
+};
+
 }  // namespace
 
 RbfFit solveRbf(std::span<const glm::dvec3> points, std::span<const double> values,
@@ -409,13 +606,11 @@ RbfFit solveRbf(std::span<const glm::dvec3> points, std::span<const double> valu
   return solveRbf(points, values, options);
 }
 
-RbfFit solveRbfGreedy(std::span<const glm::dvec3> points, std::span<const double> values,
-                      double tolerance, const RbfGreedyOptions& options) {
-  if (!(tolerance >= 0.0) || !std::isfinite(tolerance))
-    throw Error("rbf: greedy tolerance must be finite and >= 0 (got " + num(tolerance) + ")");
-  if (!(options.growth > 0.0) || !std::isfinite(options.growth) || !(options.denseFraction >= 0.0))
-    throw Error("rbf: greedy growth must be finite and > 0, denseFraction >= 0");
-  const Prepared p = prepare(points, values, options.fit);
+namespace {
+
+// The greedy loop refitting every round (the fallback of the incremental one).
+RbfFit greedyRefit(std::span<const glm::dvec3> points, std::span<const double> values,
+                   double tolerance, const RbfGreedyOptions& options, const Prepared& p) {
   const std::size_t l = p.constraints.u.size();
   const std::size_t cap = options.maxCentres == 0 ? l : std::min(options.maxCentres, l);
   std::vector<std::size_t> chosen = farthestPointSample(
@@ -463,6 +658,90 @@ RbfFit solveRbfGreedy(std::span<const glm::dvec3> points, std::span<const double
       inFit[worst[j].second] = true;
     }
   }
+}
+
+// The points above tolerance not yet in the fit, worst first (ties by
+// index), at most `add` of them.
+std::vector<std::size_t> worstPoints(const std::vector<double>& r, const Prepared& p,
+                                     const std::vector<bool>& inFit, double tolerance,
+                                     std::size_t add) {
+  std::vector<std::pair<double, std::size_t>> worst;
+  for (std::size_t i = 0; i < inFit.size(); ++i) {
+    const double ri = r[p.constraints.source[i]];
+    if (!inFit[i] && ri > tolerance) worst.emplace_back(ri, i);
+  }
+  add = std::min(add, worst.size());
+  std::partial_sort(worst.begin(), worst.begin() + static_cast<std::ptrdiff_t>(add), worst.end(),
+                    [](const auto& x, const auto& y) {
+                      return x.first > y.first || (x.first == y.first && x.second < y.second);
+                    });
+  std::vector<std::size_t> out(add);
+  for (std::size_t j = 0; j < add; ++j) out[j] = worst[j].second;
+  return out;
+}
+
+}  // namespace
+
+RbfFit solveRbfGreedy(std::span<const glm::dvec3> points, std::span<const double> values,
+                      double tolerance, const RbfGreedyOptions& options) {
+  if (!(tolerance >= 0.0) || !std::isfinite(tolerance))
+    throw Error("rbf: greedy tolerance must be finite and >= 0 (got " + num(tolerance) + ")");
+  if (!(options.growth > 0.0) || !std::isfinite(options.growth) || !(options.denseFraction >= 0.0))
+    throw Error("rbf: greedy growth must be finite and > 0, denseFraction >= 0");
+  const Prepared p = prepare(points, values, options.fit);
+  const std::size_t l = p.constraints.u.size();
+  const std::size_t cap = options.maxCentres == 0 ? l : std::min(options.maxCentres, l);
+  IncrementalFit inc(p.constraints, polynomialAxes(p.constraints.u, options.fit.flatness),
+                     options.fit.regularisation);
+  if (options.incremental == false || !inc.chooseAnchors() || cap < inc.anchors().size())
+    return greedyRefit(points, values, tolerance, options, p);
+
+  std::vector<bool> inFit(l, false);
+  for (std::size_t i : inc.anchors()) inFit[i] = true;
+  std::vector<std::size_t> batch;
+  const std::size_t first = std::max<std::size_t>(1, std::min(options.initialCentres, cap));
+  for (std::size_t i : farthestPointSample(p.constraints.u, first)) {
+    if (inFit[i] || inc.anchors().size() + batch.size() >= cap) continue;
+    inFit[i] = true;
+    batch.push_back(i);
+  }
+  for (int round = 1;; ++round) {
+    if (!inc.add(batch)) return greedyRefit(points, values, tolerance, options, p);
+    const NormalisedFit nf = inc.solve();
+    if (!nf.v.allFinite() || !nf.c.allFinite())
+      return greedyRefit(points, values, tolerance, options, p);
+    const Constraints c = subset(p.constraints, inc.order());
+    RbfFit fit = assemble(points, p.frame, c, nf, options.fit);
+    const std::vector<double> r = residuals(fit, points, values);
+    const std::size_t centres = inc.anchors().size() + inc.size();
+    const auto grow =
+        static_cast<std::size_t>(std::max(32.0, options.growth * static_cast<double>(centres)));
+    batch = worstPoints(r, p, inFit, tolerance, std::min(grow, cap - centres));
+    if (batch.empty()) {
+      fit.mergedPoints = p.merged;
+      fit.residual = maxOf(r);
+      fit.method = "greedy " + fit.method + " (" + std::to_string(centres) + " of " +
+                   std::to_string(l) + " centres, " + std::to_string(round) + " rounds)";
+      return fit;
+    }
+    for (std::size_t i : batch) inFit[i] = true;
+  }
+}
+
+std::vector<double> evaluateRbf(const RbfFit& fit, std::span<const glm::dvec3> x) {
+  const std::size_t n = fit.centres.size();
+  std::vector<double> cx(n), cy(n), cz(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    cx[j] = fit.centres[j].x;
+    cy[j] = fit.centres[j].y;
+    cz[j] = fit.centres[j].z;
+  }
+  std::vector<double> out(x.size());
+  detail::rbfSums(cx.data(), cy.data(), cz.data(), fit.weights.data(), n, x, out);
+  const glm::dvec3 slope(fit.polyCentred.y, fit.polyCentred.z, fit.polyCentred.w);
+  for (std::size_t i = 0; i < x.size(); ++i)
+    out[i] = out[i] + fit.polyCentred.x + glm::dot(slope, x[i] - fit.centre);
+  return out;
 }
 
 double evaluateRbf(const RbfFit& fit, glm::dvec3 x) {

@@ -128,7 +128,12 @@ struct RbfGreedyOptions {
   std::size_t initialCentres = 256;  // size of the first farthest-point sample
   std::size_t maxCentres = 0;        // cap on the centres; 0: no cap (all points)
   double growth = 0.25;        // add up to this fraction of the centres per round (at least 32)
-  double denseFraction = 0.5;  // switch to fitting every point beyond this (>= 1: never)
+  double denseFraction = 0.5;  // refit path only: fit every point beyond this (>= 1: never)
+  // Grow one Cholesky factor in an anchor-point null-space basis (rbf.cpp,
+  // IncrementalFit): the run costs about one factorisation of its final size.
+  // false, or a factorisation that fails, refits every round instead (the
+  // orthogonal null-space method, with the dense switch above).
+  bool incremental = true;
 };
 inline constexpr double kDefaultRbfTolerance = 1e-4;
 RbfFit solveRbfGreedy(std::span<const glm::dvec3> points, std::span<const double> values,
@@ -137,5 +142,8 @@ RbfFit solveRbfGreedy(std::span<const glm::dvec3> points, std::span<const double
 
 // f(x) in fp64, x in world units: the reference for GPU evaluation.
 double evaluateRbf(const RbfFit& fit, glm::dvec3 x);
+// The same at every point of x, bit-identical to the one above per point,
+// vectorised and on two threads for large batches (edit/rbf_sum.h).
+std::vector<double> evaluateRbf(const RbfFit& fit, std::span<const glm::dvec3> x);
 
 }  // namespace locshade::edit
