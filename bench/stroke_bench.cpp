@@ -27,6 +27,7 @@
 #include "edit/stroke_log.h"
 #include "error.h"
 #include "mesh/bvh.h"
+#include "replay/editor.h"
 #include "replay/shot.h"
 #include "scene/load.h"
 
@@ -49,7 +50,7 @@ struct Settings {
   bool quick = false;
   double budgetMs = 4000.0;    // per measurement: fewer repetitions above it
   std::string filter;          // only strokes whose name contains it
-  std::string malloc = "cli";  // cli: as locshade-replay; tuned: + M_MMAP_THRESHOLD
+  std::string malloc = "cli";  // cli: as locshade-replay; default: glibc defaults
   std::string device;
 };
 
@@ -479,7 +480,8 @@ Variant piecesVariant(const std::string& name, bool refine) {
   Variant v;
   v.name = name;
   v.refine = refine;
-  v.denseLimit = 2000;  // the editor's rule
+  v.denseLimit = replay::kDenseSolveLimit;  // the editor's rule
+  v.greedyTolerance = replay::kGreedyTolerance;
   return v;
 }
 
@@ -992,15 +994,18 @@ int run(const Settings& s) {
   // as locshade-replay (steadier llvmpipe timings). Setting it freezes glibc's
   // mmap threshold at 128 KiB, so every large Eigen matrix of a solve is a
   // fresh mmap whose pages fault in; "tuned" raises that threshold too.
-  mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
-  if (s.malloc == "tuned") mallopt(M_MMAP_THRESHOLD, 256 * 1024 * 1024);
+  if (s.malloc == "cli") {
+    mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
+    mallopt(M_MMAP_THRESHOLD, 256 * 1024 * 1024);
+  }
   gpu::ContextOptions co;
   co.deviceName = s.device;
   gpu::Context context(co);
   std::cout << "device: " << context.info().describe() << "\n"
             << "malloc: "
-            << (s.malloc == "tuned" ? "M_TRIM_THRESHOLD + M_MMAP_THRESHOLD 256 MiB"
-                                    : "M_TRIM_THRESHOLD 256 MiB (as locshade-replay)")
+            << (s.malloc == "cli"
+                    ? "M_TRIM_THRESHOLD + M_MMAP_THRESHOLD 256 MiB (as locshade-replay)"
+                    : "glibc defaults")
             << "\n";
   std::cout << "medians in ms of n = " << s.reps << " runs after one warm-up run; fewer where "
             << s.reps << " runs would exceed " << s.budgetMs
@@ -1116,8 +1121,9 @@ int main(int argc, char** argv) {
   app.add_option("--device", s.device, "Vulkan device name substring");
   app.add_option("--filter", s.filter, "only strokes whose name contains this (table1, variants)");
   app.add_option("--malloc", s.malloc,
-                 "cli: glibc settings of locshade-replay; tuned: also M_MMAP_THRESHOLD 256 MiB")
-      ->check(CLI::IsMember({"cli", "tuned"}));
+                 "cli: glibc settings of locshade-replay (trim and mmap thresholds 256 MiB); "
+                 "default: glibc's own")
+      ->check(CLI::IsMember({"cli", "default"}));
   app.add_flag("--quick", s.quick, "5 repetitions, no 1M-vertex mesh");
   CLI11_PARSE(app, argc, argv);
   if (s.quick) s.reps = std::min<std::size_t>(s.reps, 5);

@@ -49,19 +49,21 @@ void parseSize(const std::string& text, ReplayOptions& options) {
 
 void printProfile(const ReplayResult& result) {
   // The columns of the paper's Table 1, then the rest of the split.
-  std::printf("%6s %6s %-9s %7s %7s %6s %8s %8s %8s %8s %8s %9s %9s\n", "stroke", "frame", "brush",
-              "#C", "#Verts", "|w|", "solve", "eval", "smooth", "transfer", "total", "frac_C_ok",
-              "region_err");
+  std::printf("%6s %6s %-9s %7s %7s %6s %6s %8s %8s %8s %8s %8s %9s %9s\n", "stroke", "frame",
+              "brush", "#C", "#Verts", "l", "|w|", "solve", "eval", "smooth", "transfer", "total",
+              "frac_C_ok", "region_err");
   for (const auto& s : result.strokes) {
     // Region fidelity applies to the boundary brushes only.
     char fidelity[64] = "        -         -";
     if (s.brush == "light" || s.brush == "dark")
       std::snprintf(fidelity, sizeof(fidelity), "%9.4f %9.4f", s.fracCOk, s.regionError);
-    std::printf("%6zu %6d %-9s %7zu %7zu %6zu %8.3f %8.3f %8.3f %8.3f %8.3f %s\n", s.index, s.frame,
-                s.brush.c_str(), s.cVertices, s.dVertices, s.constraints, s.solveMs, s.evalMs, s.smoothMs,
-                s.transferMs, s.totalMs, fidelity);
+    std::printf("%6zu %6d %-9s %7zu %7zu %6zu %6zu %8.3f %8.3f %8.3f %8.3f %8.3f %s\n", s.index,
+                s.frame, s.brush.c_str(), s.cVertices, s.dVertices, s.constraintPoints,
+                s.constraints, s.solveMs, s.evalMs, s.smoothMs, s.transferMs, s.totalMs, fidelity);
   }
-  std::printf("(milliseconds; #Verts = vertices in the stroke region D, |w| = RBF weights)\n");
+  std::printf(
+      "(milliseconds; #Verts = vertices in the stroke region D, l = constraint points, |w| = RBF "
+      "weights: fewer than l when the greedy solver chose a subset)\n");
 }
 
 }  // namespace
@@ -71,6 +73,10 @@ int main(int argc, char** argv) {
   // returns it to the kernel every frame (~4,000 page faults per 720p frame,
   // 16.7 ms instead of 11.7 ms; ../shared/guide/pitfalls.md).
   mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
+  // Setting the trim threshold freezes glibc's mmap threshold at 128 KiB, so
+  // every large Eigen matrix of an RBF solve would be a fresh mmap whose pages
+  // fault in (measured: about half the time of a dense solve at l = 2,900).
+  mallopt(M_MMAP_THRESHOLD, 256 * 1024 * 1024);
 
   CLI::App app{
       "locshade-replay: replays a stroke log (locally controllable stylized shading, Todo et al. "

@@ -212,7 +212,9 @@ TEST_F(EditorTest, SampleStrokesHonourThePaintedRegion) {
       if (!edit::isBoundary(refined.log.strokes[i].brush)) continue;
       EXPECT_GE(r.fracCOk, 0.99) << logName << " stroke " << i;
       EXPECT_LE(r.regionError, 0.01) << logName << " stroke " << i;
-      EXPECT_LE(r.residual, 1e-6) << logName << " stroke " << i;
+      // dense solves are exact to rounding; greedy ones meet every point within the tolerance
+      EXPECT_LE(r.residual, r.constraints > kDenseSolveLimit ? kGreedyTolerance : 1e-6)
+          << logName << " stroke " << i;
     }
     std::string paperJson = json;
     paperJson.insert(paperJson.find('{') + 1, "\"refine\":false,");

@@ -35,12 +35,6 @@ namespace {
 // in the wrong state (the report then shows frac_C_ok < 1). Each pass adds the
 // wrong vertices as centres; measured strokes settle in 1-3 passes.
 constexpr std::size_t kMaxRefinePasses = 8;
-// Above this many constraint points the dense O(l^3) solve gives way to greedy
-// centre selection (Carr et al. 2001) with kGreedyTolerance: a dense solve at
-// l = 2000 takes ~0.3 s here, the greedy one a fraction of it.
-constexpr std::size_t kDenseLimit = 2000;
-constexpr double kGreedyTolerance = 1e-4;
-
 double msSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
@@ -604,7 +598,7 @@ struct Editor::Impl {
       ys[i] = points[i].value;
     }
     try {
-      if (points.size() > kDenseLimit) return edit::solveRbfGreedy(xs, ys, kGreedyTolerance);
+      if (points.size() > kDenseSolveLimit) return edit::solveRbfGreedy(xs, ys, kGreedyTolerance);
       return edit::solveRbf(xs, ys);
     } catch (const Error& error) {
       throw Error("strokes[" + std::to_string(index) + "]: the RBF solve failed: " + error.what());
@@ -660,7 +654,9 @@ struct Editor::Impl {
       t = Clock::now();
       const edit::RbfFit fit = solve(points, index);
       rec.solveMs += msSince(t);
+      rec.constraintPoints = points.size();
       rec.constraints = fit.centres.size();
+      rec.solver = fit.method;
       rec.residual = fit.residual;
       rec.condition = fit.conditionEstimate;
       t = Clock::now();

@@ -3,6 +3,7 @@
 // the per-keyframe offset buffers: per edited instance, one buffer per
 // keyframe with one column per edited (light, channel) pair. Channels and
 // instances no stroke edits get no buffers and no blend pass.
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <tuple>
@@ -14,6 +15,20 @@
 #include "replay/shot.h"
 
 namespace locshade::replay {
+
+// How a boundary stroke's RBF is solved (bench/: section "variants" shows
+// the trade-off). Up to kDenseSolveLimit constraint points: one dense solve
+// (orthogonal null-space method), exact to rounding. Above it: greedy centre
+// selection (Carr et al. 2001; edit::solveRbfGreedy, incremental Cholesky)
+// until every constraint point is met within kGreedyTolerance. Offsets are in
+// units of L·N, so 1e-3 moves a shade boundary by about 1e-3 / |∇(L·N)|
+// (0.06° of arc on a unit sphere), far below refinement's margin of 0.02
+// (edit::kRefineMargin) and anything visible, while the solve costs ~m³/3
+// for its m ≪ l centres instead of l³/3: a stroke with l = 2,848 points took
+// 1.5 s dense and 54 ms greedy (780 centres) here. 256: below it a dense
+// solve takes about a millisecond and greedy would save nothing.
+inline constexpr std::size_t kDenseSolveLimit = 256;
+inline constexpr double kGreedyTolerance = 1e-3;
 
 class Editor {
  public:

@@ -51,9 +51,11 @@ struct StrokeRecord {
   std::string channel;
   int light = 0;
   int instance = 0;
-  std::size_t cVertices = 0;    // welded vertices in C
-  std::size_t dVertices = 0;    // welded vertices in D (the stroke region)
-  std::size_t constraints = 0;  // RBF centres (|{w_i}|)
+  std::size_t cVertices = 0;         // welded vertices in C
+  std::size_t dVertices = 0;         // welded vertices in D (the stroke region)
+  std::size_t constraintPoints = 0;  // l: constraint points of the last solve (refinement's too)
+  std::size_t constraints = 0;       // RBF centres (|{w_i}|): l for a dense solve, fewer greedy
+  std::string solver;                // how the last solve ran (edit::RbfFit::method)
   std::size_t refinePasses = 0;
   double residual = 0.0;
   double condition = 0.0;
