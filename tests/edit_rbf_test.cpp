@@ -621,3 +621,43 @@ TEST(EditRbf, BatchedEvaluationIsBitIdenticalToScalar) {
 
 }  // namespace
 }  // namespace locshade::edit
+
+namespace locshade::edit {
+namespace {
+
+// Refinement's path: more points join a greedy fit, which continues from its
+// centres and must then meet every old and new point within the tolerance.
+TEST(EditRbf, GreedyExtendMeetsOldAndNewPoints) {
+  const auto p = boundaryLoops(1500, 5, 8);
+  const auto y = smoothValues(p);
+  RbfGreedySolver solver(p, y, 1e-3);
+  const std::size_t before = solver.fit().centres.size();
+  EXPECT_LE(solver.fit().residual, 1e-3);
+  // points off the curves with values off the smooth function (as refinement
+  // pushes vertices past the threshold)
+  std::vector<glm::dvec3> extra;
+  std::vector<double> extraY;
+  for (const auto& q : randomPoints(60, 9)) {
+    extra.push_back(glm::normalize(q + glm::dvec3(0.0, 0.0, 1e-3)));
+    extraY.push_back(smoothValues({extra.back()})[0] + 0.02);
+  }
+  ASSERT_TRUE(solver.extend(extra, extraY));
+  const RbfFit& fit = solver.fit();
+  expectFinite(fit);
+  EXPECT_GT(fit.centres.size(), before);
+  EXPECT_LE(fit.residual, 1e-3);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    ASSERT_NEAR(evaluateRbf(fit, p[i]), y[i], 1e-3) << "old point " << i;
+  for (std::size_t i = 0; i < extra.size(); ++i)
+    ASSERT_NEAR(evaluateRbf(fit, extra[i]), extraY[i], 1e-3) << "new point " << i;
+
+  // a point on top of one the fit has would need merging: refused, unchanged
+  const std::size_t centres = fit.centres.size();
+  EXPECT_FALSE(solver.extend(std::vector<glm::dvec3>{p[3]}, std::vector<double>{5.0}));
+  EXPECT_EQ(solver.fit().centres.size(), centres);
+  EXPECT_THROW(solver.extend(std::vector<glm::dvec3>{glm::dvec3(NAN)}, std::vector<double>{0.0}),
+               Error);
+}
+
+}  // namespace
+}  // namespace locshade::edit

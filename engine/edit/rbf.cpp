@@ -5,6 +5,7 @@
 #include <iomanip>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <sstream>
 #include <utility>
 
@@ -682,50 +683,136 @@ std::vector<std::size_t> worstPoints(const std::vector<double>& r, const Prepare
 
 }  // namespace
 
-RbfFit solveRbfGreedy(std::span<const glm::dvec3> points, std::span<const double> values,
-                      double tolerance, const RbfGreedyOptions& options) {
+struct RbfGreedySolver::State {
+  std::vector<glm::dvec3> points;  // every input point, extensions appended
+  std::vector<double> values;
+  double tolerance;
+  RbfGreedyOptions options;
+  Prepared p;
+  std::optional<IncrementalFit> inc;  // empty: the refit path ran (no extension)
+  std::vector<bool> inFit;            // per constraint (merged representative)
+  RbfFit fit;
+  int rounds = 0;
+
+  // Rounds until no point is above tolerance (or the cap): `batch` first.
+  // False when the incremental factor failed.
+  bool run(std::vector<std::size_t> batch) {
+    const std::size_t l = p.constraints.u.size();
+    const std::size_t cap = options.maxCentres == 0 ? l : std::min(options.maxCentres, l);
+    for (;;) {
+      ++rounds;
+      if (!inc->add(batch)) return false;
+      const NormalisedFit nf = inc->solve();
+      if (!nf.v.allFinite() || !nf.c.allFinite()) return false;
+      const Constraints c = subset(p.constraints, inc->order());
+      fit = assemble(points, p.frame, c, nf, options.fit);
+      const std::vector<double> r = residuals(fit, points, values);
+      const std::size_t centres = inc->anchors().size() + inc->size();
+      const auto grow =
+          static_cast<std::size_t>(std::max(32.0, options.growth * static_cast<double>(centres)));
+      batch = worstPoints(r, p, inFit, tolerance, std::min(grow, cap - std::min(cap, centres)));
+      if (batch.empty()) {
+        fit.mergedPoints = p.merged;
+        fit.residual = maxOf(r);
+        fit.method = "greedy " + fit.method + " (" + std::to_string(centres) + " of " +
+                     std::to_string(l) + " centres, " + std::to_string(rounds) + " rounds)";
+        return true;
+      }
+      for (std::size_t i : batch) inFit[i] = true;
+    }
+  }
+
+  void refit() {
+    inc.reset();
+    fit = greedyRefit(points, values, tolerance, options, p);
+  }
+};
+
+RbfGreedySolver::RbfGreedySolver(std::span<const glm::dvec3> points, std::span<const double> values,
+                                 double tolerance, const RbfGreedyOptions& options)
+    : state_(std::make_unique<State>()) {
   if (!(tolerance >= 0.0) || !std::isfinite(tolerance))
     throw Error("rbf: greedy tolerance must be finite and >= 0 (got " + num(tolerance) + ")");
   if (!(options.growth > 0.0) || !std::isfinite(options.growth) || !(options.denseFraction >= 0.0))
     throw Error("rbf: greedy growth must be finite and > 0, denseFraction >= 0");
-  const Prepared p = prepare(points, values, options.fit);
-  const std::size_t l = p.constraints.u.size();
+  State& st = *state_;
+  st.points.assign(points.begin(), points.end());
+  st.values.assign(values.begin(), values.end());
+  st.tolerance = tolerance;
+  st.options = options;
+  st.p = prepare(points, values, options.fit);
+  const std::size_t l = st.p.constraints.u.size();
   const std::size_t cap = options.maxCentres == 0 ? l : std::min(options.maxCentres, l);
-  IncrementalFit inc(p.constraints, polynomialAxes(p.constraints.u, options.fit.flatness),
-                     options.fit.regularisation);
-  if (options.incremental == false || !inc.chooseAnchors() || cap < inc.anchors().size())
-    return greedyRefit(points, values, tolerance, options, p);
-
-  std::vector<bool> inFit(l, false);
-  for (std::size_t i : inc.anchors()) inFit[i] = true;
+  st.inc.emplace(st.p.constraints, polynomialAxes(st.p.constraints.u, options.fit.flatness),
+                 options.fit.regularisation);
+  if (!options.incremental || !st.inc->chooseAnchors() || cap < st.inc->anchors().size()) {
+    st.refit();
+    return;
+  }
+  st.inFit.assign(l, false);
+  for (std::size_t i : st.inc->anchors()) st.inFit[i] = true;
   std::vector<std::size_t> batch;
   const std::size_t first = std::max<std::size_t>(1, std::min(options.initialCentres, cap));
-  for (std::size_t i : farthestPointSample(p.constraints.u, first)) {
-    if (inFit[i] || inc.anchors().size() + batch.size() >= cap) continue;
-    inFit[i] = true;
+  for (std::size_t i : farthestPointSample(st.p.constraints.u, first)) {
+    if (st.inFit[i] || st.inc->anchors().size() + batch.size() >= cap) continue;
+    st.inFit[i] = true;
     batch.push_back(i);
   }
-  for (int round = 1;; ++round) {
-    if (!inc.add(batch)) return greedyRefit(points, values, tolerance, options, p);
-    const NormalisedFit nf = inc.solve();
-    if (!nf.v.allFinite() || !nf.c.allFinite())
-      return greedyRefit(points, values, tolerance, options, p);
-    const Constraints c = subset(p.constraints, inc.order());
-    RbfFit fit = assemble(points, p.frame, c, nf, options.fit);
-    const std::vector<double> r = residuals(fit, points, values);
-    const std::size_t centres = inc.anchors().size() + inc.size();
-    const auto grow =
-        static_cast<std::size_t>(std::max(32.0, options.growth * static_cast<double>(centres)));
-    batch = worstPoints(r, p, inFit, tolerance, std::min(grow, cap - centres));
-    if (batch.empty()) {
-      fit.mergedPoints = p.merged;
-      fit.residual = maxOf(r);
-      fit.method = "greedy " + fit.method + " (" + std::to_string(centres) + " of " +
-                   std::to_string(l) + " centres, " + std::to_string(round) + " rounds)";
-      return fit;
-    }
-    for (std::size_t i : batch) inFit[i] = true;
+  if (!st.run(std::move(batch))) st.refit();
+}
+
+RbfGreedySolver::~RbfGreedySolver() = default;
+
+const RbfFit& RbfGreedySolver::fit() const {
+  return state_->fit;
+}
+
+bool RbfGreedySolver::extend(std::span<const glm::dvec3> points, std::span<const double> values) {
+  State& st = *state_;
+  if (!st.inc) return false;
+  validateInput(points, values, st.options.fit);
+  // normalised with the first solve's frame; a point within the merge
+  // distance of one already there would need merging: refused
+  std::vector<glm::dvec3> u(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i)
+    u[i] = (points[i] - st.p.frame.centre) / st.p.frame.scale;
+  const double tol = st.options.fit.mergeDistance;
+  for (std::size_t i = 0; i < u.size(); ++i) {
+    for (const glm::dvec3& q : st.p.constraints.u)
+      if (glm::length(u[i] - q) <= tol) return false;
+    for (std::size_t j = 0; j < i; ++j)
+      if (glm::length(u[i] - u[j]) <= tol) return false;
   }
+  // Keep everything needed to restore the solver if the factor fails.
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    st.p.constraints.u.push_back(u[i]);
+    st.p.constraints.y.push_back(values[i]);
+    st.p.constraints.source.push_back(st.points.size());
+    st.points.push_back(points[i]);
+    st.values.push_back(values[i]);
+    st.inFit.push_back(false);
+  }
+  // the new points join as candidates: the first round adds the worst of them
+  const std::vector<double> r = residuals(st.fit, st.points, st.values);
+  const std::size_t l = st.p.constraints.u.size();
+  const std::size_t cap = st.options.maxCentres == 0 ? l : std::min(st.options.maxCentres, l);
+  const std::size_t centres = st.inc->anchors().size() + st.inc->size();
+  const auto grow =
+      static_cast<std::size_t>(std::max(32.0, st.options.growth * static_cast<double>(centres)));
+  std::vector<std::size_t> batch =
+      worstPoints(r, st.p, st.inFit, st.tolerance, std::min(grow, cap - std::min(cap, centres)));
+  for (std::size_t i : batch) st.inFit[i] = true;
+  if (batch.empty()) {
+    st.fit.residual = maxOf(r);
+    return true;
+  }
+  if (!st.run(std::move(batch))) st.refit();
+  return true;
+}
+
+RbfFit solveRbfGreedy(std::span<const glm::dvec3> points, std::span<const double> values,
+                      double tolerance, const RbfGreedyOptions& options) {
+  return RbfGreedySolver(points, values, tolerance, options).fit();
 }
 
 std::vector<double> evaluateRbf(const RbfFit& fit, std::span<const glm::dvec3> x) {

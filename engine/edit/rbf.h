@@ -34,6 +34,7 @@
 // - FullPivLU and ColPivHouseholderQR on the full saddle-point system
 //   [[A − λI, P], [Pᵀ, 0]] are there for comparison (same reduced basis).
 #include <cstddef>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -139,6 +140,33 @@ inline constexpr double kDefaultRbfTolerance = 1e-4;
 RbfFit solveRbfGreedy(std::span<const glm::dvec3> points, std::span<const double> values,
                       double tolerance = kDefaultRbfTolerance,
                       const RbfGreedyOptions& options = {});
+
+// The same fit, kept so that more constraint points can join later (the
+// editor's refinement passes): extend() continues the greedy rounds from the
+// current centres and Cholesky factor instead of starting again, so the fit
+// after extend() is what a greedy run that had the points from the start and
+// chose the same centres would give. Points are normalised with the first
+// solve's centre and scale.
+class RbfGreedySolver {
+ public:
+  RbfGreedySolver(std::span<const glm::dvec3> points, std::span<const double> values,
+                  double tolerance = kDefaultRbfTolerance, const RbfGreedyOptions& options = {});
+  ~RbfGreedySolver();
+  RbfGreedySolver(const RbfGreedySolver&) = delete;
+  RbfGreedySolver& operator=(const RbfGreedySolver&) = delete;
+
+  const RbfFit& fit() const;
+  // Adds constraint points (finite; throws locshade::Error otherwise) and
+  // refits. Returns false, changing nothing, when a point lies within the
+  // merge distance of another (it would need merging) or when the first solve
+  // fell back to refitting: solve afresh then. A factorisation failure during
+  // the extension falls back to refitting every point, as in the first solve.
+  bool extend(std::span<const glm::dvec3> points, std::span<const double> values);
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 // f(x) in fp64, x in world units: the reference for GPU evaluation.
 double evaluateRbf(const RbfFit& fit, glm::dvec3 x);

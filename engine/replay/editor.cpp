@@ -590,20 +590,55 @@ struct Editor::Impl {
     rec.smoothMs = msSince(t);
   }
 
-  edit::RbfFit solve(std::span<const edit::ConstraintPoint> points, std::size_t index) const {
-    std::vector<glm::dvec3> xs(points.size());
-    std::vector<double> ys(points.size());
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      xs[i] = points[i].position;
-      ys[i] = points[i].value;
+  // The RBF of a boundary stroke across its refinement passes: dense up to
+  // kDenseSolveLimit points, else greedy; a greedy fit takes refinement's
+  // points by extending (no fresh start) when none of them merges with a
+  // point it has.
+  struct StrokeSolve {
+    std::size_t index;
+    std::unique_ptr<edit::RbfGreedySolver> greedy;
+    edit::RbfFit dense;
+    const edit::RbfFit& fit() const { return greedy ? greedy->fit() : dense; }
+
+    static void split(std::span<const edit::ConstraintPoint> points, std::vector<glm::dvec3>& xs,
+                      std::vector<double>& ys) {
+      xs.resize(points.size());
+      ys.resize(points.size());
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        xs[i] = points[i].position;
+        ys[i] = points[i].value;
+      }
     }
-    try {
-      if (points.size() > kDenseSolveLimit) return edit::solveRbfGreedy(xs, ys, kGreedyTolerance);
-      return edit::solveRbf(xs, ys);
-    } catch (const Error& error) {
-      throw Error("strokes[" + std::to_string(index) + "]: the RBF solve failed: " + error.what());
+    Error failed(const Error& error) const {
+      return Error("strokes[" + std::to_string(index) + "]: the RBF solve failed: " + error.what());
     }
-  }
+    void solve(std::span<const edit::ConstraintPoint> points) {
+      std::vector<glm::dvec3> xs;
+      std::vector<double> ys;
+      split(points, xs, ys);
+      try {
+        greedy.reset();
+        if (points.size() > kDenseSolveLimit)
+          greedy = std::make_unique<edit::RbfGreedySolver>(xs, ys, kGreedyTolerance);
+        else
+          dense = edit::solveRbf(xs, ys);
+      } catch (const Error& error) {
+        throw failed(error);
+      }
+    }
+    // True when the greedy fit took `extra` as they are.
+    bool extend(std::span<const edit::ConstraintPoint> extra) {
+      if (!greedy) return false;
+      std::vector<glm::dvec3> xs;
+      std::vector<double> ys;
+      split(extra, xs, ys);
+      try {
+        return greedy->extend(xs, ys);
+      } catch (const Error& error) {
+        throw failed(error);
+      }
+    }
+  };
 
   void applyBoundary(std::size_t index, std::size_t instance, const edit::Stroke& stroke,
                      const edit::Footprint& fp, const mesh::Topology& topo,
@@ -650,10 +685,12 @@ struct Editor::Impl {
     rec.transferMs += msSince(t);
 
     const bool refine = edit::refines(log, stroke);
+    StrokeSolve solver{index, nullptr, {}};
+    t = Clock::now();
+    solver.solve(points);
+    rec.solveMs += msSince(t);
     for (std::size_t pass = 0;; ++pass) {
-      t = Clock::now();
-      const edit::RbfFit fit = solve(points, index);
-      rec.solveMs += msSince(t);
+      const edit::RbfFit& fit = solver.fit();
       rec.constraintPoints = points.size();
       rec.constraints = fit.centres.size();
       rec.solver = fit.method;
@@ -668,8 +705,13 @@ struct Editor::Impl {
           edit::refinementPoints(fp, topo, pos, term, old, current, threshold, brush);
       rec.constraintsMs += msSince(t);
       if (extra.empty()) break;
+      t = Clock::now();
+      const std::size_t before = points.size();
       points.insert(points.end(), extra.begin(), extra.end());
       points = edit::mergeConstraints(points, edit::kConstraintMergeTolerance * fp.radius);
+      // nothing merged: the extra points are new, and a greedy fit extends
+      if (points.size() != before + extra.size() || !solver.extend(extra)) solver.solve(points);
+      rec.solveMs += msSince(t);
       rec.refinePasses = pass + 1;
     }
     const edit::RegionMetrics metrics =
