@@ -14,3 +14,10 @@ target_compile_definitions(locshade-bench-strokes PRIVATE
   LOCSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The yardstick loop: sqrt without errno, so the compiler vectorises it.
 set_source_files_properties(bench_loop.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+
+# Frame throughput (issue 5: frame replay, scaling, memory); runs locshade-replay as a child.
+add_executable(locshade-bench-frames frame_bench.cpp bench_meshes.cpp)
+target_link_libraries(locshade-bench-frames PRIVATE locshade_engine CLI11::CLI11)
+add_dependencies(locshade-bench-frames locshade-replay)
+target_compile_definitions(locshade-bench-frames PRIVATE LOCSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  LOCSHADE_REPLAY_BINARY="$<TARGET_FILE:locshade-replay>")

@@ -52,10 +52,18 @@ struct FrameData {
   vec4 specular;   // rgb: highlight colour, a: unused
 };
 
+// Joint matrices a skin may have for deform.comp to read them from a uniform
+// block (16 KiB, the smallest maxUniformBufferRange Vulkan allows); larger
+// skins read a storage buffer (slower on llvmpipe).
+LOCSHADE_CONST kUniformJoints = 256;
+LOCSHADE_CONST kSkinNone = 0;
+LOCSHADE_CONST kSkinUniform = 1;
+LOCSHADE_CONST kSkinStorage = 2;
+
 // deform.comp push constants.
 struct DeformPush {
   mat4 model;       // applied when not skinned (morph-only primitives)
-  uvec4 counts;     // x: vertices, y: morph targets, z: skinned, w: has normal deltas
+  uvec4 counts;     // x: vertices, y: morph targets, z: kSkin*, w: has normal deltas
 };
 
 // terms.comp push constants.
@@ -65,11 +73,13 @@ struct TermsPush {
 };
 
 // toon.vert/frag push constants.
+// (The offsets and the light count reach toon.vert as vertex attributes and
+// a specialization constant; the slots stay -1 and counts.x is informative.)
 struct ToonPush {
   mat4 viewProjModel;  // clip from the positions buffer's space
-  ivec4 diffuseSlot;   // per light: column of the offset buffer, -1 unedited
-  ivec4 specularSlot;  // per light: column of the offset buffer, -1 unedited
-  uvec4 counts;        // x: light count, y: offset columns, z: view mode, w: encode sRGB
+  ivec4 diffuseSlot;   // unused (-1)
+  ivec4 specularSlot;  // unused (-1)
+  uvec4 counts;        // x: light count, y: offset columns (0: none), z: view mode, w: encode sRGB
 };
 
 // Points each rbf_eval invocation accumulates against every centre it loads
@@ -109,9 +119,17 @@ struct ScatterPush {
 };
 
 // blend.comp push constants: out = mix(a, b, t) over `count` floats.
+// Mode counts.y = 0: out[i] = mix(a[i], b[i], t) for i < counts.x floats
+// (seeding a keyframe). Mode 1: the frame's offsets as the raster pass fetches
+// them, out[v * kOffsetSlots + s] for counts.x vertices and every slot
+// s = 2 * light + channel, from column slotColumn[s] of the [vertex][counts.z]
+// keyframes (-1: an unedited slot, written 0).
+LOCSHADE_CONST kOffsetSlots = 2 * kMaxLights;
 struct BlendPush {
-  vec4 params;   // x: t
-  uvec4 counts;  // x: floats
+  vec4 params;        // x: t
+  uvec4 counts;       // x: floats (mode 0) or vertices (mode 1), y: mode, z: keyframe columns
+  ivec4 slotColumn0;  // slots 0-3: light 0 diffuse, light 0 specular, light 1 diffuse, ...
+  ivec4 slotColumn1;  // slots 4-7: lights 2 and 3
 };
 
 #ifdef __cplusplus

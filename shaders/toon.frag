@@ -12,19 +12,19 @@
 #include "layout.h"
 
 // A uniform block: read per fragment, see PipelineLayout's uniformMask.
-layout(std140, binding = 4) uniform Frame { FrameData frame; };
+layout(std140, binding = 0) uniform Frame { FrameData frame; };
 layout(push_constant) uniform Push { ToonPush pc; };
 
 // The variant: --view mode and tone (specialization constants, Renderer::Raster).
 layout(constant_id = 0) const uint kView = kViewToon;
 layout(constant_id = 1) const uint kTone = kToneToon;
+// Lights of the frame (1..kMaxLights): the light loops unroll.
+layout(constant_id = 2) const uint kLights = 1;
 
 layout(location = 0) in vec4 inColor;
 layout(location = 1) in vec4 inDiffuse;
 layout(location = 2) in vec4 inSpecular;
 layout(location = 3) in vec4 inOffset;
-layout(location = 4) in vec4 inRawDiffuse;
-layout(location = 5) in vec4 inRawSpecular;
 layout(location = 0) out vec4 fragColor;
 
 vec3 shade(vec4 diffuse, vec4 specular) {
@@ -38,14 +38,14 @@ vec3 shade(vec4 diffuse, vec4 specular) {
   // The tone is uniform: branch once outside the loop so toon frames never
   // pay for pow() (llvmpipe evaluates both sides of a select).
   if (continuous) {
-    for (uint l = 0u; l < pc.counts.x; ++l) {
+    for (uint l = 0u; l < kLights; ++l) {
       vec3 c = frame.lights[l].color.rgb;
       float lit = clamp(diffuse[l], 0.0, 1.0);
       light += lit * c;
       highlight += lit * pow(clamp(specular[l], 0.0, 1.0), shininess) * c;
     }
   } else {
-    for (uint l = 0u; l < pc.counts.x; ++l) {
+    for (uint l = 0u; l < kLights; ++l) {
       vec3 c = frame.lights[l].color.rgb;
       float lit = diffuse[l] >= d0 ? 1.0 : 0.0;
       light += lit * c;
@@ -64,10 +64,11 @@ vec3 heat(float o) {
 void main() {
   const uint view = kView;
   vec3 color;
-  if (view == kViewUnedited) {
-    color = shade(inRawDiffuse, inRawSpecular);
-  } else if (view == kViewOffset) {
-    color = heat(inOffset.x) * (0.6 + 0.4 * clamp(inRawDiffuse.x, 0.0, 1.0));
+  // The unedited view draws with the offsets left out (Renderer::recordRaster),
+  // so it shades like the toon view.
+  if (view == kViewOffset) {
+    // toon.vert passes the raw term in this view.
+    color = heat(inOffset.x) * (0.6 + 0.4 * clamp(inDiffuse.x, 0.0, 1.0));
   } else {
     color = shade(inDiffuse, inSpecular);
     if (view == kViewContours) {

@@ -113,6 +113,34 @@ TEST_F(RenderTest, SkinningAndTermsMatchFp64Reference) {
   }
 }
 
+// A skin with more joints than deform.comp's uniform block reads its matrices
+// from the storage buffer instead, with the same results. CesiumMan's skin is
+// padded with unused copies of its first joint.
+TEST_F(RenderTest, SkinBeyondUniformBlockMatchesFp64Reference) {
+  scene::Scene scene = scene::load(testing::asset("CesiumMan/CesiumMan.gltf"));
+  ASSERT_EQ(scene.skins.size(), 1u);
+  scene::Skin& skin = scene.skins[0];
+  while (skin.joints.size() <= gpu::layout::kUniformJoints) {
+    skin.joints.push_back(skin.joints[0]);
+    skin.inverseBind.push_back(skin.inverseBind[0]);
+  }
+  render::RenderSettings settings;
+  settings.width = 64;
+  settings.height = 64;
+  render::Renderer renderer(context(), scene, settings);
+  ASSERT_TRUE(renderer.gpuScene().instances()[0].skinned);
+  EXPECT_FALSE(renderer.gpuScene().instances()[0].uniformJoints);
+  for (int frame : {0, 19}) {
+    Posed posed = poseAt(scene, frame, renderer.aspect());
+    posed.frame.pose = &posed.pose;
+    renderer.computePasses(posed.frame);
+    const PassErrors e = compareWithReference(renderer, posed);
+    EXPECT_LE(e.position, 1e-5) << "frame " << frame;
+    EXPECT_LE(e.normal, 1e-5) << "frame " << frame;
+    EXPECT_LE(e.lambert, 1e-5) << "frame " << frame;
+  }
+}
+
 TEST_F(RenderTest, MorphTargetsMatchFp64Reference) {
   const scene::Scene scene =
       scene::load(testing::asset("AnimatedMorphSphere/AnimatedMorphSphere.gltf"));

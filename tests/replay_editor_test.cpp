@@ -13,6 +13,7 @@
 #include "replay/editor.h"
 #include "replay/shot.h"
 #include "scene/load.h"
+#include "shaders/layout.h"
 #include "testing/assets.h"
 #include "testing/gpu.h"
 
@@ -158,12 +159,18 @@ TEST_F(EditorTest, MidFrameIsLinearBlendOfKeyframes) {
     const double t = frame / 40.0;
     double maxError = 0.0;
     for (std::size_t v = 0; v < k0.size(); ++v)
-      maxError = std::max(maxError, std::abs(double(blended[v]) - ((1 - t) * k0[v] + t * k1[v])));
+      maxError = std::max(maxError, std::abs(double(blended[v * gpu::layout::kOffsetSlots]) -
+                                             ((1 - t) * k0[v] + t * k1[v])));
     EXPECT_LE(maxError, 1e-6) << "frame " << frame;
   }
   // Held before the first and after the last keyframe.
   const auto after = s.editor.offsetsAt(80)[0].buffer->as<float>();
-  for (std::size_t v = 0; v < k1.size(); ++v) ASSERT_EQ(after[v], k1[v]);
+  // [vertex][kOffsetSlots]: light 0 diffuse in slot 0, every unedited slot 0
+  for (std::size_t v = 0; v < k1.size(); ++v) {
+    ASSERT_EQ(after[v * gpu::layout::kOffsetSlots], k1[v]);
+    for (std::uint32_t slot = 1; slot < gpu::layout::kOffsetSlots; ++slot)
+      ASSERT_EQ(after[v * gpu::layout::kOffsetSlots + slot], 0.0f) << "vertex " << v;
+  }
 }
 
 // Section 3.4: smoothing lowers the Dirichlet energy of the offset over C and

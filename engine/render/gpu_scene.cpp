@@ -11,6 +11,10 @@ namespace locshade::render {
 namespace {
 
 constexpr VkBufferUsageFlags kStorage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+// deform.comp's uniform block of joint matrices.
+constexpr VkDeviceSize kJointBlockBytes = sizeof(glm::mat4) * gpu::layout::kUniformJoints;
+// Written or read by the compute passes and fetched by toon.vert.
+constexpr VkBufferUsageFlags kStorageVertex = kStorage | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT;
 
 template <class T>
 gpu::Buffer upload(gpu::Context& context, const std::vector<T>& data, VkBufferUsageFlags usage,
@@ -40,7 +44,8 @@ std::vector<glm::vec3> morphArray(const scene::Primitive& prim, bool normals) {
 }  // namespace
 
 GpuScene::GpuScene(gpu::Context& context, const scene::Scene& scene)
-    : dummy_(context, 256, kStorage, "dummy") {
+    : dummy_(context, 256, kStorage, "dummy"),
+      uniformDummy_(context, kJointBlockBytes, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, "uniformDummy") {
   instances_.reserve(scene.instances.size());
   for (std::size_t i = 0; i < scene.instances.size(); ++i) {
     const scene::Instance& inst = scene.instances[i];
@@ -53,19 +58,25 @@ GpuScene::GpuScene(gpu::Context& context, const scene::Scene& scene)
     b.morphTargets = static_cast<std::uint32_t>(prim.targets.size());
     for (const auto& t : prim.targets) b.morphNormals = b.morphNormals || !t.normalDeltas.empty();
 
-    b.restPos = upload(context, prim.positions, kStorage, tag + "restPos", uploadedBytes_);
+    b.restPos = upload(context, prim.positions, kStorageVertex, tag + "restPos", uploadedBytes_);
     b.restNrm = upload(context, prim.normals, kStorage, tag + "restNrm", uploadedBytes_);
     b.indices = upload(context, prim.indices, VK_BUFFER_USAGE_INDEX_BUFFER_BIT, tag + "indices",
                        uploadedBytes_);
-    b.colors = upload(context, prim.baseColors, kStorage, tag + "colors", uploadedBytes_);
+    b.colors = upload(context, prim.baseColors, kStorageVertex, tag + "colors", uploadedBytes_);
     if (b.skinned) {
       const auto& skin = scene.skins[static_cast<std::size_t>(
           scene.nodes[static_cast<std::size_t>(inst.node)].skin)];
       b.joints = upload(context, prim.joints, kStorage, tag + "joints", uploadedBytes_);
       b.weights = upload(context, prim.weights, kStorage, tag + "weights", uploadedBytes_);
+      // A skin that fits deform.comp's uniform block gets a buffer of the
+      // block's size, bound both as the block and as the storage buffer.
+      b.uniformJoints = skin.joints.size() <= gpu::layout::kUniformJoints;
       b.jointMatrices =
-          gpu::Buffer(context, sizeof(glm::mat4) * std::max<std::size_t>(skin.joints.size(), 1),
-                      kStorage, tag + "jointMatrices");
+          b.uniformJoints
+              ? gpu::Buffer(context, kJointBlockBytes,
+                            kStorage | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, tag + "jointMatrices")
+              : gpu::Buffer(context, sizeof(glm::mat4) * skin.joints.size(), kStorage,
+                            tag + "jointMatrices");
     }
     if (b.morphTargets > 0) {
       b.morphPos =
@@ -78,12 +89,12 @@ GpuScene::GpuScene(gpu::Context& context, const scene::Scene& scene)
     }
     const VkDeviceSize vec3Bytes = sizeof(float) * 3 * VkDeviceSize{b.vertexCount};
     if (b.deforms()) {
-      b.pos = gpu::Buffer(context, vec3Bytes, kStorage, tag + "pos");
+      b.pos = gpu::Buffer(context, vec3Bytes, kStorageVertex, tag + "pos");
       b.nrm = gpu::Buffer(context, vec3Bytes, kStorage, tag + "nrm");
     }
     b.terms = gpu::Buffer(context,
                           sizeof(float) * 2 * gpu::layout::kMaxLights * VkDeviceSize{b.vertexCount},
-                          kStorage, tag + "terms");
+                          kStorageVertex, tag + "terms");
     instances_.push_back(std::move(b));
   }
 }

@@ -17,6 +17,7 @@ struct InstanceBuffers {
   std::uint32_t morphTargets = 0;
   bool skinned = false;
   bool morphNormals = false;
+  bool uniformJoints = false;  // skinned with at most kUniformJoints joints (deform.comp)
   bool deforms() const { return skinned || morphTargets > 0; }
 
   gpu::Buffer restPos;        // 3 floats per vertex, mesh space
@@ -25,7 +26,8 @@ struct InstanceBuffers {
   gpu::Buffer colors;         // vec4 linear base colour per vertex
   gpu::Buffer joints;         // uvec4 per vertex (skinned only)
   gpu::Buffer weights;        // vec4 per vertex (skinned only)
-  gpu::Buffer jointMatrices;  // mat4 per skin joint, written each frame (skinned only)
+  gpu::Buffer jointMatrices;  // mat4 per skin joint, written each frame (skinned only;
+                              // kUniformJoints of them when uniformJoints)
   gpu::Buffer morphPos;       // [target][vertex][3] (morphs only)
   gpu::Buffer morphNrm;       // [target][vertex][3] (morphs with normal deltas only)
   gpu::Buffer morphWeights;   // float per target, written each frame (morphs only)
@@ -55,11 +57,14 @@ class GpuScene {
   const std::vector<InstanceBuffers>& instances() const { return instances_; }
   // A small buffer bound where a pass's binding is unused (never read).
   const gpu::Buffer& dummy() const { return dummy_; }
+  // Bound as deform.comp's joint block when an instance does not use it.
+  const gpu::Buffer& uniformDummy() const { return uniformDummy_; }
   std::uint64_t uploadedBytes() const { return uploadedBytes_; }
 
  private:
   std::vector<InstanceBuffers> instances_;
   gpu::Buffer dummy_;
+  gpu::Buffer uniformDummy_;
   std::uint64_t uploadedBytes_ = 0;
 };
 

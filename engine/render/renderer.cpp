@@ -4,6 +4,8 @@
 #include <array>
 #include <chrono>
 #include <cstdint>
+#include <span>
+#include <string>
 
 #include "gpu/check.h"
 #include "render/check_outputs.h"
@@ -33,18 +35,24 @@ std::uint32_t lightTypeCode(LightState::Type type) {
   return layout::kLightDirectional;
 }
 
-// The toon graphics pipeline (vertex pulling, no vertex input state).
+// The toon graphics pipeline. Vertex inputs (toon.vert): binding 0 positions
+// (3 floats), 1 base colours (vec4), 2 shading terms (2 floats per light of the
+// frame), 3 offsets ([vertex][kOffsetSlots], render::OffsetBinding).
+constexpr std::uint32_t kOffsetStride = layout::kOffsetSlots * sizeof(float);
+
 struct Renderer::Raster {
   gpu::PipelineLayout layout;
   VkDevice device;
   VkPipeline pipeline = VK_NULL_HANDLE;
 
-  // view and tone are specialization constants 0 and 1 of both stages: each
-  // variant compiles only its own branch, and the varyings it never reads are
-  // removed when the stages are linked.
-  Raster(gpu::Context& context, VkFormat colorFormat, std::uint32_t view, std::uint32_t tone)
-      : layout(context, 5, sizeof(layout::ToonPush),
-               VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 1u << 4),
+  // view, tone and the light count are specialization constants 0, 1 and 2 of
+  // both stages: each variant compiles only its own branch with its light
+  // loops unrolled, and the varyings it never reads are removed when the
+  // stages are linked. The terms stride depends on the light count.
+  Raster(gpu::Context& context, VkFormat colorFormat, std::uint32_t view, std::uint32_t tone,
+         std::uint32_t lights)
+      : layout(context, 1, sizeof(layout::ToonPush),
+               VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 1u),
         device(context.device()) {
     gpu::ShaderModule vert(device, locshade_spv_toon_vert);
     gpu::ShaderModule frag(device, locshade_spv_toon_frag);
@@ -56,15 +64,38 @@ struct Renderer::Raster {
     stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
     stages[1].module = frag.handle();
     stages[1].pName = "main";
-    const std::array<std::uint32_t, 2> constants{view, tone};
-    const std::array<VkSpecializationMapEntry, 2> entries{
-        {{0, 0, sizeof(std::uint32_t)}, {1, sizeof(std::uint32_t), sizeof(std::uint32_t)}}};
+    const std::array<std::uint32_t, 3> constants{view, tone, lights};
+    constexpr std::uint32_t u32 = sizeof(std::uint32_t);
+    const std::array<VkSpecializationMapEntry, 3> entries{
+        {{0, 0, u32}, {1, u32, u32}, {2, 2 * u32, u32}}};
     VkSpecializationInfo specialization{static_cast<std::uint32_t>(entries.size()), entries.data(),
                                         sizeof(constants), constants.data()};
     for (auto& st : stages) st.pSpecializationInfo = &specialization;
 
+    const std::uint32_t termStride = 2 * sizeof(float) * std::max(lights, 1u);
+    const std::array<VkVertexInputBindingDescription, 4> bindings{{
+        {0, 3 * sizeof(float), VK_VERTEX_INPUT_RATE_VERTEX},
+        {1, 4 * sizeof(float), VK_VERTEX_INPUT_RATE_VERTEX},
+        {2, termStride, VK_VERTEX_INPUT_RATE_VERTEX},
+        {3, kOffsetStride, VK_VERTEX_INPUT_RATE_VERTEX},
+    }};
+    // Terms and offsets as two vec4 each (lights 0-1, 2-3). Below 3 lights the
+    // second terms vec4 reads the next vertex's terms (never used); it stays
+    // inside the buffer, which is sized for kMaxLights.
+    const std::array<VkVertexInputAttributeDescription, 6> attributes{{
+        {0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
+        {1, 1, VK_FORMAT_R32G32B32A32_SFLOAT, 0},
+        {2, 2, VK_FORMAT_R32G32B32A32_SFLOAT, 0},
+        {3, 2, VK_FORMAT_R32G32B32A32_SFLOAT, 4 * sizeof(float)},
+        {4, 3, VK_FORMAT_R32G32B32A32_SFLOAT, 0},
+        {5, 3, VK_FORMAT_R32G32B32A32_SFLOAT, 4 * sizeof(float)},
+    }};
     VkPipelineVertexInputStateCreateInfo vertexInput{
         VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+    vertexInput.vertexBindingDescriptionCount = static_cast<std::uint32_t>(bindings.size());
+    vertexInput.pVertexBindingDescriptions = bindings.data();
+    vertexInput.vertexAttributeDescriptionCount = static_cast<std::uint32_t>(attributes.size());
+    vertexInput.pVertexAttributeDescriptions = attributes.data();
     VkPipelineInputAssemblyStateCreateInfo assembly{
         VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
     assembly.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
@@ -128,7 +159,11 @@ Renderer::Renderer(gpu::Context& context, const scene::Scene& scene, const Rende
       gpuScene_(context, scene),
       frameData_(context, sizeof(layout::FrameData),
                  VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, "frame"),
-      deform_(context, locshade_spv_deform_comp, 10, sizeof(layout::DeformPush), "deform"),
+      // Binding 10 (the joint block) is a uniform buffer.
+      deform_(context, locshade_spv_deform_comp, 11, sizeof(layout::DeformPush), "deform",
+              1u << 10),
+      // The frame block stays a storage buffer here: bound as a uniform buffer
+      // to a compute pass, lavapipe 22.3 kept ~0.4 MB more heap per frame.
       terms_(context, locshade_spv_terms_comp, 4, sizeof(layout::TermsPush), "terms"),
       target_(context, settings.width, settings.height,
               settings.floatColor ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R8G8B8A8_UNORM) {
@@ -223,14 +258,17 @@ void Renderer::recordCompute(VkCommandBuffer cb, const FrameState& frame, FrameT
     b.lastModel = push.model;
     b.deformValid = true;
     b.termsValid = false;
-    push.counts =
-        glm::uvec4(b.vertexCount, b.morphTargets, b.skinned ? 1u : 0u, b.morphNormals ? 1u : 0u);
-    deform_.dispatch(cb,
-                     {&b.restPos, &b.restNrm, b.skinned ? &b.joints : &dummy,
-                      b.skinned ? &b.weights : &dummy, b.skinned ? &b.jointMatrices : &dummy,
-                      b.morphTargets ? &b.morphPos : &dummy, b.morphNormals ? &b.morphNrm : &dummy,
-                      b.morphTargets ? &b.morphWeights : &dummy, &b.pos, &b.nrm},
-                     &push, gpu::groupsFor(b.vertexCount, layout::kGroupSize));
+    const std::uint32_t skin = !b.skinned        ? layout::kSkinNone
+                               : b.uniformJoints ? layout::kSkinUniform
+                                                 : layout::kSkinStorage;
+    push.counts = glm::uvec4(b.vertexCount, b.morphTargets, skin, b.morphNormals ? 1u : 0u);
+    deform_.dispatch(
+        cb,
+        {&b.restPos, &b.restNrm, b.skinned ? &b.joints : &dummy, b.skinned ? &b.weights : &dummy,
+         b.skinned ? &b.jointMatrices : &dummy, b.morphTargets ? &b.morphPos : &dummy,
+         b.morphNormals ? &b.morphNrm : &dummy, b.morphTargets ? &b.morphWeights : &dummy, &b.pos,
+         &b.nrm, b.uniformJoints ? &b.jointMatrices : &gpuScene_.uniformDummy()},
+        &push, gpu::groupsFor(b.vertexCount, layout::kGroupSize));
     ++t.deformDispatches;
   }
   gpu::passBarrier(cb);
@@ -260,13 +298,14 @@ void Renderer::recordCompute(VkCommandBuffer cb, const FrameState& frame, FrameT
   if (queries_) vkCmdWriteTimestamp(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, queries_, 2);
 }
 
-const Renderer::Raster& Renderer::rasterFor(const FrameState& frame) {
+const Renderer::Raster& Renderer::rasterFor(const FrameState& frame, std::uint32_t lights) {
   const std::uint32_t view = static_cast<std::uint32_t>(frame.view);
   const std::uint32_t tone = frame.shading.continuous ? layout::kToneContinuous : layout::kToneToon;
-  std::unique_ptr<Raster>& slot = rasters_[{view, tone}];
+  std::unique_ptr<Raster>& slot = rasters_[{view, tone, lights}];
   if (!slot)
     slot = std::make_unique<Raster>(
-        context_, settings_.floatColor ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R8G8B8A8_UNORM, view, tone);
+        context_, settings_.floatColor ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R8G8B8A8_UNORM,
+        view, tone, lights);
   return *slot;
 }
 
@@ -275,8 +314,21 @@ void Renderer::recordRaster(VkCommandBuffer cb, const FrameState& frame) {
       projectionMatrix(frame.camera, aspect(), frame.bounds) * viewMatrix(frame.camera);
   const auto lights =
       static_cast<std::uint32_t>(std::min<std::size_t>(frame.lights.size(), layout::kMaxLights));
+  // The offsets (blended by the editor's compute pass) are fetched as they are.
+  std::vector<const gpu::Buffer*> offsets(scene_.instances.size(), nullptr);
+  const bool withOffsets = frame.view != ViewMode::Unedited;
+  for (std::size_t i = 0; withOffsets && i < scene_.instances.size() && i < frame.offsets.size();
+       ++i)
+    offsets[i] = frame.offsets[i].buffer;
+  // The compute passes' positions, terms and offsets are fetched as vertex
+  // attributes.
+  VkMemoryBarrier fetch{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+  fetch.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+  fetch.dstAccessMask = VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT;
+  vkCmdPipelineBarrier(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_VERTEX_INPUT_BIT,
+                       0, 1, &fetch, 0, nullptr, 0, nullptr);
   target_.begin(cb);
-  const Raster& raster = rasterFor(frame);
+  const Raster& raster = rasterFor(frame, lights);
   vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, raster.pipeline);
   for (std::size_t i = 0; i < scene_.instances.size(); ++i) {
     const InstanceBuffers& b = gpuScene_.instances()[i];
@@ -288,20 +340,19 @@ void Renderer::recordRaster(VkCommandBuffer cb, const FrameState& frame) {
     push.viewProjModel = glm::mat4(viewProj * model);
     push.diffuseSlot = glm::ivec4(-1);
     push.specularSlot = glm::ivec4(-1);
-    const gpu::Buffer* offsets = &b.terms;  // bound but unread when unedited
-    if (i < frame.offsets.size() && frame.offsets[i].buffer) {
-      const OffsetBinding& o = frame.offsets[i];
-      offsets = o.buffer;
-      push.diffuseSlot = o.diffuseColumn;
-      push.specularSlot = o.specularColumn;
-      push.counts.y = o.columns;
-    }
     push.counts.x = lights;
+    push.counts.y = offsets[i] ? 1u : 0u;  // 0: no offsets (unread)
     push.counts.z = static_cast<std::uint32_t>(frame.view);
     push.counts.w = settings_.floatColor ? 0u : 1u;
-    raster.layout.bind(cb, VK_PIPELINE_BIND_POINT_GRAPHICS,
-                         {&b.shadedPos(), &b.terms, offsets, &b.colors, &frameData_}, &push,
-                         sizeof(push));
+    raster.layout.bind(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, {&frameData_}, &push, sizeof(push));
+    // Unedited: the terms buffer stands in for the offsets (kOffsetStride per
+    // vertex fits in it, sized for kMaxLights); toon.vert does not use them.
+    const std::array<VkBuffer, 4> buffers{b.shadedPos().handle(), b.colors.handle(),
+                                          b.terms.handle(),
+                                          offsets[i] ? offsets[i]->handle() : b.terms.handle()};
+    const std::array<VkDeviceSize, 4> zero{};
+    vkCmdBindVertexBuffers(cb, 0, static_cast<std::uint32_t>(buffers.size()), buffers.data(),
+                           zero.data());
     vkCmdBindIndexBuffer(cb, b.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
     vkCmdDrawIndexed(cb, b.indexCount, 1, 0, 0, 0);
   }

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <tuple>
 #include <vector>
 
 #include "gpu/buffer.h"
@@ -40,11 +41,12 @@ enum class ViewMode : std::uint32_t { Toon = 0, Offset = 1, Contours = 2, Unedit
 // Offsets to add to an instance's terms this frame: a buffer of
 // `columns` floats per vertex; per light, the column of its diffuse and
 // specular offset, or -1 when that channel is unedited.
+// An instance's offsets for the frame, as the raster pass fetches them (vertex
+// attributes): [vertex][kOffsetSlots] floats, slot 2 * light + channel
+// (0 diffuse, 1 specular), 0 where unedited. The buffer needs vertex-buffer
+// usage; replay::Editor::offsetsAt's blend writes it.
 struct OffsetBinding {
   const gpu::Buffer* buffer = nullptr;
-  std::uint32_t columns = 0;
-  glm::ivec4 diffuseColumn{-1};
-  glm::ivec4 specularColumn{-1};
 };
 
 struct FrameState {
@@ -103,7 +105,7 @@ class Renderer {
   void writePerFrameInputs(const FrameState& frame, std::uint64_t& uploaded);
   void recordCompute(VkCommandBuffer cb, const FrameState& frame, FrameTimings& t);
   void recordRaster(VkCommandBuffer cb, const FrameState& frame);
-  const Raster& rasterFor(const FrameState& frame);
+  const Raster& rasterFor(const FrameState& frame, std::uint32_t lights);
   void readTimestamps(FrameTimings& t, bool raster);
 
   gpu::Context& context_;
@@ -115,8 +117,9 @@ class Renderer {
   bool frameDataChanged_ = true;
   gpu::ComputePipeline deform_;
   gpu::ComputePipeline terms_;
-  // Toon pipelines per (view mode, tone), created on first use.
-  std::map<std::pair<std::uint32_t, std::uint32_t>, std::unique_ptr<Raster>> rasters_;
+  // Toon pipelines per (view mode, tone, light count), created on first use.
+  std::map<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>, std::unique_ptr<Raster>>
+      rasters_;
   gpu::RenderTarget target_;
   VkQueryPool queries_ = VK_NULL_HANDLE;
   double timestampPeriodNs_ = 0.0;

@@ -193,15 +193,37 @@ struct Editor::Impl {
     return {a, b, double(frame - keyframes[a]) / double(keyframes[b] - keyframes[a])};
   }
 
+  // A keyframe blend of `count` floats in the keyframes' own layout.
   void recordBlend(VkCommandBuffer cb, const EditedInstance& e, int frame, const gpu::Buffer& out,
                    std::size_t count) const {
     const auto [a, b, weight] = blendKey(frame);
-    const auto t = static_cast<float>(weight);
     layout::BlendPush push{};
-    push.params.x = t;
+    push.params.x = static_cast<float>(weight);
     push.counts.x = static_cast<std::uint32_t>(count);
     blend.dispatch(cb, {&e.keys[a], &e.keys[b], &out}, &push,
                    gpu::groupsFor(count, layout::kGroupSize));
+  }
+
+  // The frame's offsets of instance i in the raster pass's vertex-attribute
+  // layout ([vertex][kOffsetSlots], render::OffsetBinding).
+  void recordFrameBlend(VkCommandBuffer cb, std::size_t i, int frame) const {
+    const EditedInstance& e = *edited[i];
+    const auto [a, b, weight] = blendKey(frame);
+    layout::BlendPush push{};
+    push.params.x = static_cast<float>(weight);
+    const std::uint32_t vertices = vertexCount(i);
+    push.counts = glm::uvec4(vertices, 1u, static_cast<std::uint32_t>(columns.size()), 0u);
+    push.slotColumn0 = glm::ivec4(-1);
+    push.slotColumn1 = glm::ivec4(-1);
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      const auto [light, channel] = columns[c];
+      if (light >= static_cast<int>(layout::kMaxLights)) continue;  // dropped lights
+      const int slot = 2 * light + channel;
+      (slot < 4 ? push.slotColumn0[slot] : push.slotColumn1[slot - 4]) = static_cast<int>(c);
+    }
+    blend.dispatch(
+        cb, {&e.keys[a], &e.keys[b], &e.current}, &push,
+        gpu::groupsFor(std::uint64_t{vertices} * layout::kOffsetSlots, layout::kGroupSize));
   }
 
   // Index of keyframe `frame`, creating it seeded from the keyframes that
@@ -243,8 +265,9 @@ struct Editor::Impl {
         std::fill_n(b.as<float>().data(), b.size() / sizeof(float), 0.0f);
         e->keys.push_back(std::move(b));
       }
-      e->current = gpu::Buffer(context, offsetBytes(instance), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                               "offsets");
+      e->current = gpu::Buffer(
+          context, sizeof(float) * layout::kOffsetSlots * VkDeviceSize{vertexCount(instance)},
+          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, "offsets");
       e->oldOffsets.assign(vertexCount(instance), 0.0f);
       edited[instance] = std::move(e);
     }
@@ -759,8 +782,7 @@ std::vector<render::OffsetBinding> Editor::offsetsAt(int frame, double* blendMs)
   impl_->context.submit([&](VkCommandBuffer cb) {
     for (std::size_t i = 0; i < impl_->edited.size(); ++i) {
       if (!impl_->edited[i]) continue;
-      impl_->recordBlend(cb, *impl_->edited[i], frame, impl_->edited[i]->current,
-                         impl_->offsetBytes(i) / sizeof(float));
+      impl_->recordFrameBlend(cb, i, frame);
     }
     gpu::passBarrier(cb);
   });
@@ -770,15 +792,8 @@ std::vector<render::OffsetBinding> Editor::offsetsAt(int frame, double* blendMs)
     gpu::checkFinite(
         impl_->context, current, current.size() / sizeof(float),
         "blend (frame " + std::to_string(frame) + ", instance " + std::to_string(i) + ")",
-        impl_->columns.size());
-    render::OffsetBinding& b = bindings[i];
-    b.buffer = &impl_->edited[i]->current;
-    b.columns = static_cast<std::uint32_t>(impl_->columns.size());
-    for (std::size_t c = 0; c < impl_->columns.size(); ++c) {
-      const auto [light, channel] = impl_->columns[c];
-      if (light >= static_cast<int>(layout::kMaxLights)) continue;
-      (channel == 0 ? b.diffuseColumn : b.specularColumn)[light] = static_cast<int>(c);
-    }
+        layout::kOffsetSlots);
+    bindings[i].buffer = &current;
   }
   if (blendMs) *blendMs = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
   return bindings;

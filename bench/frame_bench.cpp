@@ -1,0 +1,510 @@
+// locshade-bench-frames: frame throughput at 1280x720 (issue 5, "Frame
+// replay", "Scaling", "Memory"). Prints medians next to the targets:
+//   per frame (deform + keyframe blend + shading terms + raster + readback) <= 12 ms,
+//   a 120-frame 720p PNG replay <= 3.5 s wall, its peak RSS <= 300 MB,
+// and the per-frame cost for N = 30k, 100k, 300k, 1M vertices.
+//
+// Every mesh gets the same two-joint skin and a 120-frame bend animation
+// (written as a .glb to a temporary folder), and a stroke log with two
+// intensity strokes on keyframes 0 and 119, so each frame runs the deform
+// pass, the keyframe blend (t changes every frame), the shading terms, the
+// raster and the readback, exactly as locshade-replay does.
+#include <malloc.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "bench_meshes.h"
+#include "edit/stroke_log.h"
+#include "gpu/context.h"
+#include "render/renderer.h"
+#include "replay/editor.h"
+#include "replay/replay.h"
+#include "replay/shot.h"
+#include "scene/load.h"
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace locshade;
+using Clock = std::chrono::steady_clock;
+using nlohmann::json;
+
+constexpr double kFrameTargetMs = 12.0;
+constexpr double kReplayTargetS = 3.5;
+constexpr double kRssTargetMb = 300.0;
+constexpr int kShotFrames = 120;  // the animation: frames 0..119 at 24 fps
+constexpr double kFps = 24.0;
+
+struct Options {
+  fs::path ogre = "/work/shared/assets/gltf/static/ogre.glb";
+  fs::path replayBinary = LOCSHADE_REPLAY_BINARY;
+  std::string csv;
+  std::uint32_t width = 1280, height = 720;
+  int frames = 120;        // timed frames per mesh
+  int scalingFrames = 24;  // timed frames per scaling mesh
+  int replayRuns = 3;      // timed replays (after one warm-up run)
+  bool skipReplay = false, skipScaling = false, keep = false;
+};
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double msSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// ---- the benchmark scene: a mesh with a two-joint bend, as a .glb ----------
+
+// GLB writer for one skinned triangle primitive: positions, normals, uint32
+// indices, JOINTS_0/WEIGHTS_0, a root joint and a bend joint at the mesh's
+// centre whose rotation swings +-25 degrees once over the 120 frames.
+class GlbBuilder {
+ public:
+  // Appends a bufferView + accessor; returns the accessor index.
+  int accessor(const void* data, std::size_t bytes, int componentType, const char* type,
+               std::size_t count, json extra = json::object()) {
+    const std::size_t offset = bin_.size();
+    const auto* p = static_cast<const std::uint8_t*>(data);
+    bin_.insert(bin_.end(), p, p + bytes);
+    bin_.resize((bin_.size() + 3) & ~std::size_t{3}, 0);
+    gltf_["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", offset}, {"byteLength", bytes}});
+    json a = {{"bufferView", gltf_["bufferViews"].size() - 1},
+              {"componentType", componentType},
+              {"type", type},
+              {"count", count}};
+    a.update(extra);
+    gltf_["accessors"].push_back(std::move(a));
+    return static_cast<int>(gltf_["accessors"].size() - 1);
+  }
+  json& gltf() { return gltf_; }
+
+  void write(const fs::path& path) {
+    gltf_["buffers"] = json::array({{{"byteLength", bin_.size()}}});
+    std::string text = gltf_.dump();
+    text.resize((text.size() + 3) & ~std::size_t{3}, ' ');
+    std::ofstream out(path, std::ios::binary);
+    const auto u32 = [&](std::uint32_t v) { out.write(reinterpret_cast<const char*>(&v), 4); };
+    u32(0x46546C67u);  // "glTF"
+    u32(2);
+    u32(static_cast<std::uint32_t>(12 + 8 + text.size() + 8 + bin_.size()));
+    u32(static_cast<std::uint32_t>(text.size()));
+    u32(0x4E4F534Au);  // JSON
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    u32(static_cast<std::uint32_t>(bin_.size()));
+    u32(0x004E4942u);  // BIN
+    out.write(reinterpret_cast<const char*>(bin_.data()),
+              static_cast<std::streamsize>(bin_.size()));
+    if (!out) throw std::runtime_error("cannot write " + path.string());
+  }
+
+ private:
+  json gltf_ = {{"asset", {{"version", "2.0"}, {"generator", "locshade-bench-frames"}}}};
+  std::vector<std::uint8_t> bin_;
+};
+
+void writeRiggedGlb(const fs::path& path, const scene::Primitive& prim) {
+  glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+  for (const glm::vec3& p : prim.positions) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  const glm::vec3 centre = 0.5f * (lo + hi), extent = hi - lo;
+  const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : extent.y >= extent.z ? 1 : 2;
+  const glm::vec3 bendAxis = axis == 2 ? glm::vec3(1, 0, 0) : glm::vec3(0, 0, 1);
+  // Weight of the bend joint: a smooth ramp over the middle fifth of the long axis.
+  std::vector<std::uint16_t> joints(prim.vertexCount() * 4, 0);
+  std::vector<glm::vec4> weights(prim.vertexCount());
+  for (std::size_t v = 0; v < prim.vertexCount(); ++v) {
+    const float t = (prim.positions[v][axis] - lo[axis]) / std::max(extent[axis], 1e-12f);
+    const float w = glm::smoothstep(0.4f, 0.6f, t);
+    joints[4 * v + 1] = 1;
+    weights[v] = glm::vec4(1.0f - w, w, 0.0f, 0.0f);
+  }
+  GlbBuilder b;
+  const int pos =
+      b.accessor(prim.positions.data(), prim.positions.size() * 12, 5126, "VEC3",
+                 prim.vertexCount(), {{"min", {lo.x, lo.y, lo.z}}, {"max", {hi.x, hi.y, hi.z}}});
+  const int nrm =
+      b.accessor(prim.normals.data(), prim.normals.size() * 12, 5126, "VEC3", prim.vertexCount());
+  const int idx =
+      b.accessor(prim.indices.data(), prim.indices.size() * 4, 5125, "SCALAR", prim.indices.size());
+  const int jnt = b.accessor(joints.data(), joints.size() * 2, 5123, "VEC4", prim.vertexCount());
+  const int wgt = b.accessor(weights.data(), weights.size() * 16, 5126, "VEC4", prim.vertexCount());
+  const std::vector<glm::mat4> inverseBind{glm::mat4(1.0f),
+                                           glm::translate(glm::mat4(1.0f), -centre)};
+  const int ibm = b.accessor(inverseBind.data(), inverseBind.size() * 64, 5126, "MAT4", 2);
+  std::vector<float> times, rotations;
+  for (int f = 0; f < kShotFrames; ++f) {
+    times.push_back(static_cast<float>(f / kFps));
+    const double angle = glm::radians(25.0) * std::sin(2.0 * M_PI * f / kShotFrames);
+    const glm::quat q = glm::angleAxis(static_cast<float>(angle), bendAxis);
+    rotations.insert(rotations.end(), {q.x, q.y, q.z, q.w});
+  }
+  const int in = b.accessor(times.data(), times.size() * 4, 5126, "SCALAR", times.size(),
+                            {{"min", {times.front()}}, {"max", {times.back()}}});
+  const int out = b.accessor(rotations.data(), rotations.size() * 4, 5126, "VEC4", times.size());
+
+  json& g = b.gltf();
+  g["scene"] = 0;
+  g["scenes"] = json::array({{{"nodes", {0, 1}}}});
+  g["nodes"] = json::array({{{"name", "mesh"}, {"mesh", 0}, {"skin", 0}},
+                            {{"name", "root"}, {"children", {2}}},
+                            {{"name", "bend"}, {"translation", {centre.x, centre.y, centre.z}}}});
+  g["meshes"] = json::array(
+      {{{"name", "mesh"},
+        {"primitives",
+         {{{"attributes",
+            {{"POSITION", pos}, {"NORMAL", nrm}, {"JOINTS_0", jnt}, {"WEIGHTS_0", wgt}}},
+           {"indices", idx}}}}}});
+  g["skins"] = json::array({{{"joints", {1, 2}}, {"inverseBindMatrices", ibm}}});
+  g["animations"] = json::array(
+      {{{"name", "bend"},
+        {"samplers", {{{"input", in}, {"output", out}, {"interpolation", "LINEAR"}}}},
+        {"channels", {{{"sampler", 0}, {"target", {{"node", 2}, {"path", "rotation"}}}}}}}});
+  b.write(path);
+}
+
+// Two intensity strokes on diffuse, keyframes 0 and 119: every frame between
+// blends a different t, so no frame is reused and the blend runs each frame.
+void writeStrokeLog(const fs::path& path, std::size_t vertices) {
+  const auto v0 = static_cast<std::uint32_t>(vertices / 3);
+  const auto v1 = static_cast<std::uint32_t>(2 * vertices / 3);
+  const json log = {{"locshade", 1},
+                    {"fps", kFps},
+                    {"units", "diagonal"},
+                    {"strokes",
+                     {{{"frame", 0},
+                       {"brush", "intensity"},
+                       {"magnitude", 0.4},
+                       {"radius", 0.15},
+                       {"samples", {{{"vertex", v0}}}}},
+                      {{"frame", kShotFrames - 1},
+                       {"brush", "intensity"},
+                       {"magnitude", -0.4},
+                       {"radius", 0.15},
+                       {"samples", {{{"vertex", v1}}}}}}}};
+  std::ofstream(path) << log.dump(1) << "\n";
+}
+
+struct BenchCase {
+  std::string name;
+  std::size_t vertices = 0, triangles = 0;
+  fs::path glb, log;
+};
+
+BenchCase makeCase(const fs::path& dir, const std::string& name, const scene::Primitive& prim) {
+  BenchCase c{name, prim.vertexCount(), prim.triangleCount(), dir / (name + ".glb"),
+              dir / (name + ".json")};
+  writeRiggedGlb(c.glb, prim);
+  writeStrokeLog(c.log, prim.vertexCount());
+  return c;
+}
+
+// ---- per-frame medians, in process -----------------------------------------
+
+struct FrameStats {
+  std::size_t frames = 0;
+  // deform, terms, raster, readback: GPU timestamps; compute (deform + terms),
+  // render (raster + readback), blend and wall (the whole frame): CPU walls.
+  double deform = 0, terms = 0, compute = 0, blend = 0, raster = 0, readback = 0, render = 0,
+         wall = 0;
+  std::uint32_t deformDispatches = 0;
+};
+
+// Renders frames as runReplay does (pose, keyframe blend, compute passes,
+// raster, readback), after `warmup` untimed frames; medians over `frames`.
+FrameStats measureFrames(gpu::Context& context, const BenchCase& c, const Options& o, int frames) {
+  const edit::StrokeLog log = edit::loadStrokeLog(c.log);
+  const scene::Scene scene = scene::load(c.glb);
+  const replay::Shot shot = replay::resolveShot(log, scene, double(o.width) / o.height);
+  render::RenderSettings settings;
+  settings.width = o.width;
+  settings.height = o.height;
+  render::Renderer renderer(context, scene, settings);
+  replay::ReplayOptions ro;
+  ro.strokes = c.log;
+  ro.scene = c.glb;
+  ro.width = o.width;
+  ro.height = o.height;
+  replay::Editor editor(context, renderer, shot, ro);
+  editor.validate();
+  for (std::size_t i = 0; i < log.strokes.size(); ++i) editor.apply(i);
+
+  std::vector<double> deform, terms, compute, blend, raster, readback, render, wall;
+  FrameStats s;
+  const int warmup = 4;
+  for (int i = 0; i < warmup + frames; ++i) {
+    const int f = (i * 7) % shot.frameCount;  // distinct poses, out of order
+    const auto start = Clock::now();
+    const scene::Pose pose = shot.poseAt(f);
+    render::FrameState state = shot.frameState(f, pose);
+    double blendMs = 0.0;
+    state.offsets = editor.offsetsAt(f, &blendMs);
+    // The compute passes on their own submit, then the frame: its deform and
+    // terms passes are skipped (inputs unchanged), so render() is raster +
+    // readback. lavapipe writes timestamps when its rasterizer reaches them,
+    // so the CPU walls of the two submits are the reliable split.
+    render::FrameTimings ct, t;
+    renderer.computePasses(state, &ct);
+    const render::FrameImage image = renderer.render(state, &t);
+    const double ms = msSince(start);
+    if (i < warmup) continue;
+    deform.push_back(ct.deformMs);
+    terms.push_back(ct.termsMs);
+    compute.push_back(ct.submitWaitMs);
+    blend.push_back(blendMs);
+    raster.push_back(t.rasterMs);
+    readback.push_back(t.readbackMs);
+    render.push_back(t.submitWaitMs);
+    wall.push_back(ms);
+    s.deformDispatches = std::max(s.deformDispatches, ct.deformDispatches);
+  }
+  s.frames = wall.size();
+  s.deform = median(deform);
+  s.blend = median(blend);
+  s.terms = median(terms);
+  s.raster = median(raster);
+  s.readback = median(readback);
+  s.compute = median(compute);
+  s.render = median(render);
+  s.wall = median(wall);
+  return s;
+}
+
+// ---- the 120-frame replay in a child process -------------------------------
+
+struct ReplayStats {
+  std::size_t runs = 0;
+  double wallS = 0, framesS = 0, rssMb = 0, maxRssMb = 0;
+  int exitCode = 0;
+};
+
+// Runs locshade-replay on the case into `out` and returns (wall seconds,
+// peak RSS MB, exit code) of the child alone (wait4's rusage).
+std::tuple<double, double, int> runChild(const Options& o, const BenchCase& c,
+                                         const fs::path& out) {
+  std::vector<std::string> args{
+      o.replayBinary.string(), c.log.string(), c.glb.string(), "-o", out.string(), "-q"};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const auto start = Clock::now();
+  pid_t pid = 0;
+  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0)
+    throw std::runtime_error("cannot start " + args[0]);
+  int status = 0;
+  rusage usage{};
+  if (wait4(pid, &status, 0, &usage) != pid) throw std::runtime_error("wait4 failed");
+  const double wall = msSince(start) / 1000.0;
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return {wall, static_cast<double>(usage.ru_maxrss) / 1024.0, code};  // ru_maxrss: KiB
+}
+
+ReplayStats measureReplay(const Options& o, const BenchCase& c, const fs::path& dir) {
+  ReplayStats s;
+  std::vector<double> wall, frames, rss;
+  for (int run = 0; run <= o.replayRuns; ++run) {  // run 0 warms the shader cache
+    const fs::path out = dir / ("replay-" + c.name);
+    fs::remove_all(out);
+    const auto [w, mb, code] = runChild(o, c, out);
+    s.exitCode = code;
+    if (code != 0) return s;
+    std::size_t pngs = 0;
+    for (const auto& e : fs::directory_iterator(out)) pngs += e.path().extension() == ".png";
+    if (pngs != kShotFrames) {
+      s.exitCode = -1;
+      return s;
+    }
+    const json report = json::parse(std::ifstream(out / "report.json"));
+    if (run == 0) continue;
+    wall.push_back(w);
+    rss.push_back(mb);
+    frames.push_back(report["totals"]["frames_ms"].get<double>() / 1000.0);
+  }
+  s.runs = wall.size();
+  s.wallS = median(wall);
+  s.framesS = median(frames);
+  s.rssMb = median(rss);
+  s.maxRssMb = *std::max_element(rss.begin(), rss.end());
+  return s;
+}
+
+// ---- output ----------------------------------------------------------------
+
+const char* verdict(double value, double target) {
+  return value <= target ? "met" : "NOT met";
+}
+
+void printFrameHeader() {
+  std::printf("%-14s %9s %9s %6s | %7s %6s %8s | %6s | %7s %7s %8s | %8s  %-18s\n", "mesh",
+              "vertices", "triangles", "frames", "deform", "terms", "compute", "blend", "raster",
+              "readbk", "render", "wall", "target (wall)");
+}
+
+void printFrameRow(const BenchCase& c, const FrameStats& s) {
+  char target[64];
+  std::snprintf(target, sizeof(target), "<= %.0f ms %s", kFrameTargetMs,
+                verdict(s.wall, kFrameTargetMs));
+  std::printf(
+      "%-14s %9zu %9zu %6zu | %7.2f %6.2f %8.2f | %6.2f | %7.2f %7.2f %8.2f | %8.2f  %-18s\n",
+      c.name.c_str(), c.vertices, c.triangles, s.frames, s.deform, s.terms, s.compute, s.blend,
+      s.raster, s.readback, s.render, s.wall, target);
+}
+
+std::string csvRow(const char* section, const BenchCase& c, const FrameStats& s) {
+  char row[512];
+  std::snprintf(row, sizeof(row), "%s,%s,%zu,%zu,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,,,",
+                section, c.name.c_str(), c.vertices, c.triangles, s.frames, s.deform, s.terms,
+                s.compute, s.blend, s.raster, s.readback, s.render, s.wall);
+  return row;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // As the CLI does: llvmpipe frees and re-allocates its per-frame memory.
+  mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
+  Options o;
+  CLI::App app{"locshade-bench-frames: per-frame cost, 120-frame replay wall time and peak RSS"};
+  app.add_option("--ogre", o.ogre, "the 62k-vertex ogre .glb (skipped when missing)");
+  app.add_option("--csv", o.csv, "also write every measured row to this CSV file");
+  app.add_option("--frames", o.frames, "timed frames per mesh (after 4 warm-up frames)");
+  app.add_option("--scaling-frames", o.scalingFrames, "timed frames per scaling mesh");
+  app.add_option("--replay-runs", o.replayRuns, "timed replays per mesh (after one warm-up)");
+  app.add_option("--replay-binary", o.replayBinary, "the locshade-replay executable");
+  app.add_flag("--skip-replay", o.skipReplay, "no replay wall time / RSS");
+  app.add_flag("--skip-scaling", o.skipScaling, "no N = 30k..1M series");
+  app.add_flag("--keep", o.keep, "keep the generated scenes and stroke logs (folder printed)");
+  CLI11_PARSE(app, argc, argv);
+
+  char dirTemplate[] = "/tmp/locshade-bench-frames-XXXXXX";
+  if (!mkdtemp(dirTemplate)) {
+    std::perror("mkdtemp");
+    return 1;
+  }
+  const fs::path dir = dirTemplate;
+  std::vector<std::string> csv{
+      "section,mesh,vertices,triangles,samples,deform_ms,terms_ms,compute_wall_ms,blend_ms,"
+      "raster_ms,readback_ms,render_wall_ms,wall_ms,replay_wall_s,replay_frames_s,peak_rss_mb"};
+  try {
+    // The frame meshes: spot midpoint-subdivided twice, and the ogre by path.
+    std::vector<BenchCase> cases;
+    const scene::Scene spot =
+        bench::subdividedScene(fs::path(LOCSHADE_SOURCE_DIR) / "assets/static/spot.glb", 40000);
+    cases.push_back(makeCase(dir, "spot-sub2", spot.primitive(spot.instances.at(0))));
+    if (fs::exists(o.ogre)) {
+      const scene::Scene ogre = scene::load(o.ogre);
+      cases.push_back(makeCase(dir, "ogre", ogre.primitive(ogre.instances.at(0))));
+    } else {
+      std::printf("ogre: %s not found, skipped (--ogre PATH)\n", o.ogre.c_str());
+    }
+
+    gpu::Context context{gpu::ContextOptions{}};
+    std::printf(
+        "device: %s (%s)\n%ux%u, medians in ms. deform, terms, raster, readbk: GPU timestamps "
+        "(lavapipe writes them when its rasterizer\nreaches them: unreliable for compute); "
+        "compute (deform + terms submit), blend, render (raster + readback submit) and\nwall "
+        "(pose + blend + compute + render + image copy): CPU walls\n\n",
+        context.info().name.c_str(), context.info().driverInfo.c_str(), o.width, o.height);
+    printFrameHeader();
+    for (const BenchCase& c : cases) {
+      const FrameStats s = measureFrames(context, c, o, o.frames);
+      printFrameRow(c, s);
+      csv.push_back(csvRow("frame", c, s));
+    }
+
+    if (!o.skipReplay) {
+      std::printf("\n120-frame %ux%u PNG replay (%s, child process, %d runs after a warm-up)\n",
+                  o.width, o.height, o.replayBinary.filename().c_str(), o.replayRuns);
+      std::printf("%-14s %8s %9s %-16s %9s %9s %-18s\n", "mesh", "wall s", "frames s", "target",
+                  "RSS MB", "max MB", "target");
+      for (const BenchCase& c : cases) {
+        const ReplayStats r = measureReplay(o, c, dir);
+        if (r.exitCode != 0) {
+          std::printf("%-14s replay failed (exit %d)\n", c.name.c_str(), r.exitCode);
+          continue;
+        }
+        char t1[64], t2[64];
+        std::snprintf(t1, sizeof(t1), "<= %.1f s %s", kReplayTargetS,
+                      verdict(r.wallS, kReplayTargetS));
+        std::snprintf(t2, sizeof(t2), "<= %.0f MB %s", kRssTargetMb,
+                      verdict(r.maxRssMb, kRssTargetMb));
+        std::printf("%-14s %8.2f %9.2f %-16s %9.1f %9.1f %-18s\n", c.name.c_str(), r.wallS,
+                    r.framesS, t1, r.rssMb, r.maxRssMb, t2);
+        char row[512];
+        std::snprintf(row, sizeof(row), "replay,%s,%zu,%zu,%zu,,,,,,,,,%.4f,%.4f,%.2f",
+                      c.name.c_str(), c.vertices, c.triangles, r.runs, r.wallS, r.framesS,
+                      r.maxRssMb);
+        csv.push_back(row);
+      }
+      std::printf(
+          "(wall: process start to exit, load + strokes + frames + writes; frames: "
+          "report.json totals.frames_ms)\n");
+    }
+
+    if (!o.skipScaling) {
+      std::printf("\nScaling (cube spheres, same rig and strokes; per-frame medians)\n");
+      printFrameHeader();
+      double firstPerVertex = 0.0;
+      std::vector<std::pair<std::size_t, double>> series;
+      for (std::size_t n : {30000u, 100000u, 300000u, 1000000u}) {
+        const scene::Scene sphere = bench::sphereScene(n);
+        const BenchCase c = makeCase(dir, "sphere-" + std::to_string(n / 1000) + "k",
+                                     sphere.primitive(sphere.instances.at(0)));
+        const FrameStats s = measureFrames(context, c, o, o.scalingFrames);
+        printFrameRow(c, s);
+        series.emplace_back(c.vertices, s.wall);
+        csv.push_back(csvRow("scaling", c, s));
+        if (!o.keep) fs::remove(c.glb);
+      }
+      std::printf("wall per 1k vertices:");
+      for (const auto& [v, ms] : series) {
+        const double per = ms / (static_cast<double>(v) / 1000.0);
+        if (firstPerVertex == 0.0) firstPerVertex = per;
+        std::printf("  %zuk %.3f ms", v / 1000, per);
+      }
+      std::printf("\n");
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "locshade-bench-frames: %s\n", e.what());
+    fs::remove_all(dir);
+    return 1;
+  }
+  if (o.keep)
+    std::printf("kept %s\n", dir.c_str());
+  else
+    fs::remove_all(dir);
+  if (!o.csv.empty()) {
+    std::ofstream out(o.csv);
+    for (const std::string& line : csv) out << line << "\n";
+    if (!out) {
+      std::fprintf(stderr, "cannot write %s\n", o.csv.c_str());
+      return 1;
+    }
+  }
+  return 0;
+}
