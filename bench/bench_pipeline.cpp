@@ -8,6 +8,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "error.h"
+#include "replay/editor.h"
 #include "shaders/layout.h"
 #include "shaders/rbf_eval_ssbo_comp.h"
 
@@ -18,18 +19,8 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-constexpr std::size_t kMaxRefinePasses = 8;  // as the editor
-
 double msSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
-template <class T>
-gpu::Buffer uploadBuffer(gpu::Context& context, std::span<const T> data, const char* name) {
-  gpu::Buffer b(context, std::max<VkDeviceSize>(data.size_bytes(), 16),
-                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, name);
-  b.write(data);
-  return b;
 }
 
 std::vector<edit::ConstraintPoint> thin(const std::vector<edit::ConstraintPoint>& points,
@@ -175,7 +166,7 @@ StrokeOutcome runStroke(GpuEvaluator& gpu, const StrokeFields& f, const StrokeGe
         cpuOut[tv.x] = static_cast<float>(edit::evaluateRbf(fit, f.positions.at(tv.y)));
     }
     r.ms.evaluation += msSince(t);
-    if (!v.refine || pass == kMaxRefinePasses) break;
+    if (!v.refine || pass == replay::kMaxRefinePasses) break;
     t = Clock::now();
     const std::vector<edit::ConstraintPoint> extra = edit::refinementPoints(
         fp, topo, f.positions, f.term, f.offset, current, g.threshold, g.brush);

@@ -28,6 +28,7 @@
 #include "replay/shot.h"
 #include "scene/load.h"
 #include "testing/assets.h"
+#include "testing/base64.h"
 #include "testing/gpu.h"
 
 namespace locshade::replay {
@@ -96,17 +97,7 @@ Degenerate degenerateStrip() {
   return d;
 }
 
-std::string base64(const std::vector<unsigned char>& bytes) {
-  static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  for (std::size_t i = 0; i < bytes.size(); i += 3) {
-    const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
-    std::uint32_t v = 0;
-    for (std::size_t k = 0; k < 3; ++k) v = (v << 8) | (k < n ? bytes[i + k] : 0u);
-    for (std::size_t k = 0; k < 4; ++k) out += k <= n ? kAlphabet[(v >> (18 - 6 * k)) & 63u] : '=';
-  }
-  return out;
-}
+using locshade::testing::base64;
 
 // The strip as a .gltf in `dir` (one data: URI buffer, no NORMAL: the loader
 // computes them, falling back to (0, 0, 1) on the degenerate vertices).

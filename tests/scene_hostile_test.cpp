@@ -21,6 +21,7 @@
 #include "error.h"
 #include "scene/load.h"
 #include "testing/assets.h"
+#include "testing/base64.h"
 
 namespace {
 
@@ -36,18 +37,7 @@ constexpr int kUByte = 5121;
 constexpr float kNan = std::numeric_limits<float>::quiet_NaN();
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-std::string base64(std::span<const unsigned char> bytes) {
-  static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((bytes.size() + 2) / 3 * 4);
-  for (std::size_t i = 0; i < bytes.size(); i += 3) {
-    const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
-    std::uint32_t v = 0;
-    for (std::size_t k = 0; k < 3; ++k) v = (v << 8) | (k < n ? bytes[i + k] : 0u);
-    for (std::size_t k = 0; k < 4; ++k) out += k <= n ? kAlphabet[(v >> (18 - 6 * k)) & 63u] : '=';
-  }
-  return out;
-}
+using locshade::testing::base64;
 
 // A small glTF built in memory: one buffer (a data: URI, an external URI or
 // the GLB BIN chunk), bufferViews and accessors appended as needed.

@@ -17,6 +17,7 @@
 
 #include "error.h"
 #include "testing/assets.h"
+#include "testing/base64.h"
 
 namespace {
 
@@ -30,19 +31,7 @@ constexpr int kFloat = 5126;
 constexpr int kUShort = 5123;
 constexpr int kUByte = 5121;
 
-std::string base64(const std::vector<unsigned char>& bytes) {
-  static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  for (std::size_t i = 0; i < bytes.size(); i += 3) {
-    const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
-    std::uint32_t v = 0;
-    for (std::size_t k = 0; k < 3; ++k) v = (v << 8) | (k < n ? bytes[i + k] : 0u);
-    for (std::size_t k = 0; k < 4; ++k) {
-      out += k <= n ? kAlphabet[(v >> (18 - 6 * k)) & 63u] : '=';
-    }
-  }
-  return out;
-}
+using locshade::testing::base64;
 
 // Builds a small glTF whose one buffer is embedded as a base64 data: URI.
 class GltfBuilder {

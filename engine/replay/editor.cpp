@@ -31,10 +31,6 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-// Refinement stops after this many extra solves even if some vertex is still
-// in the wrong state (the report then shows frac_C_ok < 1). Each pass adds the
-// wrong vertices as centres; measured strokes settle in 1-3 passes.
-constexpr std::size_t kMaxRefinePasses = 8;
 double msSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }

@@ -30,6 +30,12 @@ namespace locshade::replay {
 inline constexpr std::size_t kDenseSolveLimit = 256;
 inline constexpr double kGreedyTolerance = 1e-3;
 
+// Refinement stops after this many extra solves even if some vertex is still
+// in the wrong state (the report then shows frac_C_ok < 1). Each pass adds the
+// wrong vertices as centres; measured strokes settle in 1-3 passes, the
+// 32k-vertex benchmark stroke reaches the cap.
+inline constexpr std::size_t kMaxRefinePasses = 8;
+
 class Editor {
  public:
   Editor(gpu::Context& context, render::Renderer& renderer, const Shot& shot,
