@@ -17,6 +17,7 @@
 
 #include "error.h"
 #include "io/atomic_file.h"
+#include "io/glb.h"
 #include "replay/gltf_source.h"
 #include "replay/report.h"
 
@@ -25,6 +26,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using detail::GltfSource;
+using io::addBufferView;
+using io::asBytes;
+using io::BinBuilder;
 using nlohmann::json;
 
 constexpr int kArrayBuffer = 34962;  // bufferView.target of vertex attributes
@@ -33,32 +37,6 @@ constexpr int kFloat = 5126;         // accessor.componentType FLOAT
 // Per keyframe, the instance's offsets laid out [vertex][column]; empty when
 // the instance is unedited.
 using InstanceOffsets = std::vector<std::vector<float>>;
-
-// The new BIN chunk; every range starts 4-byte aligned.
-struct BinBuilder {
-  std::vector<unsigned char> bytes;
-
-  std::size_t append(std::span<const unsigned char> data) {
-    const std::size_t at = bytes.size();
-    bytes.insert(bytes.end(), data.begin(), data.end());
-    bytes.resize((bytes.size() + 3) & ~std::size_t{3}, 0);
-    return at;
-  }
-};
-
-std::span<const unsigned char> asBytes(std::span<const float> values) {
-  return {reinterpret_cast<const unsigned char*>(values.data()), values.size_bytes()};
-}
-
-// Appends a bufferView over `data` (in buffer 0); returns its index.
-std::size_t addBufferView(json& gltf, BinBuilder& bin, std::span<const unsigned char> data,
-                          std::optional<int> target) {
-  json view = {{"buffer", 0}, {"byteOffset", bin.append(data)}, {"byteLength", data.size()}};
-  if (target) view["target"] = *target;
-  json& views = gltf["bufferViews"];
-  views.push_back(std::move(view));
-  return views.size() - 1;
-}
 
 // Every buffer (GLB BIN chunk, data: URI, contained external file), as the
 // loader read it, goes into the one new buffer; bufferViews are re-pointed.
@@ -327,40 +305,6 @@ void setRootExtras(json& gltf, json locshade) {
   extras["locshade"] = std::move(locshade);
 }
 
-void appendU32(std::string& out, std::uint32_t value) {
-  std::array<char, 4> bytes{};
-  std::memcpy(bytes.data(), &value, sizeof value);  // glTF is little-endian, as the host
-  out.append(bytes.data(), bytes.size());
-}
-
-// GLB container: header, JSON chunk (space padded), BIN chunk (zero padded).
-std::string glbBytes(const json& gltf, const std::vector<unsigned char>& bin, bool withBin,
-                     const fs::path& path) {
-  std::string text = gltf.dump();
-  text.resize((text.size() + 3) & ~std::size_t{3}, ' ');
-  const std::uint64_t total = 12 + 8 + text.size() + (withBin ? 8 + bin.size() : 0);
-  if (total > std::numeric_limits<std::uint32_t>::max()) {
-    throw Error("--export " + path.string() + ": " + std::to_string(total) +
-                    " bytes is over the GLB limit of 4 GiB",
-                Error::Kind::Runtime);
-  }
-  std::string out;
-  out.reserve(static_cast<std::size_t>(total));
-  out.append("glTF");
-  appendU32(out, 2);
-  appendU32(out, static_cast<std::uint32_t>(total));
-  appendU32(out, static_cast<std::uint32_t>(text.size()));
-  out.append("JSON");
-  out.append(text);
-  if (withBin) {
-    appendU32(out, static_cast<std::uint32_t>(bin.size()));
-    out.append("BIN");
-    out.push_back('\0');
-    out.append(reinterpret_cast<const char*>(bin.data()), bin.size());
-  }
-  return out;
-}
-
 }  // namespace
 
 void writeEditedScene(const fs::path& path, const scene::Scene& scene, const Shot& shot,
@@ -379,7 +323,7 @@ void writeEditedScene(const fs::path& path, const scene::Scene& scene, const Sho
     src.json.erase("buffers");
     if (withBin) src.json["buffers"] = json::array({{{"byteLength", bin.bytes.size()}}});
     setRootExtras(src.json, locshadeExtras(shot, editor));
-    const std::string glb = glbBytes(src.json, bin.bytes, withBin, path);
+    const std::string glb = io::glbBytes(src.json, bin.bytes, withBin, "--export " + path.string());
     if (path.has_parent_path()) {
       std::error_code ec;
       fs::create_directories(path.parent_path(), ec);
