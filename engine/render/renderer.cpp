@@ -270,6 +270,7 @@ void Renderer::recordCompute(VkCommandBuffer cb, const FrameState& frame, FrameT
          &b.nrm, b.uniformJoints ? &b.jointMatrices : &gpuScene_.uniformDummy()},
         &push, gpu::groupsFor(b.vertexCount, layout::kGroupSize));
     ++t.deformDispatches;
+    ++poseGeneration_;
   }
   gpu::passBarrier(cb);
   if (queries_) vkCmdWriteTimestamp(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, queries_, 1);
@@ -293,6 +294,7 @@ void Renderer::recordCompute(VkCommandBuffer cb, const FrameState& frame, FrameT
     terms_.dispatch(cb, {&b.shadedPos(), &b.shadedNrm(), &frameData_, &b.terms}, &push,
                     gpu::groupsFor(b.vertexCount, layout::kGroupSize));
     ++t.termDispatches;
+    ++poseGeneration_;
   }
   gpu::passBarrier(cb);
   if (queries_) vkCmdWriteTimestamp(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, queries_, 2);

@@ -91,6 +91,13 @@ class Renderer {
   // Compute passes, raster and readback of one frame.
   FrameImage render(const FrameState& frame, FrameTimings* timings = nullptr);
 
+  // Bumped whenever a compute pass rewrites the posed positions, normals or
+  // shading terms in gpuScene() (a pass whose inputs did not change is
+  // skipped and bumps nothing). Code that reads those buffers between frames
+  // (the stroke editor) keeps the generation it posed at and re-poses when it
+  // differs, so rendering another frame never changes what a stroke computes.
+  std::uint64_t poseGeneration() const { return poseGeneration_; }
+
   GpuScene& gpuScene() { return gpuScene_; }
   const scene::Scene& scene() const { return scene_; }
   const RenderSettings& settings() const { return settings_; }
@@ -121,6 +128,7 @@ class Renderer {
   std::map<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>, std::unique_ptr<Raster>>
       rasters_;
   gpu::RenderTarget target_;
+  std::uint64_t poseGeneration_ = 0;
   VkQueryPool queries_ = VK_NULL_HANDLE;
   double timestampPeriodNs_ = 0.0;
 };
