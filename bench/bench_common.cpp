@@ -9,7 +9,7 @@
 #include "error.h"
 #include "mesh/bvh.h"
 #include "render/view.h"
-#include "replay/editor.h"
+#include "session/editor.h"
 
 namespace locshade::bench {
 
@@ -46,7 +46,7 @@ std::size_t SceneRig::vertexCount() const {
   return n;
 }
 
-PosedFields poseFields(SceneRig& rig, const replay::Shot& shot, const edit::Stroke& stroke,
+PosedFields poseFields(SceneRig& rig, const session::Shot& shot, const edit::Stroke& stroke,
                        std::size_t instance, const float* offsets, std::size_t columns,
                        std::size_t column) {
   PosedFields p;
@@ -74,7 +74,7 @@ PosedFields poseFields(SceneRig& rig, const replay::Shot& shot, const edit::Stro
 
 namespace {
 
-std::pair<glm::dvec3, glm::dvec3> screenRay(const replay::Shot& shot, int frame, glm::dvec2 uv) {
+std::pair<glm::dvec3, glm::dvec3> screenRay(const session::Shot& shot, int frame, glm::dvec2 uv) {
   const scene::Pose pose = shot.poseAt(frame);
   const render::FrameState state = shot.frameState(frame, pose);
   const glm::dmat4 viewProj = render::projectionMatrix(state.camera, shot.aspect, shot.bounds0) *
@@ -101,7 +101,7 @@ int targetInstance(const scene::Scene& scene, const edit::Stroke& stroke) {
 
 }  // namespace
 
-Resolved resolveStroke(SceneRig& rig, const replay::Shot& shot, const edit::Stroke& stroke) {
+Resolved resolveStroke(SceneRig& rig, const session::Shot& shot, const edit::Stroke& stroke) {
   const scene::Pose pose = shot.poseAt(stroke.frame);
   const render::FrameState state = shot.frameState(stroke.frame, pose);
   rig.renderer->computePasses(state);
@@ -187,17 +187,16 @@ Resolved resolveStroke(SceneRig& rig, const replay::Shot& shot, const edit::Stro
   return r;
 }
 
-EditorRun runEditor(gpu::Context& context, SceneRig& rig, const replay::Shot& shot,
+EditorRun runEditor(gpu::Context& context, SceneRig& rig, const session::Shot& shot,
                     std::size_t timed, std::size_t extra, bool cpuReference, bool keep) {
-  replay::ReplayOptions options;
+  session::EditorSettings options;
   options.cpuReference = cpuReference;
-  replay::Editor editor(context, *rig.renderer, shot, options);
+  session::Editor editor(context, *rig.renderer, shot, options);
   EditorRun run;
-  for (std::size_t j = 0; j < timed; ++j) editor.apply(j);
+  for (std::size_t j = 0; j < timed; ++j) editor.apply(shot.log->strokes[j], j);
   const edit::Stroke& stroke = shot.log->strokes[timed];
   const auto column =
-      std::find(editor.columns().begin(), editor.columns().end(),
-                std::pair<int, int>{stroke.light, stroke.channel == edit::Channel::Specular}) -
+      std::find(editor.columns().begin(), editor.columns().end(), edit::columnKeyOf(stroke)) -
       editor.columns().begin();
   run.columns = editor.columns().size();
   run.column = static_cast<std::size_t>(column);
@@ -211,9 +210,9 @@ EditorRun runEditor(gpu::Context& context, SceneRig& rig, const replay::Shot& sh
       beforeAll[i].assign(data.begin(), data.end());
     }
   }
-  run.stroke = editor.apply(timed);
+  run.stroke = editor.apply(shot.log->strokes[timed], timed);
   for (std::size_t j = 1; j <= extra; ++j) {
-    const replay::StrokeRecord rec = editor.apply(timed + j);
+    const session::StrokeRecord rec = editor.apply(shot.log->strokes[timed + j], timed + j);
     if (j == 1) run.extra = rec;
   }
   if (keep) {

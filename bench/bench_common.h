@@ -15,9 +15,9 @@
 #include "mesh/topology.h"
 #include "render/renderer.h"
 #include "replay/replay.h"
-#include "replay/shot.h"
 #include "scene/pose.h"
 #include "scene/scene.h"
+#include "session/shot.h"
 
 namespace locshade::bench {
 
@@ -40,7 +40,7 @@ struct PosedFields {
   std::size_t instance = 0;
   StrokeFields fields;
 };
-PosedFields poseFields(SceneRig& rig, const replay::Shot& shot, const edit::Stroke& stroke,
+PosedFields poseFields(SceneRig& rig, const session::Shot& shot, const edit::Stroke& stroke,
                        std::size_t instance, const float* offsets, std::size_t columns,
                        std::size_t column);
 
@@ -52,19 +52,19 @@ struct Resolved {
   std::size_t instance = 0;
   StrokeGeometry geometry;
 };
-Resolved resolveStroke(SceneRig& rig, const replay::Shot& shot, const edit::Stroke& stroke);
+Resolved resolveStroke(SceneRig& rig, const session::Shot& shot, const edit::Stroke& stroke);
 
 // One editor session over `log` (fresh Editor): strokes 0 .. timed−1 are
 // applied untimed, then timed .. timed+extra; their records are returned.
 // With keep, the keyframe offsets of the timed stroke's instance at its
 // frame are read before and after.
 struct EditorRun {
-  replay::StrokeRecord stroke;                // the timed stroke
-  std::optional<replay::StrokeRecord> extra;  // the stroke after it (smoothing), if any
-  std::vector<float> before, after;           // [vertex][columns] with keep
+  session::StrokeRecord stroke;                // the timed stroke
+  std::optional<session::StrokeRecord> extra;  // the stroke after it (smoothing), if any
+  std::vector<float> before, after;            // [vertex][columns] with keep
   std::size_t columns = 1, column = 0;
 };
-EditorRun runEditor(gpu::Context& context, SceneRig& rig, const replay::Shot& shot,
+EditorRun runEditor(gpu::Context& context, SceneRig& rig, const session::Shot& shot,
                     std::size_t timed, std::size_t extra, bool cpuReference, bool keep);
 
 // A printed table row / CSV row of one measured variant.

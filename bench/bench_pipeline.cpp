@@ -8,7 +8,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "error.h"
-#include "replay/editor.h"
+#include "session/editor.h"
 #include "shaders/layout.h"
 #include "shaders/rbf_eval_ssbo_comp.h"
 
@@ -85,7 +85,7 @@ void GpuEvaluator::evaluate(const gpu::Buffer& positions, const glm::dmat4& mode
 }
 
 void GpuEvaluator::dispatch(const gpu::Buffer& positions, const gpu::Buffer& targets,
-                            const replay::RbfCentres& centres, gpu::Buffer& out,
+                            const session::RbfCentres& centres, gpu::Buffer& out,
                             const glm::mat4& model, std::uint32_t targetCount) {
   context_.submit([&](VkCommandBuffer cb) {
     pass_.record(cb, positions, glm::dmat4(model), targets, targetCount, centres, out, 1, 0);
@@ -166,7 +166,7 @@ StrokeOutcome runStroke(GpuEvaluator& gpu, const StrokeFields& f, const StrokeGe
         cpuOut[tv.x] = static_cast<float>(edit::evaluateRbf(fit, f.positions.at(tv.y)));
     }
     r.ms.evaluation += msSince(t);
-    if (!v.refine || pass == replay::kMaxRefinePasses) break;
+    if (!v.refine || pass == session::kMaxRefinePasses) break;
     t = Clock::now();
     const std::vector<edit::ConstraintPoint> extra = edit::refinementPoints(
         fp, topo, f.positions, f.term, f.offset, current, g.threshold, g.brush);

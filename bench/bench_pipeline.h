@@ -22,11 +22,11 @@
 #include "gpu/context.h"
 #include "gpu/pipeline.h"
 #include "mesh/topology.h"
-#include "replay/rbf_pass.h"
+#include "session/rbf_pass.h"
 
 namespace locshade::bench {
 
-// The GPU evaluation of a fit, as the editor does it (replay::RbfPass:
+// The GPU evaluation of a fit, as the editor does it (session::RbfPass:
 // centres in uniform-buffer chunks, targets uploaded to fresh buffers, one
 // submit + wait), and the storage-buffer shader it replaced, for comparison.
 class GpuEvaluator {
@@ -42,19 +42,19 @@ class GpuEvaluator {
   // The editor's dispatches alone on buffers already uploaded (record +
   // submit + wait); u = model · p, one column.
   void dispatch(const gpu::Buffer& positions, const gpu::Buffer& targets,
-                const replay::RbfCentres& centres, gpu::Buffer& out, const glm::mat4& model,
+                const session::RbfCentres& centres, gpu::Buffer& out, const glm::mat4& model,
                 std::uint32_t targetCount);
   // The same with bench/rbf_eval_ssbo.comp: centres as vec4(x − origin, w)
   // in a storage buffer, one dispatch.
   void dispatchSsbo(const gpu::Buffer& positions, const gpu::Buffer& targets,
                     const gpu::Buffer& centres, gpu::Buffer& out, const glm::mat4& model,
                     const glm::vec4& poly, std::uint32_t targetCount, std::uint32_t centreCount);
-  const replay::RbfPass& pass() const { return pass_; }
+  const session::RbfPass& pass() const { return pass_; }
   gpu::Context& context() { return context_; }
 
  private:
   gpu::Context& context_;
-  replay::RbfPass pass_;
+  session::RbfPass pass_;
   gpu::ComputePipeline ssbo_;
 };
 

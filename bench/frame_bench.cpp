@@ -35,10 +35,9 @@
 #include "edit/stroke_log.h"
 #include "gpu/context.h"
 #include "render/renderer.h"
-#include "replay/editor.h"
 #include "replay/replay.h"
-#include "replay/shot.h"
 #include "scene/load.h"
+#include "session/session.h"
 
 extern char** environ;
 
@@ -240,19 +239,14 @@ struct FrameStats {
 FrameStats measureFrames(gpu::Context& context, const BenchCase& c, const Options& o, int frames) {
   const edit::StrokeLog log = edit::loadStrokeLog(c.log);
   const scene::Scene scene = scene::load(c.glb);
-  const replay::Shot shot = replay::resolveShot(log, scene, double(o.width) / o.height);
-  render::RenderSettings settings;
-  settings.width = o.width;
-  settings.height = o.height;
-  render::Renderer renderer(context, scene, settings);
-  replay::ReplayOptions ro;
-  ro.strokes = c.log;
-  ro.scene = c.glb;
-  ro.width = o.width;
-  ro.height = o.height;
-  replay::Editor editor(context, renderer, shot, ro);
-  editor.validate();
-  for (std::size_t i = 0; i < log.strokes.size(); ++i) editor.apply(i);
+  session::SessionSettings settings;
+  settings.render.width = o.width;
+  settings.render.height = o.height;
+  session::Session edits(context, scene, log, settings);
+  for (const edit::Stroke& stroke : log.strokes) edits.apply(stroke);
+  const session::Shot& shot = edits.shot();
+  render::Renderer& renderer = edits.renderer();
+  session::Editor& editor = edits.editor();
 
   std::vector<double> deform, terms, compute, blend, raster, readback, render, wall;
   FrameStats s;

@@ -1,5 +1,5 @@
 // locshade-bench-strokes: per-stroke latency of the boundary brushes, end to
-// end through replay::Editor (samples in, new offsets resident on the GPU)
+// end through session::Editor (samples in, new offsets resident on the GPU)
 // and phase by phase through the editing library's pieces, on generated
 // meshes and the sample strokes. Prints tables of medians, writes a CSV and
 // a PNG of run time against region error. A benchmark, never a test.
@@ -27,9 +27,9 @@
 #include "edit/stroke_log.h"
 #include "error.h"
 #include "mesh/bvh.h"
-#include "replay/editor.h"
-#include "replay/shot.h"
 #include "scene/load.h"
+#include "session/editor.h"
+#include "session/shot.h"
 
 namespace locshade::bench {
 namespace {
@@ -142,9 +142,9 @@ struct EditorMeasure {
 // Per-phase samples of editor runs, reduced to a Row of medians.
 struct EditorSamples {
   std::vector<double> pose, foot, constr, solve, eval, smooth, xfer, total;
-  replay::StrokeRecord last;
+  session::StrokeRecord last;
   void add(const EditorRun& run) {
-    const replay::StrokeRecord& rec = run.stroke;
+    const session::StrokeRecord& rec = run.stroke;
     const double extraTotal = run.extra ? run.extra->totalMs : 0.0;
     const double extraSmooth = run.extra ? run.extra->smoothMs + run.extra->footprintMs : 0.0;
     pose.push_back(rec.poseMs);
@@ -185,7 +185,7 @@ double totalOf(const EditorRun& run) {
 
 EditorMeasure measureEditor(gpu::Context& context, EditorCase& c, const Settings& s,
                             const std::vector<float>* reference) {
-  const replay::Shot shot = replay::resolveShot(c.log, c.rig->scene, 16.0 / 9.0);
+  const session::Shot shot = session::resolveShot(c.log, c.rig->scene, 16.0 / 9.0);
   EditorMeasure m;
   // warm-up, also the run whose offsets are kept
   m.last = runEditor(context, *c.rig, shot, c.timed, c.extra, c.cpu, true);
@@ -203,10 +203,10 @@ EditorMeasure measureEditor(gpu::Context& context, EditorCase& c, const Settings
 // ..., then again), so that a change of machine load hits them alike.
 std::vector<Row> measureEditorInterleaved(gpu::Context& context, std::vector<EditorCase>& cases,
                                           const Settings& s) {
-  std::vector<replay::Shot> shots;
+  std::vector<session::Shot> shots;
   double warm = 0.0;
   for (EditorCase& c : cases) {
-    shots.push_back(replay::resolveShot(c.log, c.rig->scene, 16.0 / 9.0));
+    shots.push_back(session::resolveShot(c.log, c.rig->scene, 16.0 / 9.0));
     warm = std::max(
         warm, totalOf(runEditor(context, *c.rig, shots.back(), c.timed, c.extra, c.cpu, false)));
   }
@@ -349,13 +349,13 @@ edit::Stroke makeStroke(edit::Brush brush, double radius, double band,
 
 // Fields of the sphere at frame 0 with no offsets yet.
 PosedFields sphereFields(SphereRig& sr) {
-  const replay::Shot shot = replay::resolveShot(sr.log, sr.rig.scene, 16.0 / 9.0);
+  const session::Shot shot = session::resolveShot(sr.log, sr.rig.scene, 16.0 / 9.0);
   edit::Stroke probe = makeStroke(edit::Brush::Light, 1.0, 1.0, {});
   return poseFields(sr.rig, shot, probe, 0, nullptr, 1, 0);
 }
 
 StrokeGeometry geometryOf(SceneRig& rig, const edit::StrokeLog& log, const edit::Stroke& stroke) {
-  const replay::Shot shot = replay::resolveShot(log, rig.scene, 16.0 / 9.0);
+  const session::Shot shot = session::resolveShot(log, rig.scene, 16.0 / 9.0);
   return resolveStroke(rig, shot, stroke).geometry;
 }
 
@@ -480,8 +480,8 @@ Variant piecesVariant(const std::string& name, bool refine) {
   Variant v;
   v.name = name;
   v.refine = refine;
-  v.denseLimit = replay::kDenseSolveLimit;  // the editor's rule
-  v.greedyTolerance = replay::kGreedyTolerance;
+  v.denseLimit = session::kDenseSolveLimit;  // the editor's rule
+  v.greedyTolerance = session::kGreedyTolerance;
   return v;
 }
 
@@ -490,7 +490,7 @@ void sweep(gpu::Context& context, GpuEvaluator& gpu, const SweepStroke& st, cons
   const std::string section = "variants";
   // the stroke's state before it: the editor's, after the strokes before it
   const edit::StrokeLog baseLog = st.logFor(1.0, std::nullopt, 0);
-  const replay::Shot baseShot = replay::resolveShot(baseLog, st.rig->scene, 16.0 / 9.0);
+  const session::Shot baseShot = session::resolveShot(baseLog, st.rig->scene, 16.0 / 9.0);
   const EditorRun state = runEditor(context, *st.rig, baseShot, st.timed, 0, false, true);
   const edit::Stroke& stroke = baseLog.strokes[st.timed];
   const Resolved resolved = resolveStroke(*st.rig, baseShot, stroke);
@@ -528,7 +528,7 @@ void sweep(gpu::Context& context, GpuEvaluator& gpu, const SweepStroke& st, cons
     c.timed = st.timed;
     c.extra = ev.smooth > 0 ? 1 : 0;
     c.cpu = true;
-    const replay::Shot shot = replay::resolveShot(c.log, c.rig->scene, 16.0 / 9.0);
+    const session::Shot shot = session::resolveShot(c.log, c.rig->scene, 16.0 / 9.0);
     const EditorRun ref = runEditor(context, *c.rig, shot, c.timed, c.extra, true, true);
     c.cpu = ev.cpu;
     EditorMeasure m = measureEditor(context, c, s, &ref.after);
@@ -647,7 +647,7 @@ void sectionLoop(gpu::Context& context, GpuEvaluator& gpu, const Settings& s, Re
       fit.centres.emplace_back(c.x, c.y, c.z);
       fit.weights.push_back(c.w);
     }
-    const replay::RbfCentres uploaded = gpu.pass().upload(fit);
+    const session::RbfCentres uploaded = gpu.pass().upload(fit);
     const auto n32 = static_cast<std::uint32_t>(np);
     std::vector<double> tLoop, tPass, tUpload, tEditor, tSsbo;
     const std::size_t reps = s.reps;

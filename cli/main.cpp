@@ -55,11 +55,12 @@ void printProfile(const ReplayResult& result) {
   for (const auto& s : result.strokes) {
     // Region fidelity applies to the boundary brushes only.
     char fidelity[64] = "        -         -";
-    if (s.brush == "light" || s.brush == "dark")
+    if (locshade::edit::isBoundary(s.brush))
       std::snprintf(fidelity, sizeof(fidelity), "%9.4f %9.4f", s.fracCOk, s.regionError);
     std::printf("%6zu %6d %-9s %7zu %7zu %6zu %6zu %8.3f %8.3f %8.3f %8.3f %8.3f %s\n", s.index,
-                s.frame, s.brush.c_str(), s.cVertices, s.dVertices, s.constraintPoints,
-                s.constraints, s.solveMs, s.evalMs, s.smoothMs, s.transferMs, s.totalMs, fidelity);
+                s.frame, locshade::edit::describe(s.brush).c_str(), s.cVertices, s.dVertices,
+                s.constraintPoints, s.constraints, s.solveMs, s.evalMs, s.smoothMs, s.transferMs,
+                s.totalMs, fidelity);
   }
   std::printf(
       "(milliseconds; #Verts = vertices in the stroke region D, l = constraint points, |w| = RBF "
@@ -120,10 +121,10 @@ int main(int argc, char** argv) {
                  "write the edited scene as .glb (offsets as vertex attributes)");
   app.add_option("--device", device,
                  "Vulkan device name substring (default: a GPU if present, else lavapipe)");
-  app.add_flag("--cpu-reference", options.cpuReference,
+  app.add_flag("--cpu-reference", options.editor.cpuReference,
                "evaluate edits with the fp64 CPU path (for checking)");
   app.add_flag(
-      "--skip-noop-strokes", options.skipNoopStrokes,
+      "--skip-noop-strokes", options.editor.skipNoopStrokes,
       "skip boundary strokes whose painted area is already in the intended state (default: error)");
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
   app.set_version_flag("--version", std::string("locshade-replay ") + locshade::replay::kVersion);

@@ -132,6 +132,14 @@ struct BlendPush {
   ivec4 slotColumn1;  // slots 4-7: lights 2 and 3
 };
 
+// columns.comp push constants: a keyframe buffer re-laid out with one column
+// more or less, out[v * counts.z + c] = c < counts.y ? in[v * counts.y + c] : 0
+// for counts.x vertices (a (light, channel) pair's first stroke adds the last
+// column; undoing it removes it).
+struct ColumnsPush {
+  uvec4 counts;  // x: vertices, y: columns in, z: columns out
+};
+
 #ifdef __cplusplus
 }  // namespace locshade::gpu::layout
 #endif

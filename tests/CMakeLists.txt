@@ -13,7 +13,7 @@ foreach(src ${test_sources})
   string(REGEX MATCH "^[a-z]+" module ${name})
   add_executable(${name} ${src})
   # GPU-level suites compare against images on disk: they get the whole engine.
-  if(module MATCHES "^(render|replay|gpu)$")
+  if(module MATCHES "^(render|replay|session|gpu)$")
     target_link_libraries(${name} PRIVATE locshade_engine locshade_testing)
     # CLI tests run the real binary.
     add_dependencies(${name} locshade-replay)
@@ -27,7 +27,7 @@ foreach(src ${test_sources})
   # accesses that lavapipe forgives.
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "LOCSHADE_VALIDATION=core")
-  if(module MATCHES "^(render|replay|gpu)$")
+  if(module MATCHES "^(render|replay|session|gpu)$")
     foreach(mode sync gpuav)
       add_test(NAME ${name}.${mode} COMMAND ${name})
       set_tests_properties(${name}.${mode} PROPERTIES ENVIRONMENT "LOCSHADE_VALIDATION=${mode}")

@@ -15,9 +15,9 @@
 #include "gpu/buffer.h"
 #include "gpu/finite.h"
 #include "render/renderer.h"
-#include "replay/editor.h"
-#include "replay/shot.h"
 #include "scene/load.h"
+#include "session/editor.h"
+#include "session/shot.h"
 #include "testing/assets.h"
 #include "testing/gpu.h"
 
@@ -172,13 +172,13 @@ TEST_F(FiniteTest, NanBrushMagnitudeIsCaughtAfterIntensityPass) {
       R"({"frame":0,"brush":"intensity","magnitude":0.5,"radius":0.1,"samples":[{"vertex":300}]}]})",
       "nan.json");
   const scene::Scene scene = scene::load(testing::asset("static/spot.glb"));
-  const replay::Shot shot = replay::resolveShot(log, scene, 1.0);
+  const session::Shot shot = session::resolveShot(log, scene, 1.0);
   render::Renderer renderer(context(), scene, tiny());
-  replay::ReplayOptions options;
-  replay::Editor editor(context(), renderer, shot, options);
-  editor.validate();
+  session::EditorSettings options;
+  session::Editor editor(context(), renderer, shot, options);
+  for (std::size_t i = 0; i < log.strokes.size(); ++i) editor.check(log.strokes[i], i);
   log.strokes[0].magnitude = std::numeric_limits<double>::quiet_NaN();
-  const std::string message = errorOf([&] { editor.apply(0); });
+  const std::string message = errorOf([&] { editor.apply(log.strokes[0], 0); });
   EXPECT_NE(message.find("GPU pass intensity (instance 0) wrote a non-finite value"),
             std::string::npos)
       << message;

@@ -23,16 +23,21 @@
 
 #include "edit/stroke_log.h"
 #include "error.h"
-#include "replay/editor.h"
 #include "replay/replay.h"
-#include "replay/shot.h"
 #include "scene/load.h"
+#include "session/editor.h"
+#include "session/shot.h"
 #include "testing/assets.h"
 #include "testing/base64.h"
 #include "testing/gpu.h"
 
 namespace locshade::replay {
 namespace {
+
+using session::Editor;
+using session::resolveShot;
+using session::Shot;
+using session::StrokeRecord;
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -196,13 +201,13 @@ TEST_F(DegenerateTest, StrokesOverTheDegenerateAreaGiveFiniteOffsets) {
   const edit::StrokeLog log = edit::parseStrokeLog(degenerateLog(), "degenerate.json");
   const Shot shot = resolveShot(log, scene, 16.0 / 9.0);
   render::Renderer renderer(context(), scene, smallImage());
-  ReplayOptions options;
+  session::EditorSettings options;
   Editor editor(context(), renderer, shot, options);
-  editor.validate();
+  for (std::size_t i = 0; i < log.strokes.size(); ++i) editor.check(log.strokes[i], i);
   const char* names[] = {"the light stroke", "the dark stroke", "the smooth stroke"};
   std::vector<float> before(d.positions.size() / 3, 0.0f);
   for (std::size_t i = 0; i < log.strokes.size(); ++i) {
-    const StrokeRecord record = editor.apply(i);
+    const StrokeRecord record = editor.apply(log.strokes[i], i);
     EXPECT_GT(record.cVertices, 0u) << names[i];
     if (i < 2) {
       EXPECT_GT(record.constraints, 0u) << names[i];
@@ -248,10 +253,10 @@ TEST_F(DegenerateTest, SampleOnAnIsolatedVertexEditsItAlone) {
   const edit::StrokeLog log = edit::parseStrokeLog(text, "isolated.json");
   const Shot shot = resolveShot(log, scene, 16.0 / 9.0);
   render::Renderer renderer(context(), scene, smallImage());
-  ReplayOptions options;
+  session::EditorSettings options;
   Editor editor(context(), renderer, shot, options);
-  editor.validate();
-  EXPECT_EQ(editor.apply(0).cVertices, 1u);
+  for (std::size_t i = 0; i < log.strokes.size(); ++i) editor.check(log.strokes[i], i);
+  EXPECT_EQ(editor.apply(log.strokes[0], 0).cVertices, 1u);
   const std::vector<float> offsets = editor.keyframeOffsets(0, 0);
   expectFinite(offsets, "the intensity stroke");
   for (std::size_t v = 0; v < offsets.size(); ++v) {

@@ -23,17 +23,22 @@
 
 #include "edit/stroke_log.h"
 #include "render/renderer.h"
-#include "replay/editor.h"
 #include "replay/import.h"
 #include "replay/replay.h"
 #include "replay/report.h"
-#include "replay/shot.h"
 #include "scene/load.h"
+#include "session/editor.h"
+#include "session/shot.h"
 #include "testing/assets.h"
 #include "testing/gpu.h"
 
 namespace locshade::replay {
 namespace {
+
+using session::Editor;
+using session::resolveShot;
+using session::Shot;
+using session::StrokeRecord;
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -81,7 +86,7 @@ struct EditedShot {
   edit::StrokeLog log;
   scene::Scene scene;
   Shot shot;
-  ReplayOptions options;
+  session::EditorSettings options;
   std::unique_ptr<render::Renderer> renderer;
   std::unique_ptr<Editor> editor;
 
@@ -89,15 +94,13 @@ struct EditedShot {
       : log(edit::loadStrokeLog(strokes)),
         scene(scene::load(scenePath)),
         shot(resolveShot(log, scene, 16.0 / 9.0)) {
-    options.strokes = strokes;
-    options.scene = scenePath;
     render::RenderSettings settings;
     settings.width = 64;
     settings.height = 36;
     renderer = std::make_unique<render::Renderer>(context, scene, settings);
     editor = std::make_unique<Editor>(context, *renderer, shot, options);
-    editor->validate();
-    for (std::size_t i = 0; i < log.strokes.size(); ++i) editor->apply(i);
+    for (std::size_t i = 0; i < log.strokes.size(); ++i) editor->check(log.strokes[i], i);
+    for (std::size_t i = 0; i < log.strokes.size(); ++i) editor->apply(log.strokes[i], i);
   }
 
   // Editor::keyframeOffsets trimmed to vertexCount * columns.
@@ -294,7 +297,7 @@ TEST_P(ReplayExportAnimated, RoundTripsBitForBit) {
   ASSERT_EQ(edited.editor->keyframes(), (std::vector<int>{0, 20}));
   ASSERT_EQ(edited.editor->columns().size(), 2u);
   const fs::path out = dir / "edited.glb";
-  writeEditedScene(out, edited.scene, edited.shot, *edited.editor);
+  writeEditedScene(out, edited.scene, edited.shot, edited.editor->offsets());
 
   EXPECT_EQ(expectOffsetsRoundTrip(edited, out), 1u);
   const json gltf = glbJson(out);
@@ -352,7 +355,7 @@ TEST_F(ReplayExport, SharedMeshIsCopiedPerDistinctEdit) {
   const EditedShot edited(context(), dir / "strokes.json", input);
   ASSERT_EQ(edited.scene.instances.size(), 3u);
   const fs::path out = dir / "out" / "edited.glb";  // the folder is created
-  writeEditedScene(out, edited.scene, edited.shot, *edited.editor);
+  writeEditedScene(out, edited.scene, edited.shot, edited.editor->offsets());
 
   EXPECT_EQ(expectOffsetsRoundTrip(edited, out), 2u);
   const json gltf = glbJson(out);

@@ -10,14 +10,19 @@
 
 #include "edit/stroke_log.h"
 #include "error.h"
-#include "replay/editor.h"
-#include "replay/shot.h"
 #include "scene/load.h"
+#include "session/editor.h"
+#include "session/shot.h"
 #include "testing/assets.h"
 #include "testing/gpu.h"
 
 namespace locshade::replay {
 namespace {
+
+using session::Editor;
+using session::resolveShot;
+using session::Shot;
+using session::StrokeRecord;
 
 class StressTest : public testing::GpuTest {};
 
@@ -40,11 +45,12 @@ std::vector<StrokeRecord> applyAll(gpu::Context& context, const std::string& jso
   const edit::StrokeLog log = edit::parseStrokeLog(json, "stress.json");
   const Shot shot = resolveShot(log, scene, 16.0 / 9.0);
   render::Renderer renderer(context, scene, tiny());
-  ReplayOptions options;
+  session::EditorSettings options;
   Editor editor(context, renderer, shot, options);
-  editor.validate();
+  for (std::size_t i = 0; i < log.strokes.size(); ++i) editor.check(log.strokes[i], i);
   std::vector<StrokeRecord> records;
-  for (std::size_t i = 0; i < log.strokes.size(); ++i) records.push_back(editor.apply(i));
+  for (std::size_t i = 0; i < log.strokes.size(); ++i)
+    records.push_back(editor.apply(log.strokes[i], i));
   if (lastKeyOffsets) *lastKeyOffsets = editor.keyframeOffsets(0, editor.keyframes().size() - 1);
   // And the frames still render.
   const scene::Pose pose = shot.poseAt(0);

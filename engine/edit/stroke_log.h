@@ -86,6 +86,7 @@ struct Shading {
   double specularThreshold = 0.9;  // applies to H·N + o (finite)
   double shininess = 32.0;         // Blinn exponent, > 0
   Tone tone = Tone::Toon;
+  bool operator==(const Shading&) const = default;
 };
 
 // A glTF animation chosen by name or by index (>= 0).
@@ -94,6 +95,7 @@ using AnimationRef = std::variant<std::string, int>;
 struct LightKey {
   int frame = 0;     // >= 0, strictly increasing within a light
   glm::dvec3 value;  // the light's direction or position (as LightSpec::value)
+  bool operator==(const LightKey&) const = default;
 };
 
 struct LightSpec {
@@ -105,6 +107,7 @@ struct LightSpec {
   glm::dvec3 color{1.0};       // linear RGB, each finite >= 0
   double intensity = 1.0;      // finite >= 0
   std::vector<LightKey> keys;  // empty: value at every frame
+  bool operator==(const LightSpec&) const = default;
 };
 std::string describe(LightSpec::Type type);
 
@@ -112,6 +115,7 @@ struct CameraKey {
   int frame = 0;  // >= 0, strictly increasing within a camera
   std::optional<glm::dvec3> eye, target, up;
   std::optional<double> yfovDeg;
+  bool operator==(const CameraKey&) const = default;
 };
 
 struct CameraSpec {
@@ -120,6 +124,7 @@ struct CameraSpec {
   glm::dvec3 up{0.0, 1.0, 0.0};  // non-zero
   double yfovDeg = 35.0;         // vertical field of view in degrees, in (0, 180)
   std::vector<CameraKey> keys;
+  bool operator==(const CameraSpec&) const = default;
 };
 
 // One camera, resolved at a frame.
@@ -137,16 +142,20 @@ CameraPose cameraAt(const CameraSpec& camera, double frame);
 // Centreline samples (spec "A sample is one of").
 struct WorldPoint {
   glm::dvec3 position;  // world space at the stroke's frame
+  bool operator==(const WorldPoint&) const = default;
 };
 struct VertexSample {
   std::uint32_t vertex;  // glTF vertex index of the target primitive
+  bool operator==(const VertexSample&) const = default;
 };
 struct TriangleSample {
   std::uint32_t triangle;  // triangle index of the target primitive
   glm::dvec3 barycentric;  // sums to 1 within kBarycentricTolerance
+  bool operator==(const TriangleSample&) const = default;
 };
 struct ScreenSample {
   glm::dvec2 uv;  // each in [0, 1], from the image's top-left corner
+  bool operator==(const ScreenSample&) const = default;
 };
 using Sample = std::variant<WorldPoint, VertexSample, TriangleSample, ScreenSample>;
 
@@ -164,6 +173,7 @@ struct Stroke {
   int iterations = 1;               // smoothing only: 1 .. kMaxSmoothIterations
   std::optional<bool> refine;       // boundary only: overrides StrokeLog::refine
   std::vector<Sample> samples;      // 1 .. kMaxSamplesPerStroke, in painting order
+  bool operator==(const Stroke&) const = default;
 };
 
 struct StrokeLog {
@@ -176,6 +186,7 @@ struct StrokeLog {
   std::optional<CameraSpec> camera;              // none: glTF camera 0, else framed
   bool refine = true;
   std::vector<Stroke> strokes;  // in log order, may be empty
+  bool operator==(const StrokeLog&) const = default;
 };
 
 // Whether a boundary stroke is refined: its own "refine", else the log's.
@@ -189,5 +200,13 @@ StrokeLog parseStrokeLog(std::string_view json, std::string_view sourceName);
 // Reads a stroke log file (a regular file of at most kMaxStrokeLogBytes) and
 // parses it; messages start with the path as given.
 StrokeLog loadStrokeLog(const std::filesystem::path& path);
+
+// The log as version-1 JSON text (2-space indented, fields in the spec's
+// order) that parseStrokeLog reads back to an equal StrokeLog: numbers are
+// written with the shortest text that reads back to the same double, every
+// default the parser fills in (band, a light's or camera's base value) is
+// written out, and fields that do not apply to a brush are left out. The log
+// must be one the parser could have produced (each field in its range).
+std::string writeStrokeLog(const StrokeLog& log);
 
 }  // namespace locshade::edit

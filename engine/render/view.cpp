@@ -61,29 +61,36 @@ LightState defaultLight(const CameraState& camera) {
   return light;
 }
 
-std::vector<LightState> sceneLights(const scene::Scene& scene, const scene::Pose& pose) {
-  std::vector<LightState> lights;
+std::vector<int> lightNodes(const scene::Scene& scene) {
+  std::vector<int> found;
   std::vector<int> stack(scene.roots.rbegin(), scene.roots.rend());
   while (!stack.empty()) {
     const int n = stack.back();
     stack.pop_back();
     const scene::Node& node = scene.nodes[static_cast<std::size_t>(n)];
-    if (node.light >= 0) {
-      const scene::Light& src = scene.lights[static_cast<std::size_t>(node.light)];
-      const glm::dmat4 world(pose.world[static_cast<std::size_t>(n)]);
-      LightState light;
-      light.type = src.type == scene::Light::Type::Directional ? LightState::Type::Directional
-                   : src.type == scene::Light::Type::Point     ? LightState::Type::Point
-                                                               : LightState::Type::Spot;
-      light.position = glm::dvec3(world[3]);
-      light.direction = safeNormalize(-glm::dvec3(world[2]), {0.0, 0.0, -1.0});
-      light.color = glm::dvec3(src.color) * static_cast<double>(src.intensity);
-      light.cosOuter = std::cos(static_cast<double>(src.outerConeAngle));
-      light.cosInner = std::cos(static_cast<double>(src.innerConeAngle));
-      light.range = src.range;
-      lights.push_back(light);
-    }
+    if (node.light >= 0) found.push_back(n);
     for (auto it = node.children.rbegin(); it != node.children.rend(); ++it) stack.push_back(*it);
+  }
+  return found;
+}
+
+std::vector<LightState> sceneLights(const scene::Scene& scene, const scene::Pose& pose) {
+  std::vector<LightState> lights;
+  for (const int n : lightNodes(scene)) {
+    const scene::Node& node = scene.nodes[static_cast<std::size_t>(n)];
+    const scene::Light& src = scene.lights[static_cast<std::size_t>(node.light)];
+    const glm::dmat4 world(pose.world[static_cast<std::size_t>(n)]);
+    LightState light;
+    light.type = src.type == scene::Light::Type::Directional ? LightState::Type::Directional
+                 : src.type == scene::Light::Type::Point     ? LightState::Type::Point
+                                                             : LightState::Type::Spot;
+    light.position = glm::dvec3(world[3]);
+    light.direction = safeNormalize(-glm::dvec3(world[2]), {0.0, 0.0, -1.0});
+    light.color = glm::dvec3(src.color) * static_cast<double>(src.intensity);
+    light.cosOuter = std::cos(static_cast<double>(src.outerConeAngle));
+    light.cosInner = std::cos(static_cast<double>(src.innerConeAngle));
+    light.range = src.range;
+    lights.push_back(light);
   }
   return lights;
 }

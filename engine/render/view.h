@@ -47,7 +47,13 @@ std::optional<CameraState> sceneCamera(const scene::Scene& scene, const scene::P
 // normalise(forward - 0.5 up + 0.5 right) of `camera`.
 LightState defaultLight(const CameraState& camera);
 
-// Every KHR_lights_punctual light of the default scene, posed, in node order.
+// The nodes carrying a KHR_lights_punctual light, depth-first from the roots:
+// the one home of the light order (light i of a shot is the i-th of these,
+// in the renderer, the report and the export).
+std::vector<int> lightNodes(const scene::Scene& scene);
+
+// Every KHR_lights_punctual light of the default scene, posed, in the order
+// of lightNodes.
 std::vector<LightState> sceneLights(const scene::Scene& scene, const scene::Pose& pose);
 
 // View and projection matrices (Vulkan clip space: y down, depth 0..1).

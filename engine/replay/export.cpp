@@ -18,6 +18,7 @@
 #include "error.h"
 #include "io/atomic_file.h"
 #include "io/glb.h"
+#include "render/view.h"
 #include "replay/gltf_source.h"
 #include "replay/report.h"
 
@@ -104,13 +105,14 @@ void stripOldOffsets(json& gltf) {
   }
 }
 
-std::vector<InstanceOffsets> gatherOffsets(const scene::Scene& scene, const Editor& editor) {
-  const std::size_t columns = editor.columns().size();
+std::vector<InstanceOffsets> gatherOffsets(const scene::Scene& scene,
+                                           const session::OffsetStore& store) {
+  const std::size_t columns = store.columns().size();
   std::vector<InstanceOffsets> all(scene.instances.size());
   for (std::size_t i = 0; i < scene.instances.size(); ++i) {
     const std::size_t need = scene.primitive(scene.instances[i]).vertexCount() * columns;
-    for (std::size_t k = 0; k < editor.keyframes().size(); ++k) {
-      std::vector<float> offsets = editor.keyframeOffsets(i, k);
+    for (std::size_t k = 0; k < store.keyframes().size(); ++k) {
+      std::vector<float> offsets = store.keyframeOffsets(i, k);
       if (offsets.empty()) break;  // unedited instance
       if (offsets.size() < need) {
         throw Error("--export: instance " + std::to_string(i) + " keyframe " + std::to_string(k) +
@@ -228,24 +230,10 @@ json vec3(const glm::dvec3& v) {
   return {v.x, v.y, v.z};
 }
 
-// Nodes carrying a KHR_lights_punctual light, in render::sceneLights order.
-std::vector<int> lightNodes(const scene::Scene& scene) {
-  std::vector<int> found;
-  std::vector<int> stack(scene.roots.rbegin(), scene.roots.rend());
-  while (!stack.empty()) {
-    const int n = stack.back();
-    stack.pop_back();
-    const scene::Node& node = scene.nodes[static_cast<std::size_t>(n)];
-    if (node.light >= 0) found.push_back(n);
-    stack.insert(stack.end(), node.children.rbegin(), node.children.rend());
-  }
-  return found;
-}
-
 // The shot's lights as shaded at each keyframe (frame 0 when there is none).
-json lightsJson(const Shot& shot, const std::vector<int>& keyframes) {
+json lightsJson(const session::Shot& shot, const std::vector<int>& keyframes) {
   const std::vector<int> frames = keyframes.empty() ? std::vector<int>{0} : keyframes;
-  const std::vector<int> nodes = lightNodes(*shot.scene);
+  const std::vector<int> nodes = render::lightNodes(*shot.scene);
   const char* source = shot.log->lights ? "log" : nodes.empty() ? "default" : "scene";
   json lights = json::array();
   for (const int frame : frames) {
@@ -272,14 +260,14 @@ json lightsJson(const Shot& shot, const std::vector<int>& keyframes) {
   return lights;
 }
 
-json locshadeExtras(const Shot& shot, const Editor& editor) {
+json locshadeExtras(const session::Shot& shot, const session::OffsetStore& store) {
   json keyframes = json::array();
-  for (const int frame : editor.keyframes()) {
+  for (const int frame : store.keyframes()) {
     keyframes.push_back({{"frame", frame}, {"time", double(frame) / shot.fps}});
   }
   json columns = json::array();
-  for (const auto& [light, channel] : editor.columns()) {
-    columns.push_back({{"light", light}, {"channel", channel == 1 ? "specular" : "diffuse"}});
+  for (const edit::ColumnKey& column : store.columns().keys()) {
+    columns.push_back({{"light", column.light}, {"channel", edit::describe(column.channel)}});
   }
   const edit::Shading& s = shot.log->shading;
   return {{"version", 1},
@@ -291,7 +279,7 @@ json locshadeExtras(const Shot& shot, const Editor& editor) {
           {"keyframes", std::move(keyframes)},
           {"interpolation", "linear between keyframes, held before the first and after the last"},
           {"columns", std::move(columns)},
-          {"lights", lightsJson(shot, editor.keyframes())},
+          {"lights", lightsJson(shot, store.keyframes())},
           {"shading",
            {{"threshold", s.threshold},
             {"specular_threshold", s.specularThreshold},
@@ -307,22 +295,22 @@ void setRootExtras(json& gltf, json locshade) {
 
 }  // namespace
 
-void writeEditedScene(const fs::path& path, const scene::Scene& scene, const Shot& shot,
-                      const Editor& editor) {
+void writeEditedScene(const fs::path& path, const scene::Scene& scene, const session::Shot& shot,
+                      const session::OffsetStore& store) {
   GltfSource src = detail::readGltfSource(scene.source);
   detail::requireSameMeshes(src, scene);
-  const std::vector<InstanceOffsets> offsets = gatherOffsets(scene, editor);
+  const std::vector<InstanceOffsets> offsets = gatherOffsets(scene, store);
   const bool hadBuffers = src.json.contains("buffers");
   BinBuilder bin;
   try {
     mergeBuffers(src, bin);
     embedImages(src, bin);
     stripOldOffsets(src.json);
-    addEdits(src, bin, scene, offsets, editor.columns().size());
+    addEdits(src, bin, scene, offsets, store.columns().size());
     const bool withBin = hadBuffers || !bin.bytes.empty();
     src.json.erase("buffers");
     if (withBin) src.json["buffers"] = json::array({{{"byteLength", bin.bytes.size()}}});
-    setRootExtras(src.json, locshadeExtras(shot, editor));
+    setRootExtras(src.json, locshadeExtras(shot, store));
     const std::string glb = io::glbBytes(src.json, bin.bytes, withBin, "--export " + path.string());
     if (path.has_parent_path()) {
       std::error_code ec;

@@ -36,7 +36,9 @@ ImportedOffsets readHeader(const json& extras, const std::string& where) {
     if (channel != "diffuse" && channel != "specular") {
       throw Error(where + ".columns: channel '" + channel + "' is not diffuse or specular");
     }
-    out.columns.emplace_back(column.at("light").get<int>(), channel == "specular" ? 1 : 0);
+    out.columns.push_back({column.at("light").get<int>(), channel == "specular"
+                                                              ? edit::Channel::Specular
+                                                              : edit::Channel::Diffuse});
   }
   return out;
 }

@@ -5,15 +5,16 @@
 #include <utility>
 #include <vector>
 
+#include "edit/keyframes.h"
 #include "scene/scene.h"
 
 namespace locshade::replay {
 
 struct ImportedOffsets {
   double fps = 24.0;
-  int animation = -1;                        // -1: the rest pose
-  std::vector<int> keyframes;                // ascending frames
-  std::vector<std::pair<int, int>> columns;  // (light, channel): channel 0 diffuse, 1 specular
+  int animation = -1;                    // -1: the rest pose
+  std::vector<int> keyframes;            // ascending frames
+  std::vector<edit::ColumnKey> columns;  // (light, channel), the store's column order
   // Per instance of the scene, per keyframe: vertexCount * columns.size()
   // floats laid out [glTF vertex][column] (Editor::keyframeOffsets); empty
   // when the instance carries no offsets.

@@ -10,10 +10,9 @@
 #include "io/atomic_file.h"
 #include "io/image_queue.h"
 #include "io/sha256.h"
-#include "replay/editor.h"
 #include "replay/report.h"
-#include "replay/shot.h"
 #include "scene/load.h"
+#include "session/session.h"
 
 namespace locshade::replay {
 namespace {
@@ -65,7 +64,7 @@ render::FrameImage sideBySide(const render::FrameImage& left, const render::Fram
 // the posed nodes and weights, camera, lights and the keyframe blend. Equal
 // signatures give equal images, so such a frame is copied, not re-rendered.
 std::vector<double> frameSignature(const scene::Pose& pose, const render::FrameState& state,
-                                   const std::tuple<std::size_t, std::size_t, double>& blend) {
+                                   const edit::BlendKey& blend) {
   std::vector<double> s;
   for (const glm::mat4& m : pose.world)
     for (int c = 0; c < 4; ++c)
@@ -78,7 +77,7 @@ std::vector<double> frameSignature(const scene::Pose& pose, const render::FrameS
     s.insert(s.end(), {double(static_cast<std::uint32_t>(l.type)), l.position.x, l.position.y,
                        l.position.z, l.direction.x, l.direction.y, l.direction.z, l.color.x,
                        l.color.y, l.color.z, l.cosOuter, l.cosInner, l.range});
-  s.insert(s.end(), {double(std::get<0>(blend)), double(std::get<1>(blend)), std::get<2>(blend)});
+  s.insert(s.end(), {double(blend.a), double(blend.b), blend.t});
   return s;
 }
 
@@ -99,12 +98,8 @@ ReplayResult runReplay(const ReplayOptions& options) {
   // Everything that can be refused is checked before anything is written.
   const edit::StrokeLog log = edit::loadStrokeLog(options.strokes);
   const scene::Scene scene = scene::load(options.scene);
-  const double aspect = double(options.width) / double(options.height);
-  const Shot shot = resolveShot(log, scene, aspect);
-  result.notes = shot.notes;
   result.strokesSha256 = io::sha256File(options.strokes);
   result.sceneSha256 = io::sha256File(options.scene);
-  result.frameCount = shot.frameCount;
 
   gpu::ContextOptions contextOptions;
   contextOptions.validation = options.validation;
@@ -112,20 +107,25 @@ ReplayResult runReplay(const ReplayOptions& options) {
   gpu::Context context(contextOptions);
   result.device = context.info();
 
-  render::RenderSettings settings;
-  settings.width = options.width;
-  settings.height = options.height;
-  settings.floatColor = options.format == ImageFormat::Exr;
-  render::Renderer renderer(context, scene, settings);
-  Editor editor(context, renderer, shot, options);
-  editor.validate();
+  session::SessionSettings settings;
+  settings.render.width = options.width;
+  settings.render.height = options.height;
+  settings.render.floatColor = options.format == ImageFormat::Exr;
+  settings.editor = options.editor;
+  session::Session session(context, scene, log, settings);
+  const session::Shot& shot = session.shot();
+  result.notes = shot.notes;
+  result.frameCount = shot.frameCount;
+  for (std::size_t i = 0; i < log.strokes.size(); ++i) session.editor().check(log.strokes[i], i);
   result.loadMs = msSince(start);
 
   // Strokes replay in full, in log order, whatever frames are rendered: a
   // chunk of a shot renders exactly what the whole shot would.
   const auto strokesStart = Clock::now();
-  for (std::size_t i = 0; i < log.strokes.size(); ++i) result.strokes.push_back(editor.apply(i));
+  for (const edit::Stroke& stroke : log.strokes) result.strokes.push_back(session.apply(stroke));
   result.strokesMs = msSince(strokesStart);
+  session::Editor& editor = session.editor();
+  render::Renderer& renderer = session.renderer();
   result.keyframes = editor.keyframes();
 
   const std::vector<int> frames = selectFrames(options.frames, shot.frameCount, result.keyframes);
@@ -187,7 +187,7 @@ ReplayResult runReplay(const ReplayOptions& options) {
   result.validationMessages = context.validationMessages();
 
   if (options.exportPath) {
-    writeEditedScene(*options.exportPath, scene, shot, editor);
+    writeEditedScene(*options.exportPath, scene, shot, editor.offsets());
     result.outputs.push_back(*options.exportPath);
   }
   result.totalMs = msSince(start);

@@ -1,6 +1,8 @@
 #pragma once
 // locshade-replay's engine entry point: replays a stroke log against a glTF
 // animation and renders frames, a report and (optionally) an edited scene.
+// It is one user of the editing session (session/session.h): the log's
+// strokes are applied to a session one by one, then the frames rendered.
 // Everything the CLI prints comes back through ReplayResult or the progress
 // callback; the engine itself never prints or exits.
 #include <cstdint>
@@ -13,6 +15,8 @@
 #include "gpu/context.h"
 #include "render/renderer.h"
 #include "replay/frames.h"
+#include "session/record.h"
+#include "session/settings.h"
 
 namespace locshade::replay {
 
@@ -36,37 +40,14 @@ struct ReplayOptions {
   View view = View::Toon;
   std::optional<std::filesystem::path> exportPath;  // edited .glb
   std::string device;                               // device name substring, empty: by capability
-  bool cpuReference = false;     // evaluate edits with the fp64 CPU path (checking)
-  bool skipNoopStrokes = false;  // boundary strokes with no constraint are skipped, not errors
+  session::EditorSettings editor;                   // --cpu-reference, --skip-noop-strokes
   bool writeFrames = true;
   gpu::Validation validation = gpu::Validation::Off;
   std::function<void(const Progress&)> progress;  // called after every frame
 };
 
-// Per stroke: what the paper's Table 1 reports, and more.
-struct StrokeRecord {
-  std::size_t index = 0;
-  int frame = 0;
-  std::string brush;
-  std::string channel;
-  int light = 0;
-  int instance = 0;
-  std::size_t cVertices = 0;         // welded vertices in C
-  std::size_t dVertices = 0;         // welded vertices in D (the stroke region)
-  std::size_t constraintPoints = 0;  // l: constraint points of the last solve (refinement's too)
-  std::size_t constraints = 0;       // RBF centres (|{w_i}|): l for a dense solve, fewer greedy
-  std::string solver;                // how the last solve ran (edit::RbfFit::method)
-  std::size_t refinePasses = 0;
-  double residual = 0.0;
-  double condition = 0.0;
-  double fracCOk = 0.0;
-  double regionError = 0.0;
-  bool skipped = false;
-  std::string note;
-  // Milliseconds.
-  double poseMs = 0.0, footprintMs = 0.0, constraintsMs = 0.0, solveMs = 0.0, evalMs = 0.0,
-         smoothMs = 0.0, transferMs = 0.0, totalMs = 0.0;
-};
+// Per stroke: what the paper's Table 1 reports, and more (session/record.h).
+using session::StrokeRecord;
 
 struct FrameRecord {
   int frame = 0;

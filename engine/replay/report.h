@@ -3,9 +3,9 @@
 #include <filesystem>
 #include <string>
 
-#include "replay/editor.h"
 #include "replay/replay.h"
-#include "replay/shot.h"
+#include "session/offset_store.h"
+#include "session/shot.h"
 
 namespace locshade::replay {
 
@@ -15,6 +15,6 @@ std::string reportJson(const ReplayResult& result, const ReplayOptions& options)
 // The input scene plus the edits as vertex attributes and extras (README,
 // "Edited scene export"), written atomically as .glb.
 void writeEditedScene(const std::filesystem::path& path, const scene::Scene& scene,
-                      const Shot& shot, const Editor& editor);
+                      const session::Shot& shot, const session::OffsetStore& offsets);
 
 }  // namespace locshade::replay

@@ -1,4 +1,4 @@
-#include "replay/rbf_pass.h"
+#include "session/rbf_pass.h"
 
 #include <algorithm>
 
@@ -8,7 +8,7 @@
 #include "shaders/layout.h"
 #include "shaders/rbf_eval_comp.h"
 
-namespace locshade::replay {
+namespace locshade::session {
 
 namespace layout = gpu::layout;
 
@@ -78,4 +78,4 @@ void RbfPass::evaluate(const gpu::Buffer& positions, const glm::dmat4& model,
   });
 }
 
-}  // namespace locshade::replay
+}  // namespace locshade::session

@@ -1,4 +1,4 @@
-// replay::RbfPass (shaders/rbf_eval.comp) against its fp64 CPU twin
+// session::RbfPass (shaders/rbf_eval.comp) against its fp64 CPU twin
 // edit::evaluateRbf, across the uniform-buffer chunk boundary.
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 
 #include "edit/rbf.h"
 #include "gpu/buffer.h"
-#include "replay/rbf_pass.h"
+#include "session/rbf_pass.h"
 #include "shaders/layout.h"
 #include "testing/gpu.h"
 
@@ -61,7 +61,7 @@ class RbfPassTest : public testing::GpuTest {
     gpu::Buffer out(context(), 4 * n, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "out");
     std::vector<float> sentinel(n, -7.0f);
     out.write(std::span<const float>(sentinel));
-    replay::RbfPass pass(context());
+    session::RbfPass pass(context());
     pass.evaluate(positions, glm::dmat4(1.0), c.fit, targets, out, 1, 0);
     const auto res = out.as<float>();
     double worst = 0.0;
@@ -117,7 +117,7 @@ TEST_F(RbfPassTest, IsBitIdenticalRunToRun) {
   positions.write(c.points.data(), 12 * n);
   std::vector<glm::uvec2> targets;
   for (std::uint32_t i = 0; i < n; ++i) targets.emplace_back(i, i);
-  replay::RbfPass pass(context());
+  session::RbfPass pass(context());
   std::vector<float> first;
   for (int run = 0; run < 3; ++run) {
     gpu::Buffer out(context(), 4 * n, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "out");
@@ -141,7 +141,7 @@ TEST_F(RbfPassTest, WritesOnlyItsColumn) {
   gpu::Buffer out(context(), 4 * 3 * n, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "out");
   std::vector<float> init(3 * n, 2.5f);
   out.write(std::span<const float>(init));
-  replay::RbfPass(context()).evaluate(positions, glm::dmat4(1.0), c.fit, targets, out, 3, 1);
+  session::RbfPass(context()).evaluate(positions, glm::dmat4(1.0), c.fit, targets, out, 3, 1);
   const auto res = out.as<float>();
   for (std::size_t i = 0; i < n; ++i) {
     EXPECT_EQ(res[3 * i], 2.5f);

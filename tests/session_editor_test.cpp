@@ -10,34 +10,33 @@
 
 #include "edit/stroke_log.h"
 #include "error.h"
-#include "replay/editor.h"
-#include "replay/shot.h"
 #include "scene/load.h"
+#include "session/editor.h"
+#include "session/shot.h"
 #include "shaders/layout.h"
 #include "testing/assets.h"
 #include "testing/gpu.h"
 
-namespace locshade::replay {
+namespace locshade::session {
 namespace {
 
-// Everything one editing session needs, built from a log text and an asset.
-struct Session {
+// Everything one editor needs, built from a log text and an asset.
+struct Rig {
   edit::StrokeLog log;
   scene::Scene scene;
   Shot shot;
   render::Renderer renderer;
-  ReplayOptions options;
+  EditorSettings options;
   Editor editor;
 
-  Session(gpu::Context& context, const std::string& json, const std::string& asset,
-          bool cpu = false)
+  Rig(gpu::Context& context, const std::string& json, const std::string& asset, bool cpu = false)
       : log(edit::parseStrokeLog(json, "test.json")),
         scene(scene::load(testing::asset(asset))),
         shot(resolveShot(log, scene, 16.0 / 9.0)),
         renderer(context, scene, smallImage()),
         options(withCpu(cpu)),
         editor(context, renderer, shot, options) {
-    editor.validate();
+    for (std::size_t i = 0; i < log.strokes.size(); ++i) editor.check(log.strokes[i], i);
   }
   static render::RenderSettings smallImage() {
     render::RenderSettings s;
@@ -45,8 +44,9 @@ struct Session {
     s.height = 36;
     return s;
   }
-  static ReplayOptions withCpu(bool cpu) {
-    ReplayOptions o;
+  StrokeRecord apply(std::size_t i) { return editor.apply(log.strokes[i], i); }
+  static EditorSettings withCpu(bool cpu) {
+    EditorSettings o;
     o.cpuReference = cpu;
     return o;
   }
@@ -74,10 +74,10 @@ TEST_F(EditorTest, RbfEvaluationMatchesFp64Reference) {
   const std::string json = spotLog(
       R"({"frame":0,"brush":"dark","radius":0.08,"band":0.05,"samples":[{"vertex":100},{"vertex":900}]})",
       false);
-  Session gpu(context(), json, "static/spot.glb");
-  Session cpu(context(), json, "static/spot.glb", true);
-  const StrokeRecord a = gpu.editor.apply(0);
-  const StrokeRecord b = cpu.editor.apply(0);
+  Rig gpu(context(), json, "static/spot.glb");
+  Rig cpu(context(), json, "static/spot.glb", true);
+  const StrokeRecord a = gpu.apply(0);
+  const StrokeRecord b = cpu.apply(0);
   ASSERT_GT(a.constraints, 10u);
   EXPECT_EQ(a.constraints, b.constraints);
   const std::vector<float> og = gpu.editor.keyframeOffsets(0, 0);
@@ -96,11 +96,11 @@ TEST_F(EditorTest, IntensityAndSmoothingMatchFp64Reference) {
   const std::string json = spotLog(
       R"({"frame":0,"brush":"intensity","magnitude":0.5,"radius":0.1,"samples":[{"vertex":300}]},)"
       R"({"frame":0,"brush":"smooth","radius":0.12,"strength":0.7,"iterations":5,"samples":[{"vertex":300}]})");
-  Session gpu(context(), json, "static/spot.glb");
-  Session cpu(context(), json, "static/spot.glb", true);
+  Rig gpu(context(), json, "static/spot.glb");
+  Rig cpu(context(), json, "static/spot.glb", true);
   for (std::size_t i = 0; i < 2; ++i) {
-    gpu.editor.apply(i);
-    cpu.editor.apply(i);
+    gpu.apply(i);
+    cpu.apply(i);
     const std::vector<float> og = gpu.editor.keyframeOffsets(0, 0);
     const std::vector<float> oc = cpu.editor.keyframeOffsets(0, 0);
     double maxError = 0.0;
@@ -116,11 +116,11 @@ TEST_F(EditorTest, VerticesOutsideRegionKeepTheirOffsetBitForBit) {
       R"({"frame":0,"brush":"intensity","magnitude":0.3,"radius":0.3,"samples":[{"vertex":100}]},)"
       R"({"frame":0,"brush":"dark","radius":0.06,"band":0.04,"samples":[{"vertex":100},{"vertex":140}]},)"
       R"({"frame":0,"brush":"smooth","radius":0.05,"iterations":3,"samples":[{"vertex":100},{"vertex":140}]})");
-  Session s(context(), json, "static/spot.glb");
-  s.editor.apply(0);
+  Rig s(context(), json, "static/spot.glb");
+  s.apply(0);
   for (std::size_t i = 1; i < 3; ++i) {
     const std::vector<float> before = s.editor.keyframeOffsets(0, 0);
-    s.editor.apply(i);
+    s.apply(i);
     const std::vector<float> after = s.editor.keyframeOffsets(0, 0);
     const std::set<std::uint32_t> region(s.editor.lastRegion().begin(),
                                          s.editor.lastRegion().end());
@@ -144,9 +144,9 @@ TEST_F(EditorTest, MidFrameIsLinearBlendOfKeyframes) {
       R"({"locshade":1,"units":"diagonal","strokes":[)"
       R"({"frame":0,"brush":"intensity","magnitude":0.4,"radius":0.1,"samples":[{"vertex":500}]},)"
       R"({"frame":40,"brush":"intensity","magnitude":-0.3,"radius":0.1,"samples":[{"vertex":900}]}]})";
-  Session s(context(), json, "CesiumMan/CesiumMan.gltf");
-  s.editor.apply(0);
-  s.editor.apply(1);
+  Rig s(context(), json, "CesiumMan/CesiumMan.gltf");
+  s.apply(0);
+  s.apply(1);
   ASSERT_EQ(s.editor.keyframes(), (std::vector<int>{0, 40}));
   const std::vector<float> k0 = s.editor.keyframeOffsets(0, 0);
   const std::vector<float> k1 = s.editor.keyframeOffsets(0, 1);
@@ -179,10 +179,10 @@ TEST_F(EditorTest, SmoothingLowersDirichletEnergy) {
   const std::string json = spotLog(
       R"({"frame":0,"brush":"dark","radius":0.06,"band":0.03,"samples":[{"vertex":100},{"vertex":140}]},)"
       R"({"frame":0,"brush":"smooth","radius":0.1,"strength":0.5,"iterations":4,"samples":[{"vertex":100},{"vertex":140}]})");
-  Session s(context(), json, "static/spot.glb");
-  s.editor.apply(0);
+  Rig s(context(), json, "static/spot.glb");
+  s.apply(0);
   const std::vector<float> before = s.editor.keyframeOffsets(0, 0);
-  s.editor.apply(1);
+  s.apply(1);
   const std::vector<float> after = s.editor.keyframeOffsets(0, 0);
   const mesh::Topology& topo = s.editor.topology(0);
   const std::set<std::uint32_t> c(s.editor.lastRegion().begin(), s.editor.lastRegion().end());
@@ -213,9 +213,9 @@ TEST_F(EditorTest, SampleStrokesHonourThePaintedRegion) {
       {"cesiumman-animated.json", "CesiumMan/CesiumMan.gltf"}};
   for (const auto& [logName, asset] : samples) {
     const std::string json = readFile(testing::sourceDir() / "strokes" / logName);
-    Session refined(context(), json, asset);
+    Rig refined(context(), json, asset);
     for (std::size_t i = 0; i < refined.log.strokes.size(); ++i) {
-      const StrokeRecord r = refined.editor.apply(i);
+      const StrokeRecord r = refined.apply(i);
       if (!edit::isBoundary(refined.log.strokes[i].brush)) continue;
       EXPECT_GE(r.fracCOk, 0.99) << logName << " stroke " << i;
       EXPECT_LE(r.regionError, 0.01) << logName << " stroke " << i;
@@ -225,9 +225,9 @@ TEST_F(EditorTest, SampleStrokesHonourThePaintedRegion) {
     }
     std::string paperJson = json;
     paperJson.insert(paperJson.find('{') + 1, "\"refine\":false,");
-    Session paper(context(), paperJson, asset);
+    Rig paper(context(), paperJson, asset);
     for (std::size_t i = 0; i < paper.log.strokes.size(); ++i) {
-      const StrokeRecord r = paper.editor.apply(i);
+      const StrokeRecord r = paper.apply(i);
       if (edit::isBoundary(paper.log.strokes[i].brush)) {
         EXPECT_EQ(r.refinePasses, 0u) << logName;
       }
@@ -241,7 +241,7 @@ TEST_F(EditorTest, BadSamplesNameTheStroke) {
   EXPECT_THROW(
       {
         try {
-          Session s(
+          Rig s(
               context(),
               spotLog(R"({"frame":0,"brush":"dark","radius":0.05,"samples":[{"vertex":999999}]})"),
               "static/spot.glb");
@@ -252,12 +252,11 @@ TEST_F(EditorTest, BadSamplesNameTheStroke) {
         }
       },
       Error);
-  Session s(
-      context(),
-      spotLog(R"({"frame":0,"brush":"dark","radius":0.05,"samples":[{"screen":[0.01,0.01]}]})"),
-      "static/spot.glb");
+  Rig s(context(),
+        spotLog(R"({"frame":0,"brush":"dark","radius":0.05,"samples":[{"screen":[0.01,0.01]}]})"),
+        "static/spot.glb");
   try {
-    s.editor.apply(0);
+    s.apply(0);
     ADD_FAILURE() << "a ray into the background was accepted";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("strokes[0].samples[0].screen"), std::string::npos)
@@ -266,4 +265,4 @@ TEST_F(EditorTest, BadSamplesNameTheStroke) {
 }
 
 }  // namespace
-}  // namespace locshade::replay
+}  // namespace locshade::session

@@ -9,7 +9,7 @@
 #include "render/renderer.h"
 #include "scene/scene.h"
 
-namespace locshade::replay {
+namespace locshade::session {
 
 struct Shot {
   const scene::Scene* scene = nullptr;
@@ -23,19 +23,23 @@ struct Shot {
   double lengthUnit = 1.0;  // scene units per log length unit (1, or the frame-0 diagonal)
   double aspect = 16.0 / 9.0;
   render::ShadingParams shading;
+  int lights = 1;                  // lights the log or the scene defines (lightCount())
   std::vector<std::string> notes;  // e.g. lights dropped beyond the shader's limit
 
   scene::Pose poseAt(int frame) const;
   // Camera, lights and shading of `frame` (pose not set: the caller owns it).
   render::FrameState frameState(int frame, const scene::Pose& pose) const;
   int lightCount() const;
+  // Throws locshade::Error unless stroke `index`'s light is one the shot
+  // shades ("strokes[2].light: 3 is out of range (the shot has 1 light(s))").
+  void checkLight(const edit::Stroke& stroke, std::size_t index) const;
 };
 
-// Resolves `log` against `scene` and checks everything that needs the scene:
-// the animation exists, light indices name a light, vertex/triangle samples
-// are in range of their target, targets exist. Throws locshade::Error naming
-// the stroke and field (e.g. "strokes[2].light: 3 is out of range (the shot
-// has 1 light)").
+// Resolves `log` against `scene`: the animation exists (a message naming the
+// field and the animations there are otherwise), frame count, bounds, units,
+// shading; and every stroke's light names a light the shot shades
+// (Shot::checkLight). Targets and sample indices are checked by
+// SurfaceResolver::check. Throws locshade::Error.
 Shot resolveShot(const edit::StrokeLog& log, const scene::Scene& scene, double aspect);
 
-}  // namespace locshade::replay
+}  // namespace locshade::session

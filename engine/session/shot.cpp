@@ -1,4 +1,4 @@
-#include "replay/shot.h"
+#include "session/shot.h"
 
 #include <cmath>
 
@@ -7,7 +7,7 @@
 #include "scene/reference.h"
 #include "shaders/layout.h"
 
-namespace locshade::replay {
+namespace locshade::session {
 namespace {
 
 std::string strokeField(std::size_t index, const std::string& field) {
@@ -51,6 +51,12 @@ render::LightState fromSpec(const edit::LightSpec& spec, int frame) {
 
 scene::Pose Shot::poseAt(int frame) const {
   return scene::evaluatePose(*scene, animation, scene::frameTime(frame, fps));
+}
+
+void Shot::checkLight(const edit::Stroke& stroke, std::size_t index) const {
+  if (stroke.light >= std::min(lights, static_cast<int>(gpu::layout::kMaxLights)))
+    throw Error(strokeField(index, "light") + ": " + std::to_string(stroke.light) +
+                " is out of range (the shot has " + std::to_string(lights) + " light(s))");
 }
 
 int Shot::lightCount() const {
@@ -107,13 +113,9 @@ Shot resolveShot(const edit::StrokeLog& log, const scene::Scene& scene, double a
   if (lights > static_cast<int>(gpu::layout::kMaxLights))
     shot.notes.push_back("the shot has " + std::to_string(lights) + " lights; only the first " +
                          std::to_string(gpu::layout::kMaxLights) + " are shaded");
-  for (std::size_t i = 0; i < log.strokes.size(); ++i) {
-    const edit::Stroke& stroke = log.strokes[i];
-    if (stroke.light >= std::min(lights, static_cast<int>(gpu::layout::kMaxLights)))
-      throw Error(strokeField(i, "light") + ": " + std::to_string(stroke.light) +
-                  " is out of range (the shot has " + std::to_string(lights) + " light(s))");
-  }
+  shot.lights = lights;
+  for (std::size_t i = 0; i < log.strokes.size(); ++i) shot.checkLight(log.strokes[i], i);
   return shot;
 }
 
-}  // namespace locshade::replay
+}  // namespace locshade::session

@@ -19,7 +19,7 @@
 #include "gpu/buffer.h"
 #include "gpu/pipeline.h"
 
-namespace locshade::replay {
+namespace locshade::session {
 
 // A fit's centres as the pass reads them.
 struct RbfCentres {
@@ -53,4 +53,4 @@ class RbfPass {
   gpu::ComputePipeline pipeline_;
 };
 
-}  // namespace locshade::replay
+}  // namespace locshade::session

@@ -1,0 +1,41 @@
+#pragma once
+// What applying one stroke did and cost: the paper's Table 1 columns and
+// more (README, "report.json"). Returned by Editor::apply and Session::apply.
+#include <cstddef>
+#include <string>
+
+#include "edit/stroke_log.h"
+
+namespace locshade::session {
+
+struct StrokeRecord {
+  std::size_t index = 0;  // position in the session's log
+  int frame = 0;
+  edit::Brush brush = edit::Brush::Light;
+  edit::Channel channel = edit::Channel::Diffuse;
+  int light = 0;
+  int instance = 0;
+  std::size_t cVertices = 0;         // welded vertices in C
+  std::size_t dVertices = 0;         // welded vertices in D (the stroke region)
+  std::size_t constraintPoints = 0;  // l: constraint points of the last solve (refinement's too)
+  std::size_t constraints = 0;       // RBF centres (|{w_i}|): l for a dense solve, fewer greedy
+  std::string solver;                // how the last solve ran (edit::RbfFit::method)
+  std::size_t refinePasses = 0;
+  double residual = 0.0;
+  double condition = 0.0;
+  double fracCOk = 0.0;      // boundary brushes only (edit::isBoundary)
+  double regionError = 0.0;  // boundary brushes only
+  bool skipped = false;      // a no-op boundary stroke skipped (EditorSettings::skipNoopStrokes)
+  std::string note;
+  // Whether the stroke's frame was posed again (false: the pose on the GPU
+  // was still the one made for this frame) and the BVH of its instance built
+  // (false: reused from an earlier stroke on the same frame).
+  bool posed = false;
+  bool bvhBuilt = false;
+  std::size_t undoBytes = 0;  // memory kept to undo and redo this stroke
+  // Milliseconds, CPU wall clock (each phase waits for its GPU work).
+  double poseMs = 0.0, footprintMs = 0.0, constraintsMs = 0.0, solveMs = 0.0, evalMs = 0.0,
+         smoothMs = 0.0, transferMs = 0.0, totalMs = 0.0;
+};
+
+}  // namespace locshade::session

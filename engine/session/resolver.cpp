@@ -1,0 +1,255 @@
+#include "session/resolver.h"
+
+#include <algorithm>
+
+#include "error.h"
+#include "render/view.h"
+#include "scene/pose.h"
+
+namespace locshade::session {
+namespace {
+
+std::string field(std::size_t stroke, const std::string& name) {
+  return "strokes[" + std::to_string(stroke) + "]." + name;
+}
+
+}  // namespace
+
+std::pair<glm::dvec3, glm::dvec3> screenRay(const render::CameraState& camera, double aspect,
+                                            const scene::Bounds& bounds, glm::dvec2 uv) {
+  const glm::dmat4 viewProj =
+      render::projectionMatrix(camera, aspect, bounds) * render::viewMatrix(camera);
+  const glm::dmat4 inverse = glm::inverse(viewProj);
+  const glm::dvec2 ndc = 2.0 * uv - 1.0;  // Vulkan: y down, so v = 0 is the top
+  glm::dvec4 nearPoint = inverse * glm::dvec4(ndc, 0.0, 1.0);
+  glm::dvec4 farPoint = inverse * glm::dvec4(ndc, 1.0, 1.0);
+  nearPoint /= nearPoint.w;
+  farPoint /= farPoint.w;
+  return {glm::dvec3(nearPoint), glm::dvec3(farPoint) - glm::dvec3(nearPoint)};
+}
+
+SurfaceResolver::SurfaceResolver(const Shot& shot, render::Renderer& renderer)
+    : shot_(shot), scene_(*shot.scene), renderer_(renderer) {}
+
+const mesh::Topology& SurfaceResolver::topology(std::size_t instance) const {
+  const scene::Instance& inst = scene_.instances[instance];
+  auto& slot = topologies_[{inst.mesh, inst.primitive}];
+  if (!slot) {
+    const scene::Primitive& prim = scene_.primitive(inst);
+    slot = std::make_unique<mesh::Topology>(mesh::buildTopology(prim.positions, prim.indices));
+  }
+  return *slot;
+}
+
+int SurfaceResolver::findTarget(const std::string& name) const {
+  for (std::size_t i = 0; i < scene_.instances.size(); ++i)
+    if (scene_.nodes[static_cast<std::size_t>(scene_.instances[i].node)].name == name)
+      return int(i);
+  for (std::size_t i = 0; i < scene_.instances.size(); ++i)
+    if (scene_.meshes[static_cast<std::size_t>(scene_.instances[i].mesh)].name == name)
+      return int(i);
+  return -1;
+}
+
+std::string SurfaceResolver::targetNames() const {
+  std::vector<std::string> names;
+  const auto add = [&](const std::string& name) {
+    if (!name.empty() && std::find(names.begin(), names.end(), name) == names.end())
+      names.push_back(name);
+  };
+  for (const scene::Instance& inst : scene_.instances)
+    add(scene_.nodes[static_cast<std::size_t>(inst.node)].name);
+  for (const scene::Instance& inst : scene_.instances)
+    add(scene_.meshes[static_cast<std::size_t>(inst.mesh)].name);
+  std::string text;
+  for (const std::string& name : names) text += (text.empty() ? "\"" : ", \"") + name + "\"";
+  return text.empty() ? "none (no node or mesh has a name)" : text;
+}
+
+int SurfaceResolver::indexedInstance(const edit::Stroke& stroke, std::size_t index) const {
+  if (stroke.target) {
+    const int i = findTarget(*stroke.target);
+    if (i < 0)
+      throw Error(field(index, "target") + ": no node or mesh named \"" + *stroke.target +
+                  "\" (the scene has " + targetNames() + ")");
+    return i;
+  }
+  if (scene_.instances.size() == 1) return 0;
+  throw Error(field(index, "target") +
+              ": vertex and triangle samples need a target when the scene has " +
+              std::to_string(scene_.instances.size()) + " primitives (" + targetNames() + ")");
+}
+
+void SurfaceResolver::check(const edit::Stroke& stroke, std::size_t index) const {
+  shot_.checkLight(stroke, index);
+  if (scene_.instances.empty())
+    throw Error(field(index, "samples") + ": the scene has no triangles to paint on");
+  if (stroke.target && findTarget(*stroke.target) < 0)
+    throw Error(field(index, "target") + ": no node or mesh named \"" + *stroke.target +
+                "\" (the scene has " + targetNames() + ")");
+  for (std::size_t s = 0; s < stroke.samples.size(); ++s) {
+    const edit::Sample& sample = stroke.samples[s];
+    const std::string where = field(index, "samples[" + std::to_string(s) + "]");
+    const auto* v = std::get_if<edit::VertexSample>(&sample);
+    const auto* t = std::get_if<edit::TriangleSample>(&sample);
+    if (!v && !t) continue;
+    const auto& prim = scene_.primitive(
+        scene_.instances[static_cast<std::size_t>(indexedInstance(stroke, index))]);
+    if (v && v->vertex >= prim.vertexCount())
+      throw Error(where + ".vertex: " + std::to_string(v->vertex) +
+                  " is out of range (the target has " + std::to_string(prim.vertexCount()) +
+                  " vertices)");
+    if (t && t->triangle >= prim.triangleCount())
+      throw Error(where + ".triangle: " + std::to_string(t->triangle) +
+                  " is out of range (the target has " + std::to_string(prim.triangleCount()) +
+                  " triangles)");
+  }
+}
+
+bool SurfaceResolver::pose(int frame) {
+  if (posedFrame_ == frame && renderer_.poseGeneration() == posedGeneration_) return false;
+  const scene::Pose pose = shot_.poseAt(frame);
+  const render::FrameState state = shot_.frameState(frame, pose);
+  renderer_.computePasses(state);
+  posedFrame_ = frame;
+  posedGeneration_ = renderer_.poseGeneration();
+  posedLights_ = state.lights.size();
+  ++posesRun_;
+  return true;
+}
+
+edit::PositionField SurfaceResolver::positions(std::size_t instance) const {
+  const render::InstanceBuffers& b = renderer_.gpuScene().instances()[instance];
+  edit::PositionField f;
+  f.data = b.shadedPos().as<float>().data();
+  if (!b.deforms()) {
+    f.transformed = true;
+    f.transform = positionModel(instance);
+  }
+  return f;
+}
+
+const gpu::Buffer& SurfaceResolver::positionBuffer(std::size_t instance) const {
+  return renderer_.gpuScene().instances()[instance].shadedPos();
+}
+
+glm::dmat4 SurfaceResolver::positionModel(std::size_t instance) const {
+  const render::InstanceBuffers& b = renderer_.gpuScene().instances()[instance];
+  if (b.deforms()) return glm::dmat4(1.0);  // deformed positions are world space
+  const scene::Pose pose = shot_.poseAt(posedFrame_);
+  return glm::dmat4(scene::instanceMatrix(scene_, pose, scene_.instances[instance]));
+}
+
+edit::FloatField SurfaceResolver::term(std::size_t instance, edit::ColumnKey column) const {
+  const render::InstanceBuffers& b = renderer_.gpuScene().instances()[instance];
+  return {b.terms.as<float>().data(), posedLights_ * 2,
+          static_cast<std::size_t>(column.light) * 2 +
+              (column.channel == edit::Channel::Specular ? 1 : 0)};
+}
+
+const mesh::Bvh& SurfaceResolver::bvh(std::size_t instance) {
+  auto it = std::find_if(bvhs_.begin(), bvhs_.end(),
+                         [&](const auto& entry) { return entry.first == posedFrame_; });
+  if (it == bvhs_.end()) {
+    if (bvhs_.size() == kBvhFrames) bvhs_.pop_front();
+    bvhs_.emplace_back(posedFrame_,
+                       std::vector<std::unique_ptr<mesh::Bvh>>(scene_.instances.size()));
+    it = std::prev(bvhs_.end());
+  }
+  std::unique_ptr<mesh::Bvh>& slot = it->second[instance];
+  if (!slot) {
+    // The posed positions of a frame are the same whenever it is posed, so
+    // a BVH stays valid for its frame across re-poses.
+    const edit::PositionField f = positions(instance);
+    const std::uint32_t n = renderer_.gpuScene().instances()[instance].vertexCount;
+    std::vector<glm::vec3> world(n);
+    for (std::uint32_t v = 0; v < n; ++v) world[v] = glm::vec3(f.at(v));
+    slot = std::make_unique<mesh::Bvh>(world, scene_.primitive(scene_.instances[instance]).indices);
+    builtBvh_ = true;
+    ++bvhBuilds_;
+  }
+  return *slot;
+}
+
+std::optional<SurfaceHit> SurfaceResolver::nearest(int only, bool ray, glm::dvec3 a, glm::dvec3 b) {
+  std::optional<SurfaceHit> best;
+  double bestDistance = 0.0;
+  for (std::size_t i = 0; i < scene_.instances.size(); ++i) {
+    if (only >= 0 && int(i) != only) continue;
+    const mesh::Bvh& tree = bvh(i);
+    const auto hit = ray ? tree.raycast(a, b) : tree.closestPoint(a);
+    if (hit && (!best || hit->distance < bestDistance)) {
+      best = SurfaceHit{i, hit->triangle, hit->barycentric, hit->position};
+      bestDistance = hit->distance;
+    }
+  }
+  return best;
+}
+
+ResolvedStroke SurfaceResolver::resolve(const edit::Stroke& stroke, std::size_t index) {
+  builtBvh_ = false;
+  pose(stroke.frame);
+  int instance = stroke.target ? findTarget(*stroke.target) : -1;
+  ResolvedStroke r;
+  const auto addTriangleSeeds = [&](std::size_t i, std::uint32_t triangle) {
+    const mesh::Topology& topo = topology(i);
+    for (std::uint32_t c = 0; c < 3; ++c) r.seeds.push_back(topo.triangles[3 * triangle + c]);
+  };
+  for (std::size_t s = 0; s < stroke.samples.size(); ++s) {
+    const edit::Sample& sample = stroke.samples[s];
+    const std::string where = field(index, "samples[" + std::to_string(s) + "]");
+    if (std::holds_alternative<edit::VertexSample>(sample) ||
+        std::holds_alternative<edit::TriangleSample>(sample)) {
+      const int inst = indexedInstance(stroke, index);
+      if (instance >= 0 && instance != inst)
+        throw Error(where + ": lies on another primitive than the stroke's first sample");
+      instance = inst;
+      const auto i = static_cast<std::size_t>(inst);
+      const edit::PositionField pos = positions(i);
+      if (const auto* v = std::get_if<edit::VertexSample>(&sample)) {
+        r.centreline.push_back(pos.at(v->vertex));
+        r.seeds.push_back(topology(i).weldOf[v->vertex]);
+      } else {
+        const auto& t = std::get<edit::TriangleSample>(sample);
+        const auto& idx = scene_.primitive(scene_.instances[i]).indices;
+        glm::dvec3 p(0.0);
+        for (std::uint32_t c = 0; c < 3; ++c)
+          p += t.barycentric[int(c)] * pos.at(idx[3 * t.triangle + c]);
+        r.centreline.push_back(p);
+        addTriangleSeeds(i, t.triangle);
+      }
+      continue;
+    }
+    std::optional<SurfaceHit> hit;
+    if (const auto* w = std::get_if<edit::WorldPoint>(&sample)) {
+      hit = nearest(instance, false, w->position, {});
+      if (!hit) throw Error(where + ": no surface to snap the point to");
+    } else {
+      const auto& sc = std::get<edit::ScreenSample>(sample);
+      const scene::Pose pose = shot_.poseAt(stroke.frame);
+      const auto [origin, direction] = screenRay(shot_.frameState(stroke.frame, pose).camera,
+                                                 shot_.aspect, shot_.bounds0, sc.uv);
+      hit = nearest(instance, true, origin, direction);
+      if (!hit)
+        throw Error(where + ".screen: the ray through (" + std::to_string(sc.uv.x) + ", " +
+                    std::to_string(sc.uv.y) + ") hits no surface at frame " +
+                    std::to_string(stroke.frame));
+    }
+    instance = static_cast<int>(hit->instance);
+    r.centreline.push_back(hit->position);
+    addTriangleSeeds(hit->instance, hit->triangle);
+  }
+  r.instance = static_cast<std::size_t>(instance);
+  return r;
+}
+
+std::optional<SurfaceHit> SurfaceResolver::pick(int frame, glm::dvec2 uv,
+                                                const render::CameraState* camera) {
+  pose(frame);
+  const scene::Pose pose = shot_.poseAt(frame);
+  const render::CameraState cam = camera ? *camera : shot_.frameState(frame, pose).camera;
+  const auto [origin, direction] = screenRay(cam, shot_.aspect, shot_.bounds0, uv);
+  return nearest(-1, true, origin, direction);
+}
+
+}  // namespace locshade::session

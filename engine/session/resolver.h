@@ -1,0 +1,118 @@
+#pragma once
+// Where a stroke lands on the scene: targets by name, samples resolved to
+// surface points on the posed mesh (vertex, triangle + barycentric, screen
+// rays, world points snapped to the surface), and screen picks. It owns the
+// stroke's pose: the deform and shading-term passes run for the stroke's
+// frame unless the renderer still holds the pose this resolver made there
+// (render::Renderer::poseGeneration), so rendering other frames between
+// strokes never changes what a stroke computes; and it keeps the welded
+// topology per primitive and the BVHs of the last few posed frames.
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "edit/fields.h"
+#include "edit/keyframes.h"
+#include "edit/stroke_log.h"
+#include "mesh/bvh.h"
+#include "mesh/topology.h"
+#include "render/renderer.h"
+#include "session/shot.h"
+
+namespace locshade::session {
+
+// A stroke's samples on its instance, world space at the stroke's frame.
+struct ResolvedStroke {
+  std::size_t instance = 0;
+  std::vector<glm::dvec3> centreline;  // one point per sample, in painting order
+  std::vector<std::uint32_t> seeds;    // welded vertices the footprint grows from
+};
+
+// A point on a primitive, found by a pick or a sample.
+struct SurfaceHit {
+  std::size_t instance = 0;
+  std::uint32_t triangle = 0;
+  glm::dvec3 barycentric{0.0};  // weights of the triangle's corners (glTF order), sum 1
+  glm::dvec3 position{0.0};     // world space at the frame
+};
+
+// BVHs of this many posed frames are kept (a painter paints on a few).
+inline constexpr std::size_t kBvhFrames = 4;
+
+class SurfaceResolver {
+ public:
+  SurfaceResolver(const Shot& shot, render::Renderer& renderer);
+
+  const mesh::Topology& topology(std::size_t instance) const;
+  // The instance `name` names (a node name first, else a mesh name), or -1.
+  int findTarget(const std::string& name) const;
+  // The names a target may take, for messages: "Head", "Body", ... (nodes
+  // with a mesh, then meshes), each once.
+  std::string targetNames() const;
+
+  // Every check of `stroke` (the log's stroke `index`) that needs the scene
+  // but no pose: the light exists, the target exists, vertex and triangle
+  // indices are in range of their primitive. Throws locshade::Error naming
+  // strokes[index] and the field.
+  void check(const edit::Stroke& stroke, std::size_t index) const;
+
+  // Poses `frame` on the GPU (deform and shading-term passes, the shot's
+  // camera and lights) unless it is still posed there. Returns true when it
+  // ran the passes.
+  bool pose(int frame);
+  int posedFrame() const { return posedFrame_; }
+  // The posed frame's fields, read in place from the host-mapped buffers.
+  edit::PositionField positions(std::size_t instance) const;
+  edit::FloatField term(std::size_t instance, edit::ColumnKey column) const;
+  // The GPU buffer of positions() and the matrix from it to world space.
+  const gpu::Buffer& positionBuffer(std::size_t instance) const;
+  glm::dmat4 positionModel(std::size_t instance) const;
+
+  // Resolves the samples of `stroke` (the log's stroke `index`) at its
+  // frame, posing it first. Throws locshade::Error naming the sample (a ray
+  // that hits nothing, samples on two primitives, ...).
+  ResolvedStroke resolve(const edit::Stroke& stroke, std::size_t index);
+  // Whether the last resolve() built a BVH (false: reused).
+  bool builtBvh() const { return builtBvh_; }
+
+  // The surface under screen point uv ([0, 1]², top-left origin) at `frame`
+  // seen by `camera` (nullptr: the shot's camera at that frame), posing the
+  // frame first; nullopt when the ray hits nothing.
+  std::optional<SurfaceHit> pick(int frame, glm::dvec2 uv,
+                                 const render::CameraState* camera = nullptr);
+
+  // Counters for tests: pose() calls that ran the passes, BVHs built.
+  std::uint64_t posesRun() const { return posesRun_; }
+  std::uint64_t bvhBuilds() const { return bvhBuilds_; }
+
+ private:
+  const mesh::Bvh& bvh(std::size_t instance);
+  int indexedInstance(const edit::Stroke& stroke, std::size_t index) const;
+  std::optional<SurfaceHit> nearest(int only, bool ray, glm::dvec3 a, glm::dvec3 b);
+
+  const Shot& shot_;
+  const scene::Scene& scene_;
+  render::Renderer& renderer_;
+  mutable std::map<std::pair<int, int>, std::unique_ptr<mesh::Topology>> topologies_;
+  int posedFrame_ = -1;
+  std::uint64_t posedGeneration_ = 0;
+  std::size_t posedLights_ = 0;
+  // BVHs per posed frame (per instance, built on first use), oldest first.
+  std::deque<std::pair<int, std::vector<std::unique_ptr<mesh::Bvh>>>> bvhs_;
+  bool builtBvh_ = false;
+  std::uint64_t posesRun_ = 0, bvhBuilds_ = 0;
+};
+
+// A world-space ray (origin on the near plane, direction to the far plane)
+// through screen point uv of `camera` for an image of `aspect`.
+std::pair<glm::dvec3, glm::dvec3> screenRay(const render::CameraState& camera, double aspect,
+                                            const scene::Bounds& bounds, glm::dvec2 uv);
+
+}  // namespace locshade::session

@@ -1,0 +1,55 @@
+#pragma once
+// The editor's own settings (what the CLI's flags and the painter's options
+// map to), and the solve policy of the boundary brushes with the reasons for
+// its defaults.
+#include <cstddef>
+#include <functional>
+#include <limits>
+#include <span>
+#include <vector>
+
+#include "edit/constraints.h"
+#include "edit/rbf.h"
+
+namespace locshade::session {
+
+// How a boundary stroke's RBF is solved (bench/: section "variants" shows
+// the trade-off). Up to kDenseSolveLimit constraint points: one dense solve
+// (orthogonal null-space method), exact to rounding. Above it: greedy centre
+// selection (Carr et al. 2001; edit::RbfGreedySolver, incremental Cholesky)
+// until every constraint point is met within kGreedyTolerance. Offsets are in
+// units of L·N, so 1e-3 moves a shade boundary by about 1e-3 / |∇(L·N)|
+// (0.06° of arc on a unit sphere), far below refinement's margin of 0.02
+// (edit::kRefineMargin) and anything visible, while the solve costs ~m³/3
+// for its m ≪ l centres instead of l³/3: a stroke with l = 2,848 points took
+// 1.5 s dense and 54 ms greedy (780 centres) here. 256: below it a dense
+// solve takes about a millisecond and greedy would save nothing.
+inline constexpr std::size_t kDenseSolveLimit = 256;
+inline constexpr double kGreedyTolerance = 1e-3;
+
+// Refinement stops after this many extra solves even if some vertex is still
+// in the wrong state (the record then shows frac_C_ok < 1). Each pass adds the
+// wrong vertices as centres; measured strokes settle in 1-3 passes, the
+// 32k-vertex benchmark stroke reaches the cap.
+inline constexpr std::size_t kMaxRefinePasses = 8;
+
+struct SolveSettings {
+  // Dense up to this many constraint points, greedy above (0: always greedy;
+  // SIZE_MAX: always dense).
+  std::size_t denseLimit = kDenseSolveLimit;
+  double greedyTolerance = kGreedyTolerance;
+  edit::RbfSolver denseSolver = edit::RbfSolver::NullSpace;
+  std::size_t maxRefinePasses = kMaxRefinePasses;
+  // Measurement only (bench/, never the product): a subset of the extracted
+  // constraint points to solve with instead of all of them (the thinning
+  // variants of the stroke benchmark). Empty: all points.
+  std::function<std::vector<edit::ConstraintPoint>(std::span<const edit::ConstraintPoint>)> thin;
+};
+
+struct EditorSettings {
+  bool cpuReference = false;     // evaluate edits with the fp64 CPU twins (checking)
+  bool skipNoopStrokes = false;  // boundary strokes with no constraint are skipped, not refused
+  SolveSettings solve;
+};
+
+}  // namespace locshade::session
