@@ -621,6 +621,64 @@ TEST(StrokeLog, loadRefusesMissingFilesAndFolders) {
   }
 }
 
+// writeStrokeLog: every field the parser reads comes back equal, numbers to
+// the last bit (shortest round-trip text), and writing is idempotent.
+TEST(StrokeLog, writtenLogParsesBackEqual) {
+  const std::vector<std::string> logs = {
+      R"({"locshade": 1, "fps": 29.97, "animation": "Walk", "units": "world", "refine": false,
+          "shading": {"threshold": 0.4, "specular_threshold": 0.95, "shininess": 64,
+                      "tone": "continuous"},
+          "lights": [{"type": "directional", "direction": [0.1, -1, 1e-300], "color": [1, 0.5, 0.25],
+                      "intensity": 2,
+                      "keys": [{"frame": 0, "direction": [0, -1, 0]},
+                               {"frame": 48, "direction": [0.3, -1, 0.1]}]},
+                     {"type": "point", "position": [1, 2, 3]},
+                     {"type": "point", "keys": [{"frame": 4, "position": [0.1, 0.2, 0.3]}]}],
+          "camera": {"target": [0, 1, 0], "yfov_deg": 40,
+                     "keys": [{"frame": 0, "eye": [0, 1, 5]}, {"frame": 10, "up": [0, 1, 0.1],
+                               "yfov_deg": 35.5}, {"frame": 20, "target": [0.5, 1, 0]}]},
+          "strokes": [
+            {"frame": 3, "brush": "smooth", "channel": "specular", "light": 1, "target": "Body",
+             "radius": 0.2, "strength": 1, "iterations": 7,
+             "samples": [{"triangle": 7, "barycentric": [0.2, 0.3, 0.5]}]},
+            {"frame": 0, "brush": "light", "radius": 0.1, "refine": true,
+             "samples": [[0.1, 0.2, 0.30000000000000004], {"vertex": 4294967295}]},
+            {"frame": 9, "brush": "dark", "radius": 5e-324, "band": 0,
+             "samples": [{"screen": [0, 1]}, {"screen": [0.123456789012345678, 0.5]}]},
+            {"frame": 2147483647, "brush": "intensity", "magnitude": -0.3, "radius": 0.03,
+             "samples": [[-0.0, 1.62, 0.08]]}]})",
+      R"({"locshade": 1, "animation": 2, "units": "diagonal", "strokes": []})",
+      R"({"locshade": 1, "strokes": []})"};
+  for (const std::string& text : logs) {
+    const StrokeLog log = parse(text);
+    const std::string written = writeStrokeLog(log);
+    const StrokeLog again = parseStrokeLog(written, "written.json");
+    EXPECT_EQ(again, log) << written;
+    EXPECT_EQ(writeStrokeLog(again), written);
+  }
+  for (const char* sample :
+       {"lee-shade-below-eye.json", "lee-remove-dark.json", "lee-remove-highlight.json",
+        "lee-light-region.json", "lee-smooth-boundary.json", "cesiumman-animated.json"}) {
+    const StrokeLog log = loadStrokeLog(testing::sourceDir() / "strokes" / sample);
+    EXPECT_EQ(parseStrokeLog(writeStrokeLog(log), sample), log) << sample;
+  }
+}
+
+// A written log holds no field that does not apply to its brush (the parser
+// refuses those), and its band is explicit.
+TEST(StrokeLog, writtenStrokesCarryOnlyTheirBrushsFields) {
+  const StrokeLog log = parse(R"({"locshade": 1, "strokes": [
+    {"frame": 0, "brush": "intensity", "magnitude": 0.5, "radius": 0.1, "samples": [[0, 0, 0]]},
+    {"frame": 0, "brush": "dark", "radius": 0.1, "samples": [[0, 0, 0]]}]})");
+  const std::string written = writeStrokeLog(log);
+  const std::size_t dark = written.find("\"dark\"");
+  ASSERT_NE(dark, std::string::npos);
+  EXPECT_EQ(written.substr(0, dark).find("band"), std::string::npos) << written;
+  EXPECT_EQ(written.find("strength"), std::string::npos) << written;
+  EXPECT_NE(written.find("\"band\": 0.1"), std::string::npos) << written;
+  EXPECT_EQ(written.rfind("\"magnitude\""), written.find("\"magnitude\"")) << written;
+}
+
 TEST(StrokeLog, describeSpellsEnumsAsTheFormatDoes) {
   EXPECT_EQ(describe(Brush::Intensity), "intensity");
   EXPECT_EQ(describe(Channel::Specular), "specular");
