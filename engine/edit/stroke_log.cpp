@@ -1,9 +1,12 @@
 #include "edit/stroke_log.h"
 
+#include "edit/spelling.h"
+
 #include <algorithm>
 #include <charconv>
 #include <climits>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <initializer_list>
 #include <utility>
@@ -96,21 +99,6 @@ std::string child(const std::string& parent, std::string_view key) {
 
 std::string item(const std::string& parent, std::size_t index) {
   return parent + "[" + std::to_string(index) + "]";
-}
-
-std::size_t editDistance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1] ? 1u : 0u)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
 }
 
 // ---- JSON to DOM, with the checks nlohmann does not make ----
@@ -289,11 +277,8 @@ void rejectUnknown(const Json& object, const std::string& path, Fields known,
     const std::string& key = member.first;
     if (std::find(known.begin(), known.end(), key) != known.end()) continue;
     std::string hint = std::string(what) + " has " + joined(known);
-    if (key.size() <= 64) {
-      for (std::string_view name : known) {
-        if (editDistance(key, name) <= 2) hint = "did you mean \"" + std::string(name) + "\"?";
-      }
-    }
+    if (const std::string close = closestWord(key, known); !close.empty())
+      hint = "did you mean \"" + close + "\"?";
     fail(child(path, key), "unknown field (" + hint + ")");
   }
 }
@@ -720,8 +705,36 @@ AnimationRef readAnimation(const Json& value) {
        "must be an animation name (string) or index (integer), got " + describeValue(value));
 }
 
+// What a file that is not a stroke log looks like, said before the JSON
+// parser reports a confusing token (a scene passed as the log, say).
+void rejectOtherFormats(std::string_view text) {
+  const std::size_t start = text.find_first_not_of(" \t\r\n");
+  if (start == std::string_view::npos)
+    fail("", "invalid JSON: the file is empty (expected a stroke log, a JSON object)");
+  if (text.substr(0, 4) == "glTF")
+    fail("",
+         "expected a stroke log (JSON text), found a binary glTF scene (it starts with the "
+         "GLB magic 'glTF')");
+  const char first = text[start];
+  if (first == '{' || first == '[' || first == '"' || first == '-' ||
+      (first >= '0' && first <= '9') || first == 't' || first == 'f' || first == 'n')
+    return;  // JSON-shaped: the parser says what is wrong
+  const auto byte = static_cast<unsigned char>(first);
+  const bool printable = byte >= 0x20 && byte < 0x7f;
+  char shown[64];
+  if (printable)
+    std::snprintf(shown, sizeof shown, "text starting with '%c'", first);
+  else
+    std::snprintf(shown, sizeof shown, "binary data (first byte 0x%02x)", byte);
+  fail("", std::string("expected a stroke log (a JSON object starting with '{'), found ") + shown);
+}
+
 StrokeLog readLog(const Json& root) {
   if (!root.is_object()) fail("", "a stroke log must be a JSON object, got " + describeValue(root));
+  if (!field(root, "locshade") && field(root, "asset"))
+    fail("",
+         "expected a stroke log, found a glTF scene (it has \"asset\" and no \"locshade\" "
+         "field)");
   readVersion(root);
   rejectUnknown(
       root, "",
@@ -829,6 +842,7 @@ StrokeLog parseStrokeLog(std::string_view json, std::string_view sourceName) {
     throw Error(prefix + "a stroke log may be at most " + std::to_string(kMaxStrokeLogBytes) +
                 " bytes, got " + std::to_string(json.size()));
   try {
+    rejectOtherFormats(json);
     DomBuilder dom;
     if (!Json::sax_parse(json.begin(), json.end(), &dom)) fail("", "invalid JSON");
     return readLog(dom.root);

@@ -77,7 +77,7 @@ void RenderTarget::destroy(Image& image) {
   image = {};
 }
 
-void RenderTarget::begin(VkCommandBuffer cb) const {
+void RenderTarget::begin(VkCommandBuffer cb, const VkClearColorValue& clear) const {
   VkImageMemoryBarrier barriers[2] = {{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER},
                                       {VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER}};
   barriers[0].srcAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
@@ -106,7 +106,7 @@ void RenderTarget::begin(VkCommandBuffer cb) const {
   color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
   color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
   color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-  color.clearValue.color = {{0.0f, 0.0f, 0.0f, 0.0f}};
+  color.clearValue.color = clear;
   VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
   depth.imageView = depth_.view;
   depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;

@@ -25,9 +25,11 @@ class RenderTarget {
   static constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
   std::uint32_t bytesPerPixel() const;
 
-  // Transitions, begins dynamic rendering with a clear to transparent black
-  // and depth 1; endAndCopy ends it and copies the colour into readback().
-  void begin(VkCommandBuffer cb) const;
+  // Transitions, begins dynamic rendering with a clear to `clear` (the value
+  // stored as is: sRGB-encoded for the 8-bit target, linear for the float
+  // one; transparent black by default) and depth 1; endAndCopy ends it and
+  // copies the colour into readback().
+  void begin(VkCommandBuffer cb, const VkClearColorValue& clear = {}) const;
   void endAndCopy(VkCommandBuffer cb) const;
   const Buffer& readback() const { return readback_; }
 

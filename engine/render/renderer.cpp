@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -329,7 +330,7 @@ void Renderer::recordRaster(VkCommandBuffer cb, const FrameState& frame) {
   fetch.dstAccessMask = VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT;
   vkCmdPipelineBarrier(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_VERTEX_INPUT_BIT,
                        0, 1, &fetch, 0, nullptr, 0, nullptr);
-  target_.begin(cb);
+  target_.begin(cb, clearColor());
   const Raster& raster = rasterFor(frame, lights);
   vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, raster.pipeline);
   for (std::size_t i = 0; i < scene_.instances.size(); ++i) {
@@ -361,6 +362,17 @@ void Renderer::recordRaster(VkCommandBuffer cb, const FrameState& frame) {
   if (queries_) vkCmdWriteTimestamp(cb, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT, queries_, 3);
   target_.endAndCopy(cb);
   if (queries_) vkCmdWriteTimestamp(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, queries_, 4);
+}
+
+VkClearColorValue Renderer::clearColor() const {
+  const glm::vec4 c = settings_.background;
+  // The 8-bit target stores sRGB-encoded values (toon.frag encodes), the
+  // float target linear ones (IEC 61966-2-1 decoding).
+  const auto linear = [](float v) {
+    return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
+  };
+  if (!settings_.floatColor) return {{c.r, c.g, c.b, c.a}};
+  return {{linear(c.r), linear(c.g), linear(c.b), c.a}};
 }
 
 void Renderer::readTimestamps(FrameTimings& t, bool raster) {

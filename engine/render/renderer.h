@@ -22,6 +22,10 @@ struct RenderSettings {
   std::uint32_t width = 1280;
   std::uint32_t height = 720;
   bool floatColor = false;  // RGBA16F linear (EXR) instead of RGBA8 sRGB (PNG)
+  // Where no surface is drawn: sRGB colour and alpha (straight, not
+  // premultiplied). Transparent black by default; the replay's default is
+  // opaque (replay::ReplayOptions::background).
+  glm::vec4 background{0.0f};
 };
 
 // The toon shader's parameters (the stroke log's `shading` object).
@@ -114,6 +118,7 @@ class Renderer {
   void recordRaster(VkCommandBuffer cb, const FrameState& frame);
   const Raster& rasterFor(const FrameState& frame, std::uint32_t lights);
   void readTimestamps(FrameTimings& t, bool raster);
+  VkClearColorValue clearColor() const;
 
   gpu::Context& context_;
   const scene::Scene& scene_;

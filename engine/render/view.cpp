@@ -15,14 +15,25 @@ glm::dvec3 safeNormalize(glm::dvec3 v, glm::dvec3 fallback) {
 
 }  // namespace
 
-CameraState defaultCamera(const scene::Bounds& bounds, double aspect) {
+UpAxis detectUpAxis(const scene::Bounds& bounds) {
+  const glm::dvec3 extent = bounds.max - bounds.min;
+  if (!(extent.z >= kZUpRatio * extent.y) || !(extent.z >= extent.x)) return UpAxis::Y;
+  return UpAxis::Z;
+}
+
+CameraState defaultCamera(const scene::Bounds& bounds, double aspect, UpAxis up) {
   CameraState camera;
   const double radius = std::max(0.5 * bounds.diagonal(), 1e-9);
   const double halfV = 0.5 * camera.yfov;
   const double halfH = std::atan(std::tan(halfV) * aspect);
   const double distance = radius / std::sin(std::min(halfV, halfH));
   camera.target = bounds.centre();
-  camera.eye = camera.target + glm::dvec3(0.0, 0.0, distance);
+  if (up == UpAxis::Z) {
+    camera.eye = camera.target - glm::dvec3(0.0, distance, 0.0);
+    camera.up = glm::dvec3(0.0, 0.0, 1.0);
+  } else {
+    camera.eye = camera.target + glm::dvec3(0.0, 0.0, distance);
+  }
   return camera;
 }
 
@@ -118,10 +129,10 @@ glm::dmat4 projectionMatrix(const CameraState& camera, double aspect, const scen
 namespace locshade::render {
 
 ViewSetup sceneViewSetup(const scene::Scene& scene, const scene::Pose& pose,
-                         const scene::Bounds& frame0Bounds, double aspect) {
+                         const scene::Bounds& frame0Bounds, double aspect, UpAxis up) {
   ViewSetup setup;
   const std::optional<CameraState> camera = sceneCamera(scene, pose);
-  setup.camera = camera ? *camera : defaultCamera(frame0Bounds, aspect);
+  setup.camera = camera ? *camera : defaultCamera(frame0Bounds, aspect, up);
   setup.lights = sceneLights(scene, pose);
   if (setup.lights.empty()) setup.lights.push_back(defaultLight(setup.camera));
   return setup;

@@ -34,10 +34,24 @@ struct LightState {
   double range = 0.0;                    // 0: infinite
 };
 
-// The spec's default camera: yfov 35 degrees, looking along -Z at the centre of
-// `bounds`, back far enough that the bounding sphere fits both the vertical
-// and the horizontal field of view at `aspect` (width / height).
-CameraState defaultCamera(const scene::Bounds& bounds, double aspect);
+// Which way is up in a scene with no camera of its own. glTF is +Y up, so
+// Y unless the scene looks like a +Z-up asset (converted without the axis
+// swap, as OBJ and CAD exports often are): its frame-0 bounds are tallest
+// along Z, kZUpRatio times their Y extent or more. A long Y-up object (a
+// horse seen from the side) meets that test too: pass the axis explicitly
+// then (locshade-replay --up y). 1.25 separates the busts and standing
+// figures measured here (Z/Y 1.37 for a Z-up bust, at most 1.02 for the
+// Y-up sample assets) with room either side.
+enum class UpAxis { Y, Z };
+inline constexpr double kZUpRatio = 1.25;
+UpAxis detectUpAxis(const scene::Bounds& bounds);
+
+// The spec's default camera: yfov 35 degrees, looking along -Z (+Y up) at the
+// centre of `bounds`, back far enough that the bounding sphere fits both the
+// vertical and the horizontal field of view at `aspect` (width / height). For
+// a +Z-up scene the same view turned to its axes: looking along +Y with +Z up
+// (the front view of Z-up tools such as Blender).
+CameraState defaultCamera(const scene::Bounds& bounds, double aspect, UpAxis up = UpAxis::Y);
 
 // The camera of the first node (depth-first from the roots) that uses camera
 // 0, posed; nullopt when the scene has no camera.
@@ -74,6 +88,6 @@ struct ViewSetup {
   std::vector<LightState> lights;
 };
 ViewSetup sceneViewSetup(const scene::Scene& scene, const scene::Pose& pose,
-                         const scene::Bounds& frame0Bounds, double aspect);
+                         const scene::Bounds& frame0Bounds, double aspect, UpAxis up = UpAxis::Y);
 
 }  // namespace locshade::render

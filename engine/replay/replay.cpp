@@ -1,7 +1,9 @@
 #include "replay/replay.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <set>
 #include <thread>
 #include <tuple>
 
@@ -10,6 +12,7 @@
 #include "io/atomic_file.h"
 #include "io/image_queue.h"
 #include "io/sha256.h"
+#include "replay/output_folder.h"
 #include "replay/report.h"
 #include "scene/load.h"
 #include "session/session.h"
@@ -81,6 +84,157 @@ std::vector<double> frameSignature(const scene::Pose& pose, const render::FrameS
   return s;
 }
 
+// Runs `step`, naming `file` in the message of any locshade::Error it throws
+// (the session's messages name the stroke and field, not the file).
+template <class Step>
+void inFile(const std::string& file, Step&& step) {
+  try {
+    step();
+  } catch (const Error& e) {
+    throw Error(file + ": " + e.what(), e.kind());
+  }
+}
+
+// Where the shot's camera and lights come from, and the default camera's axis.
+void describeSources(const session::Shot& shot, ReplayResult& result) {
+  result.cameraSource = shot.log->camera              ? "log"
+                        : shot.scene->cameras.empty() ? "default"
+                                                      : "scene";
+  result.lightSource = shot.log->lights                          ? "log"
+                       : render::lightNodes(*shot.scene).empty() ? "default"
+                                                                 : "scene";
+  result.upAxis = shot.up == render::UpAxis::Z ? "z" : "y";
+}
+
+// The last frame at which anything moves: the animation's end, or a light
+// or camera key after it.
+int lastMovingFrame(const session::Shot& shot) {
+  int last = shot.frameCount - 1;
+  if (shot.log->lights)
+    for (const edit::LightSpec& light : *shot.log->lights)
+      for (const edit::LightKey& key : light.keys) last = std::max(last, key.frame);
+  if (shot.log->camera)
+    for (const edit::CameraKey& key : shot.log->camera->keys) last = std::max(last, key.frame);
+  return last;
+}
+
+void warn(const ReplayOptions& options, ReplayResult& result, const std::string& message) {
+  if (options.strict) throw Error(message + " (--strict makes every warning an error)");
+  result.warnings.push_back(message);
+  if (options.onWarning) options.onWarning(message);
+}
+
+// Stroke frames and requested frames past the last frame at which anything
+// moves: legal (the pose is held), but usually a mistake.
+void warnAboutFrames(const session::Shot& shot, const std::string& logName,
+                     const ReplayOptions& options, ReplayResult& result) {
+  const int last = lastMovingFrame(shot);
+  const std::string why =
+      shot.animation >= 0 ? "the animation has " + std::to_string(shot.frameCount) + " frames at " +
+                                std::to_string(static_cast<int>(shot.fps)) + " fps"
+                          : "the scene has no animation";
+  const std::string lastText = "the shot's last frame " + std::to_string(last) + " (" + why + ")";
+  for (std::size_t i = 0; i < shot.log->strokes.size(); ++i) {
+    const int frame = shot.log->strokes[i].frame;
+    if (frame > last)
+      warn(options, result,
+           logName + ": strokes[" + std::to_string(i) + "].frame: " + std::to_string(frame) +
+               " is past " + lastText + "; the pose of frame " + std::to_string(last) +
+               " is held, and the stroke edits it");
+  }
+  if (options.frames.kind == FrameSelection::Kind::Range && options.frames.last > last)
+    warn(options, result,
+         "--frames: " + std::to_string(options.frames.last) + " is past " + lastText +
+             "; frames after it hold that frame's pose");
+}
+
+void prepareOutputFolder(const ReplayOptions& options, const std::vector<int>& frames,
+                         ReplayResult& result) {
+  std::set<std::string> names;
+  for (int f : frames) names.insert(frameFileName(f, options.format));
+  const FolderCheck check =
+      checkOutputFolder(options.outDir, names, frameIdentity(options, result), options.overwrite);
+  result.keptFrames = check.kept;
+  result.removedFrames = check.removed;
+  std::filesystem::create_directories(options.outDir);
+  // Temporaries of frames and reports that a killed run left (io/atomic_file.h).
+  io::removeStaleTemporaries(options.outDir, [](std::string_view name) {
+    return name == "report.json" || isFrameFileName(name);
+  });
+}
+
+// Adds frame `frame`'s camera and lights to the view ranges.
+void recordView(int frame, const render::FrameState& state, ReplayResult& result) {
+  const auto sameCamera = [](const render::CameraState& a, const render::CameraState& b) {
+    return a.eye == b.eye && a.target == b.target && a.up == b.up && a.yfov == b.yfov &&
+           a.znear == b.znear && a.zfar == b.zfar;
+  };
+  const auto sameLights = [](const std::vector<render::LightState>& a,
+                             const std::vector<render::LightState>& b) {
+    return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const auto& x, const auto& y) {
+      return x.type == y.type && x.position == y.position && x.direction == y.direction &&
+             x.color == y.color && x.cosOuter == y.cosOuter && x.cosInner == y.cosInner &&
+             x.range == y.range;
+    });
+  };
+  if (!result.views.empty() && result.views.back().last + 1 == frame &&
+      sameCamera(result.views.back().camera, state.camera) &&
+      sameLights(result.views.back().lights, state.lights)) {
+    result.views.back().last = frame;
+    return;
+  }
+  result.views.push_back({frame, frame, state.camera, state.lights});
+}
+
+void renderFrames(session::Session& session, const ReplayOptions& options,
+                  const std::vector<int>& frames, Clock::time_point start, ReplayResult& result) {
+  const session::Shot& shot = session.shot();
+  session::Editor& editor = session.editor();
+  render::Renderer& renderer = session.renderer();
+  const auto framesStart = Clock::now();
+  result.frames.resize(frames.size());
+  // Two writers overlap encoding with rendering; four frames in flight
+  // bound the memory (4 x 3.7 MB at 720p).
+  io::ImageQueue queue(2, 4);
+  std::vector<double> lastSignature;
+  render::FrameImage lastImage;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    FrameRecord& record = result.frames[i];
+    record.frame = frames[i];
+    const auto frameStart = Clock::now();
+    const scene::Pose pose = shot.poseAt(frames[i]);
+    render::FrameState state = shot.frameState(frames[i], pose);
+    recordView(frames[i], state, result);
+    std::vector<double> signature = frameSignature(pose, state, editor.blendKey(frames[i]));
+    render::FrameImage image;
+    if (!lastImage.pixels.empty() && signature == lastSignature) {
+      image = lastImage;  // same pose, view, lights and offsets: same pixels
+      record.reused = true;
+    } else {
+      state.offsets = editor.offsetsAt(frames[i], &record.blendMs);
+      state.view = renderView(options.view);
+      image = renderer.render(state, &record.gpu);
+      if (options.view == View::BeforeAfter) {
+        state.view = render::ViewMode::Unedited;
+        const render::FrameImage before = renderer.render(state);
+        image = sideBySide(before, image);
+      }
+      lastImage = image;
+      lastSignature = std::move(signature);
+    }
+    record.renderMs = msSince(frameStart);
+    if (options.writeFrames) {
+      const auto path = options.outDir / frameFileName(frames[i], options.format);
+      result.outputs.push_back(path);
+      queue.submit({path, image.width, image.height, image.isFloat, std::move(image.pixels),
+                    &record.writeMs});
+    }
+    if (options.progress) options.progress({i + 1, frames.size(), msSince(start) / 1000.0});
+  }
+  queue.finish();
+  result.framesMs = msSince(framesStart);
+}
+
 }  // namespace
 
 std::string frameFileName(int frame, ImageFormat format) {
@@ -106,96 +260,49 @@ ReplayResult runReplay(const ReplayOptions& options) {
   contextOptions.deviceName = options.device;
   gpu::Context context(contextOptions);
   result.device = context.info();
+  if (options.onDevice) options.onDevice(result.device);
 
   session::SessionSettings settings;
   settings.render.width = options.width;
   settings.render.height = options.height;
   settings.render.floatColor = options.format == ImageFormat::Exr;
+  settings.render.background = options.background;
   settings.editor = options.editor;
+  settings.up = options.up;
   session::Session session(context, scene, log, settings);
   const session::Shot& shot = session.shot();
   result.notes = shot.notes;
   result.frameCount = shot.frameCount;
-  for (std::size_t i = 0; i < log.strokes.size(); ++i) session.editor().check(log.strokes[i], i);
+  describeSources(shot, result);
+  const std::string logName = options.strokes.string();
+  for (std::size_t i = 0; i < log.strokes.size(); ++i)
+    inFile(logName, [&] { session.editor().check(log.strokes[i], i); });
+  warnAboutFrames(shot, logName, options, result);
   result.loadMs = msSince(start);
 
   // Strokes replay in full, in log order, whatever frames are rendered: a
   // chunk of a shot renders exactly what the whole shot would.
   const auto strokesStart = Clock::now();
-  for (const edit::Stroke& stroke : log.strokes) result.strokes.push_back(session.apply(stroke));
+  for (const edit::Stroke& stroke : log.strokes)
+    inFile(logName, [&] { result.strokes.push_back(session.apply(stroke)); });
   result.strokesMs = msSince(strokesStart);
-  session::Editor& editor = session.editor();
-  render::Renderer& renderer = session.renderer();
-  result.keyframes = editor.keyframes();
+  result.keyframes = session.editor().keyframes();
 
   const std::vector<int> frames = selectFrames(options.frames, shot.frameCount, result.keyframes);
-  if (options.writeFrames) {
-    std::filesystem::create_directories(options.outDir);
-    // Temporaries of frames and reports that a killed run left (io/atomic_file.h).
-    io::removeStaleTemporaries(options.outDir, [](std::string_view name) {
-      if (name == "report.json") return true;
-      if (name.size() <= 10 || !name.starts_with("frame.") ||
-          !(name.ends_with(".png") || name.ends_with(".exr")))
-        return false;
-      const std::string_view digits = name.substr(6, name.size() - 10);
-      return !digits.empty() && digits.find_first_not_of("0123456789") == std::string_view::npos;
-    });
-  }
-  const auto framesStart = Clock::now();
-  result.frames.resize(frames.size());
-  {
-    // Two writers overlap encoding with rendering; four frames in flight
-    // bound the memory (4 x 3.7 MB at 720p).
-    io::ImageQueue queue(2, 4);
-    std::vector<double> lastSignature;
-    render::FrameImage lastImage;
-    for (std::size_t i = 0; i < frames.size(); ++i) {
-      FrameRecord& record = result.frames[i];
-      record.frame = frames[i];
-      const auto frameStart = Clock::now();
-      const scene::Pose pose = shot.poseAt(frames[i]);
-      render::FrameState state = shot.frameState(frames[i], pose);
-      std::vector<double> signature = frameSignature(pose, state, editor.blendKey(frames[i]));
-      render::FrameImage image;
-      if (!lastImage.pixels.empty() && signature == lastSignature) {
-        image = lastImage;  // same pose, view, lights and offsets: same pixels
-        record.reused = true;
-      } else {
-        state.offsets = editor.offsetsAt(frames[i], &record.blendMs);
-        state.view = renderView(options.view);
-        image = renderer.render(state, &record.gpu);
-        if (options.view == View::BeforeAfter) {
-          state.view = render::ViewMode::Unedited;
-          const render::FrameImage before = renderer.render(state);
-          image = sideBySide(before, image);
-        }
-        lastImage = image;
-        lastSignature = std::move(signature);
-      }
-      record.renderMs = msSince(frameStart);
-      if (options.writeFrames) {
-        const auto path = options.outDir / frameFileName(frames[i], options.format);
-        result.outputs.push_back(path);
-        queue.submit({path, image.width, image.height, image.isFloat, std::move(image.pixels),
-                      &record.writeMs});
-      }
-      if (options.progress) options.progress({i + 1, frames.size(), msSince(start) / 1000.0});
-    }
-    queue.finish();
-  }
-  result.framesMs = msSince(framesStart);
+  if (options.writeFrames) prepareOutputFolder(options, frames, result);
+  renderFrames(session, options, frames, start, result);
   result.validationMessages = context.validationMessages();
 
   if (options.exportPath) {
-    writeEditedScene(*options.exportPath, scene, shot, editor.offsets());
+    writeEditedScene(*options.exportPath, scene, shot, session.editor().offsets());
     result.outputs.push_back(*options.exportPath);
   }
   result.totalMs = msSince(start);
   if (options.writeFrames || options.exportPath) {
     std::filesystem::create_directories(options.outDir);
     const auto reportPath = options.outDir / "report.json";
+    result.outputs.push_back(reportPath);  // listed in itself
     io::writeFileAtomically(reportPath, reportJson(result, options));
-    result.outputs.push_back(reportPath);
   }
   return result;
 }

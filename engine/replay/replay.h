@@ -14,6 +14,7 @@
 
 #include "gpu/context.h"
 #include "render/renderer.h"
+#include "render/view.h"
 #include "replay/frames.h"
 #include "session/record.h"
 #include "session/settings.h"
@@ -22,6 +23,10 @@ namespace locshade::replay {
 
 enum class ImageFormat { Png, Exr };
 enum class View { Toon, Offset, Contours, BeforeAfter };
+
+// #333333: far from both tones of a white mesh (lit 1.0, shade 0.4 linear =
+// 0.66 sRGB) and from black ink lines, and neutral in hue.
+inline constexpr glm::vec4 kDefaultBackground{0.2f, 0.2f, 0.2f, 1.0f};
 
 struct Progress {
   std::size_t framesDone = 0;
@@ -41,9 +46,20 @@ struct ReplayOptions {
   std::optional<std::filesystem::path> exportPath;  // edited .glb
   std::string device;                               // device name substring, empty: by capability
   session::EditorSettings editor;                   // --cpu-reference, --skip-noop-strokes
+  // Where no surface is drawn, sRGB and alpha (--background): opaque by
+  // default, so that light meshes show against any viewer's page; alpha 0 is
+  // the transparent background of earlier versions.
+  glm::vec4 background = kDefaultBackground;
+  // The default camera's up axis (no camera in the log or the scene):
+  // nullopt detects it from the scene's bounds (render::detectUpAxis).
+  std::optional<render::UpAxis> up;
+  bool strict = false;     // every warning is an error (Kind::InvalidInput)
+  bool overwrite = false;  // remove frames of another run from outDir (see runReplay)
   bool writeFrames = true;
   gpu::Validation validation = gpu::Validation::Off;
-  std::function<void(const Progress&)> progress;  // called after every frame
+  std::function<void(const gpu::DeviceInfo&)> onDevice;  // once the device is open
+  std::function<void(const std::string&)> onWarning;     // each warning as it is found
+  std::function<void(const Progress&)> progress;         // called after every frame
 };
 
 // Per stroke: what the paper's Table 1 reports, and more (session/record.h).
@@ -58,6 +74,14 @@ struct FrameRecord {
   bool reused = false;    // identical to the previous frame: not re-rendered
 };
 
+// Consecutive rendered frames that share a camera and lights, as resolved
+// (report.json "views").
+struct ViewRange {
+  int first = 0, last = 0;  // frames, inclusive, in render order
+  render::CameraState camera;
+  std::vector<render::LightState> lights;
+};
+
 struct ReplayResult {
   gpu::DeviceInfo device;
   std::string strokesSha256, sceneSha256;
@@ -65,8 +89,15 @@ struct ReplayResult {
   std::vector<int> keyframes;
   std::vector<StrokeRecord> strokes;
   std::vector<FrameRecord> frames;
-  std::vector<std::filesystem::path> outputs;
+  std::vector<std::filesystem::path> outputs;  // every file this run wrote
+  // Frames in outDir from an earlier run: of the same shot (another chunk),
+  // left in place; of another shot, removed with --overwrite.
+  std::vector<std::filesystem::path> keptFrames, removedFrames;
   std::vector<std::string> notes;
+  std::vector<std::string> warnings;      // also sent to ReplayOptions::onWarning
+  std::string cameraSource, lightSource;  // "log", "scene" or "default"
+  std::string upAxis;                     // of the default camera: "y" or "z"
+  std::vector<ViewRange> views;
   // Messages of the Vulkan validation layer (only with options.validation).
   std::vector<std::string> validationMessages;
   double loadMs = 0.0, strokesMs = 0.0, framesMs = 0.0, totalMs = 0.0;
@@ -74,6 +105,14 @@ struct ReplayResult {
 
 // Runs the whole replay. Invalid input (log, scene, options) throws
 // locshade::Error with Kind::InvalidInput before anything is written.
+// Warnings (a stroke or requested frame past the shot's last frame: the pose
+// is held) go to the result and onWarning; with `strict` the first one is an
+// error instead. outDir: frames there that this run will not write are
+// another run's; they are left in place when outDir/report.json shows the
+// same shot (log, scene, size, view, format and background: another chunk of
+// a render-farm split), removed with `overwrite`, and refused otherwise (an
+// error naming --overwrite), so a report never sits beside frames it does
+// not describe.
 ReplayResult runReplay(const ReplayOptions& options);
 
 // Name of frame f's image: "frame.0042.png" (4 digits, more when needed).

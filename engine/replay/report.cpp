@@ -3,6 +3,8 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 
 #include "replay/version.h"
 
@@ -69,7 +71,103 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// "1.3.230" from VK_MAKE_API_VERSION's packing.
+std::string vulkanVersion(std::uint32_t packed) {
+  return std::to_string(VK_API_VERSION_MAJOR(packed)) + "." +
+         std::to_string(VK_API_VERSION_MINOR(packed)) + "." +
+         std::to_string(VK_API_VERSION_PATCH(packed));
+}
+
+json paths(const std::vector<std::filesystem::path>& files) {
+  json out = json::array();
+  for (const auto& f : files) out.push_back(f.string());
+  return out;
+}
+
+json vec3(const glm::dvec3& v) {
+  return {v.x, v.y, v.z};
+}
+
+// One range of frames with the camera and lights they were rendered with.
+json viewJson(const ViewRange& v, const ReplayResult& r) {
+  const render::CameraState& c = v.camera;
+  json camera = {{"source", r.cameraSource},
+                 {"eye", vec3(c.eye)},
+                 {"target", vec3(c.target)},
+                 {"up", vec3(c.up)},
+                 {"yfov_deg", c.yfov * 180.0 / M_PI}};
+  if (r.cameraSource == "default") camera["up_axis"] = r.upAxis;
+  json lights = json::array();
+  for (const render::LightState& l : v.lights) {
+    using Type = render::LightState::Type;
+    json light = {{"source", r.lightSource},
+                  {"type", l.type == Type::Point  ? "point"
+                           : l.type == Type::Spot ? "spot"
+                                                  : "directional"},
+                  {"color", vec3(l.color)}};
+    if (l.type != Type::Point) light["direction"] = vec3(l.direction);
+    if (l.type != Type::Directional) light["position"] = vec3(l.position);
+    lights.push_back(std::move(light));
+  }
+  return {{"frames", {v.first, v.last}}, {"camera", camera}, {"lights", lights}};
+}
+
 }  // namespace
+
+std::string describeBackground(const glm::vec4& c) {
+  if (c.a == 0.0f) return "transparent";
+  const auto byte = [](float v) {
+    return static_cast<unsigned>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
+  };
+  char text[16];
+  if (c.a >= 1.0f)
+    std::snprintf(text, sizeof text, "#%02x%02x%02x", byte(c.r), byte(c.g), byte(c.b));
+  else
+    std::snprintf(text, sizeof text, "#%02x%02x%02x%02x", byte(c.r), byte(c.g), byte(c.b),
+                  byte(c.a));
+  return text;
+}
+
+std::string describeFrames(const FrameSelection& f) {
+  switch (f.kind) {
+    case FrameSelection::Kind::All:
+      return "all";
+    case FrameSelection::Kind::Keys:
+      return "keys";
+    case FrameSelection::Kind::Range:
+      break;
+  }
+  std::string text = std::to_string(f.first);
+  if (f.last != f.first || f.step != 1) text += "-" + std::to_string(f.last);
+  if (f.step != 1) text += ":" + std::to_string(f.step);
+  return text;
+}
+
+std::string describeView(View view) {
+  switch (view) {
+    case View::Offset:
+      return "offset";
+    case View::Contours:
+      return "contours";
+    case View::BeforeAfter:
+      return "before-after";
+    default:
+      return "toon";
+  }
+}
+
+json frameIdentity(const ReplayOptions& o, const ReplayResult& r) {
+  return {{"strokes_sha256", r.strokesSha256},
+          {"scene_sha256", r.sceneSha256},
+          {"width", o.width},
+          {"height", o.height},
+          {"view", describeView(o.view)},
+          {"format", o.format == ImageFormat::Exr ? "exr" : "png"},
+          {"background", describeBackground(o.background)},
+          {"up", r.upAxis},
+          {"cpu_reference", o.editor.cpuReference},
+          {"skip_noop_strokes", o.editor.skipNoopStrokes}};
+}
 
 std::string reportJson(const ReplayResult& r, const ReplayOptions& o) {
   json strokes = json::array();
@@ -81,27 +179,44 @@ std::string reportJson(const ReplayResult& r, const ReplayOptions& o) {
     renderMs.push_back(f.renderMs);
     writeMs.push_back(f.writeMs);
   }
+  json views = json::array();
+  for (const ViewRange& v : r.views) views.push_back(viewJson(v, r));
   json report = {{"locshade_version", kVersion},
-                 {"report_format", 1},
+                 {"report_format", 2},
                  {"device",
                   {{"name", r.device.name},
                    {"driver", r.device.driverName},
                    {"driver_info", r.device.driverInfo},
                    {"type", r.device.type},
-                   {"vulkan", r.device.apiVersion}}},
+                   {"vulkan", vulkanVersion(r.device.apiVersion)}}},
                  {"inputs",
                   {{"strokes", o.strokes.string()},
                    {"strokes_sha256", r.strokesSha256},
                    {"scene", o.scene.string()},
                    {"scene_sha256", r.sceneSha256}}},
                  {"settings",
-                  {{"width", o.width},
+                  {{"out", o.outDir.string()},
+                   {"frames", describeFrames(o.frames)},
+                   {"width", o.width},
                    {"height", o.height},
+                   {"view", describeView(o.view)},
                    {"format", o.format == ImageFormat::Exr ? "exr" : "png"},
+                   {"background", describeBackground(o.background)},
+                   {"export", o.exportPath ? json(o.exportPath->string()) : json(nullptr)},
+                   {"up", o.up ? json(*o.up == render::UpAxis::Z ? "z" : "y") : json("auto")},
+                   {"strict", o.strict},
+                   {"overwrite", o.overwrite},
+                   {"skip_noop_strokes", o.editor.skipNoopStrokes},
                    {"cpu_reference", o.editor.cpuReference}}},
+                 {"identity", frameIdentity(o, r)},
                  {"frame_count", r.frameCount},
                  {"keyframes", r.keyframes},
+                 {"views", views},
+                 {"warnings", r.warnings},
                  {"notes", r.notes},
+                 {"files", paths(r.outputs)},
+                 {"other_frames_kept", paths(r.keptFrames)},
+                 {"other_frames_removed", paths(r.removedFrames)},
                  {"strokes", strokes},
                  {"frames", frames},
                  {"totals",

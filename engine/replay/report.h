@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "replay/replay.h"
 #include "session/offset_store.h"
 #include "session/shot.h"
@@ -11,6 +13,17 @@ namespace locshade::replay {
 
 // The report as JSON text (documented in README.md, "report.json").
 std::string reportJson(const ReplayResult& result, const ReplayOptions& options);
+
+// What makes two runs render the same frames (report.json "identity"): the
+// inputs' SHA-256 and every setting that changes pixels.
+nlohmann::json frameIdentity(const ReplayOptions& options, const ReplayResult& result);
+
+// --background as written: "transparent", "#rrggbb" or "#rrggbbaa".
+std::string describeBackground(const glm::vec4& srgb);
+// --frames as written: "all", "keys", "A", "A-B" or "A-B:step".
+std::string describeFrames(const FrameSelection& frames);
+// A replay View's --view name.
+std::string describeView(View view);
 
 // The input scene plus the edits as vertex attributes and extras (README,
 // "Edited scene export"), written atomically as .glb.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 
 #include "edit/brush_twins.h"
@@ -234,6 +235,29 @@ class BoundarySolve {
   edit::RbfFit dense_;
 };
 
+// Whether some edge of the welded graph has exactly one end in C (∂C is
+// not empty). O(|C| · valence).
+bool hasEdgeLeavingC(const edit::Footprint& fp, const mesh::Topology& topo) {
+  for (std::size_t i = 0; i < fp.size(); ++i) {
+    if (!fp.inC[i]) continue;
+    for (std::uint32_t n : topo.neighbours(fp.vertices[i])) {
+      const std::uint32_t local = fp.localIndex(n);
+      if (local == edit::Footprint::kNotInD || !fp.inC[local]) return true;
+    }
+  }
+  return false;
+}
+
+// "0.3 (0.52 scene units)" for a radius in log units and in scene units.
+std::string describeLength(double logUnits, double sceneUnits) {
+  char text[96];
+  if (logUnits == sceneUnits)
+    std::snprintf(text, sizeof text, "%g scene units", sceneUnits);
+  else
+    std::snprintf(text, sizeof text, "%g of the diagonal = %g scene units", logUnits, sceneUnits);
+  return text;
+}
+
 edit::BoundaryBrush boundaryBrush(edit::Brush brush) {
   return brush == edit::Brush::Light ? edit::BoundaryBrush::Light : edit::BoundaryBrush::Dark;
 }
@@ -348,6 +372,16 @@ std::unique_ptr<PreparedStroke> prepareBoundary(BrushPasses& passes, const Strok
       std::any_of(points.begin(), points.end(), [](const edit::ConstraintPoint& p) {
         return p.kind == edit::ConstraintPoint::Kind::Boundary;
       });
+  if (!hasBoundary && !hasEdgeLeavingC(in.footprint, in.topology)) {
+    // Not a no-op: every vertex the stroke can reach is painted, so there
+    // is no boundary whose place the RBF could move.
+    throw Error(field(in.index, "radius") + ": the painted area covers the whole surface under " +
+                "the stroke (|C| = " + std::to_string(in.footprint.cCount) + " of its " +
+                std::to_string(in.topology.weldedCount()) + " vertices; radius " +
+                describeLength(in.stroke.radius, in.footprint.radius) +
+                "; the scene's diagonal is " + describeLength(in.sceneDiagonal, in.sceneDiagonal) +
+                "), so it has no light/shade boundary to move: paint with a smaller radius");
+  }
   if (!hasBoundary) {
     if (passes.settings.skipNoopStrokes) {
       rec.skipped = true;

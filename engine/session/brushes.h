@@ -41,8 +41,9 @@ struct StrokeInputs {
   // The offsets of the stroke's keyframe and column before the stroke (0
   // where the keyframe, column or instance does not exist yet).
   edit::FloatField before;
-  double threshold;  // the channel's threshold (boundary brushes)
-  bool refine;       // boundary brushes: refinement on (edit::refines)
+  double threshold;      // the channel's threshold (boundary brushes)
+  bool refine;           // boundary brushes: refinement on (edit::refines)
+  double sceneDiagonal;  // the scene's frame-0 diagonal (scene units), for messages
 };
 
 // Where a brush writes: column `column` of `keys` ([vertex][columns] floats),

@@ -126,7 +126,8 @@ StrokeRecord Editor::apply(const edit::Stroke& stroke, std::size_t index, Stroke
                   fp,
                   before,
                   threshold,
-                  boundary && edit::refines(*shot_.log, stroke)};
+                  boundary && edit::refines(*shot_.log, stroke),
+                  shot_.bounds0.diagonal()};
   const std::unique_ptr<PreparedStroke> prepared =
       brushEntry(stroke.brush).prepare(passes_, in, rec);
 

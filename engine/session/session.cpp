@@ -19,7 +19,7 @@ Session::Session(gpu::Context& context, const scene::Scene& scene, edit::StrokeL
       scene_(scene),
       header_(withoutStrokes(std::move(header))),
       renderer_(context, scene, settings.render),
-      shot_(resolveShot(header_, scene, renderer_.aspect())),
+      shot_(resolveShot(header_, scene, renderer_.aspect(), settings.up)),
       editor_(std::make_unique<Editor>(context, renderer_, shot_, settings.editor)) {}
 
 Session::~Session() = default;

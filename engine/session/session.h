@@ -7,6 +7,7 @@
 // (replay::runReplay) and the painter are its users.
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,9 @@ struct SessionSettings {
   // aspect ratio screen samples are resolved with.
   render::RenderSettings render;
   EditorSettings editor;
+  // The default camera's up axis (when neither log nor scene has a camera);
+  // nullopt: detected from the scene's bounds (render::detectUpAxis).
+  std::optional<render::UpAxis> up;
 };
 
 class Session {

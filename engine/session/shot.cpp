@@ -70,7 +70,7 @@ render::FrameState Shot::frameState(int frame, const scene::Pose& pose) const {
   state.pose = &pose;
   state.bounds = bounds0;
   state.shading = shading;
-  const render::ViewSetup setup = render::sceneViewSetup(*scene, pose, bounds0, aspect);
+  const render::ViewSetup setup = render::sceneViewSetup(*scene, pose, bounds0, aspect, up);
   state.camera = setup.camera;
   if (log->camera) {
     const edit::CameraPose cam = edit::cameraAt(*log->camera, frame);
@@ -91,7 +91,8 @@ render::FrameState Shot::frameState(int frame, const scene::Pose& pose) const {
   return state;
 }
 
-Shot resolveShot(const edit::StrokeLog& log, const scene::Scene& scene, double aspect) {
+Shot resolveShot(const edit::StrokeLog& log, const scene::Scene& scene, double aspect,
+                 std::optional<render::UpAxis> up) {
   Shot shot;
   shot.scene = &scene;
   shot.log = &log;
@@ -103,6 +104,7 @@ Shot resolveShot(const edit::StrokeLog& log, const scene::Scene& scene, double a
     shot.frameCount = static_cast<int>(std::floor(duration * log.fps + 1e-9)) + 1;
   }
   shot.bounds0 = scene::sceneBounds(scene, shot.poseAt(0));
+  shot.up = up ? *up : render::detectUpAxis(shot.bounds0);
   shot.lengthUnit = log.units == edit::Units::Diagonal ? shot.bounds0.diagonal() : 1.0;
   shot.shading.threshold = static_cast<float>(log.shading.threshold);
   shot.shading.specularThreshold = static_cast<float>(log.shading.specularThreshold);

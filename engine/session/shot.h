@@ -2,11 +2,13 @@
 // A stroke log resolved against its scene: which animation plays, how many
 // frames it has at the log's fps, the frame-0 bounds (the unit of
 // `units: diagonal`), and per frame the camera, lights and shading.
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "edit/stroke_log.h"
 #include "render/renderer.h"
+#include "render/view.h"
 #include "scene/scene.h"
 
 namespace locshade::session {
@@ -22,6 +24,9 @@ struct Shot {
   scene::Bounds bounds0;    // all instances at frame 0
   double lengthUnit = 1.0;  // scene units per log length unit (1, or the frame-0 diagonal)
   double aspect = 16.0 / 9.0;
+  // The up axis of the default camera (used only when neither the log nor
+  // the scene has a camera): detected from bounds0 unless set.
+  render::UpAxis up = render::UpAxis::Y;
   render::ShadingParams shading;
   int lights = 1;                  // lights the log or the scene defines (lightCount())
   std::vector<std::string> notes;  // e.g. lights dropped beyond the shader's limit
@@ -40,6 +45,9 @@ struct Shot {
 // shading; and every stroke's light names a light the shot shades
 // (Shot::checkLight). Targets and sample indices are checked by
 // SurfaceResolver::check. Throws locshade::Error.
-Shot resolveShot(const edit::StrokeLog& log, const scene::Scene& scene, double aspect);
+// up: the default camera's up axis, or nullopt to detect it from the frame-0
+// bounds (render::detectUpAxis).
+Shot resolveShot(const edit::StrokeLog& log, const scene::Scene& scene, double aspect,
+                 std::optional<render::UpAxis> up = std::nullopt);
 
 }  // namespace locshade::session

@@ -1,0 +1,72 @@
+#pragma once
+// `locshade-replay pick`: what lies under a screen position at a frame, so a
+// user can write a stroke log without guessing coordinates. It opens the
+// scene with a log's camera, lights and strokes (or the defaults), casts the
+// ray the replay would cast for a screen sample, and reports the surface
+// point as a ready-to-paste {"triangle", "barycentric"} sample with the
+// target name that finds it again, and the shading there.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "gpu/context.h"
+#include "render/view.h"
+
+namespace locshade::replay {
+
+struct PickOptions {
+  std::filesystem::path scene;
+  std::optional<std::filesystem::path> strokes;  // camera, lights, strokes; none: the defaults
+  int frame = 0;
+  glm::dvec2 uv{0.5};          // [0, 1]², from the image's top-left corner
+  std::uint32_t width = 1280;  // the image whose aspect screen samples use
+  std::uint32_t height = 720;
+  std::string device;
+  gpu::Validation validation = gpu::Validation::Off;
+};
+
+// The shading at the picked point of one light, interpolated from the
+// triangle's corners as the raster pass interpolates them.
+struct PickedLight {
+  int light = 0;
+  double lDotN = 0.0;           // L·N
+  double hDotN = 0.0;           // Blinn's H·N
+  double diffuseOffset = 0.0;   // the current offset of L·N at this frame
+  double specularOffset = 0.0;  // of H·N
+};
+
+struct PickResult {
+  int frame = 0;
+  int frameCount = 1;  // frames of the shot (a later frame holds the last pose)
+  glm::dvec2 uv{0.0};
+  render::CameraState camera;      // the camera the ray was cast from
+  std::string cameraSource;        // "log", "scene" or "default"
+  double threshold = 0.5;          // d0, for reading L·N + offset
+  double specularThreshold = 0.9;  // for H·N + offset
+  bool hit = false;
+  // When hit:
+  std::size_t instance = 0;
+  std::string target;  // a node or mesh name that selects this primitive; empty: none does
+  std::string node, mesh;
+  std::uint32_t triangle = 0;
+  glm::dvec3 barycentric{0.0};
+  std::uint32_t nearestVertex = 0;  // the triangle's corner nearest the point (glTF index)
+  glm::dvec3 position{0.0};         // world space at the frame
+  std::vector<PickedLight> lights;
+  std::vector<std::string> warnings;
+  // The sample as stroke-log JSON, {"triangle": t, "barycentric": [u, v, w]},
+  // numbers written so that they read back exactly.
+  std::string sampleJson() const;
+  // The whole result as one JSON object (`pick --json`).
+  std::string json() const;
+};
+
+// Throws locshade::Error on an invalid scene, log or option (Kind::InvalidInput,
+// naming the file and field); a ray that hits nothing is a result with hit = false.
+PickResult pick(const PickOptions& options);
+
+}  // namespace locshade::replay
