@@ -22,12 +22,16 @@
 #include <unistd.h>
 
 #include "edit/stroke_log.h"
+#include "error.h"
+#include "io/glb.h"
 #include "render/renderer.h"
+#include "render/view.h"
 #include "replay/editor.h"
 #include "replay/import.h"
 #include "replay/replay.h"
 #include "replay/report.h"
 #include "replay/shot.h"
+#include "replay/version.h"
 #include "scene/load.h"
 #include "testing/assets.h"
 #include "testing/gpu.h"
@@ -74,6 +78,13 @@ json glbJson(const fs::path& path) {
   EXPECT_EQ(header[3] % 4, 0u);
   EXPECT_EQ(std::memcmp(bytes.data() + 16, "JSON", 4), 0);
   return json::parse(bytes.begin() + 20, bytes.begin() + 20 + header[3]);
+}
+
+// The JSON of a .gltf, or of a .glb's JSON chunk.
+json glbOrGltfJson(const fs::path& path) {
+  const auto bytes = readBytes(path);
+  if (bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0) return glbJson(path);
+  return json::parse(bytes.begin(), bytes.end());
 }
 
 // A stroke log replayed by hand, so the test can compare against the Editor.
@@ -313,11 +324,44 @@ TEST_P(ReplayExportAnimated, RoundTripsBitForBit) {
                                                     {"frame": 20, "time": 0.8333333333333334}])"));
   EXPECT_EQ(extras.at("columns"), json::parse(R"([{"light": 0, "channel": "diffuse"},
                                                    {"light": 0, "channel": "specular"}])"));
-  EXPECT_EQ(extras.at("shading"), json::parse(R"({"threshold": 0.45, "specular_threshold": 0.85,
-                                                   "shininess": 20.0, "tone": "toon"})"));
+  // The log's shading, and (since the player) the engine's fixed shade level
+  // and highlight colour.
+  const json& shading = extras.at("shading");
+  EXPECT_EQ(shading.at("threshold"), 0.45);
+  EXPECT_EQ(shading.at("specular_threshold"), 0.85);
+  EXPECT_EQ(shading.at("shininess"), 20.0);
+  EXPECT_EQ(shading.at("tone"), "toon");
+  EXPECT_EQ(shading.at("shade_level"), 0.4f);
+  EXPECT_EQ(shading.at("highlight_color"), json::parse("[0.6000000238418579, 0.6000000238418579, "
+                                                       "0.6000000238418579]"));
+  // Camera and lights per frame (since the player: keys at every frame where
+  // a value changes, was: at the keyframes). The default camera and light
+  // hold still: a key at the first and one at the last frame.
+  const int last = extras.at("frame_count").get<int>() - 1;
   ASSERT_EQ(extras.at("lights").size(), 1u);
   EXPECT_EQ(extras.at("lights").at(0).at("source"), "default");
-  EXPECT_EQ(extras.at("lights").at(0).at("keys").size(), 2u);
+  const json& lightKeys = extras.at("lights").at(0).at("keys");
+  ASSERT_EQ(lightKeys.size(), 2u);
+  EXPECT_EQ(lightKeys.at(0).at("frame"), 0);
+  EXPECT_EQ(lightKeys.at(1).at("frame"), last);
+  const json& camera = extras.at("camera");
+  EXPECT_EQ(camera.at("source"), "default");
+  EXPECT_EQ(camera.at("aspect"), 16.0 / 9.0);
+  ASSERT_EQ(camera.at("keys").size(), 2u);
+  EXPECT_GT(camera.at("keys").at(0).at("znear").get<double>(), 0.0);
+  EXPECT_GT(camera.at("keys").at(0).at("zfar"), camera.at("keys").at(0).at("znear"));
+  // Every scene carries the same metadata (readers that drop root extras
+  // keep a scene's); locshade is the generator, the input's is kept.
+  EXPECT_EQ(extras.at("scene"), 0);
+  for (const json& s : gltf.at("scenes")) EXPECT_EQ(s.at("extras").at("locshade"), extras);
+  const json original = glbOrGltfJson(input);
+  EXPECT_EQ(gltf.at("asset").at("generator"), std::string("locshade-replay ") + kVersion);
+  if (original.at("asset").contains("generator")) {
+    EXPECT_EQ(gltf.at("asset").at("extras").at("source_generator"),
+              original.at("asset").at("generator"));
+  } else {
+    EXPECT_FALSE(gltf.at("asset").contains("extras"));
+  }
 
   // The accessors carry their exact range.
   const json& accessor =
@@ -400,6 +444,10 @@ TEST_F(ReplayExport, ReplayWritesAndReexportsStaticGlb) {
   runReplay(options);
   const json gltf = glbJson(dir / "second.glb");
   EXPECT_EQ(offsetNames(gltf.at("meshes").at(0).at("primitives").at(0)), expectedNames(1));
+  // The generator of the file first read survives the re-export.
+  EXPECT_EQ(gltf.at("asset").at("generator"), std::string("locshade-replay ") + kVersion);
+  EXPECT_EQ(gltf.at("asset").at("extras").at("source_generator"),
+            "https://github.com/mikedh/trimesh");
   const auto again = readEditedOffsets(scene::load(dir / "second.glb"));
   ASSERT_TRUE(again.has_value());
   EXPECT_TRUE(bitEqual(again->offsets.at(0).at(0), imported->offsets[0][0]));
@@ -407,6 +455,105 @@ TEST_F(ReplayExport, ReplayWritesAndReexportsStaticGlb) {
   EXPECT_FALSE(readEditedOffsets(scene::load(locshade::testing::asset("static/spot.glb"))));
   if (!expectNoNewErrors(options.scene, dir / "second.glb"))
     GTEST_SKIP() << "Node.js with the gltf-validator package is not installed";
+}
+
+// The value of per-frame keys at `frame` as a player samples them: linear
+// between keys, held outside.
+json sampleKeys(const json& keys, int frame, const std::string& field) {
+  if (frame <= keys.front().at("frame").get<int>()) return keys.front().at(field);
+  if (frame >= keys.back().at("frame").get<int>()) return keys.back().at(field);
+  std::size_t b = 1;
+  while (keys.at(b).at("frame").get<int>() <= frame) ++b;
+  const json& ka = keys.at(b - 1);
+  const json& kb = keys.at(b);
+  const double t = double(frame - ka.at("frame").get<int>()) /
+                   double(kb.at("frame").get<int>() - ka.at("frame").get<int>());
+  const auto lerp = [t](double x, double y) { return x + t * (y - x); };
+  if (!ka.at(field).is_array()) return lerp(ka.at(field), kb.at(field));
+  json out = json::array();
+  for (std::size_t i = 0; i < ka.at(field).size(); ++i)
+    out.push_back(lerp(ka.at(field).at(i), kb.at(field).at(i)));
+  return out;
+}
+
+json vec3Json(const glm::dvec3& v) {
+  return {v.x, v.y, v.z};
+}
+
+// A player that samples the camera and light keys gets, at every frame, the
+// camera, clip planes and lights the engine shaded that frame with, exactly.
+TEST_F(ReplayExport, CameraAndLightKeysGiveEveryFrameExactly) {
+  const fs::path dir = freshDir();
+  const fs::path input = locshade::testing::asset("CesiumMan/CesiumMan.gltf");
+  const EditedShot edited(
+      context(), locshade::testing::sourceDir() / "strokes" / "cesiumman-animated.json", input);
+  const fs::path out = dir / "edited.glb";
+  writeEditedScene(out, edited.scene, edited.shot, *edited.editor);
+  const json extras = glbJson(out).at("extras").at("locshade");
+  const json& camera = extras.at("camera").at("keys");
+  const json& light = extras.at("lights").at(0).at("keys");
+  ASSERT_EQ(edited.shot.frameCount, 49);
+  EXPECT_EQ(camera.size(), 2u);  // the default camera holds still
+  EXPECT_EQ(light.size(), 49u);  // the log's light moves every frame
+  EXPECT_EQ(extras.at("lights").at(0).at("source"), "log");
+  for (int f = 0; f < edited.shot.frameCount; ++f) {
+    const scene::Pose pose = edited.shot.poseAt(f);
+    const render::FrameState state = edited.shot.frameState(f, pose);
+    const render::ClipPlanes planes = render::clipPlanes(state.camera, edited.shot.bounds0);
+    EXPECT_EQ(sampleKeys(camera, f, "eye"), vec3Json(state.camera.eye)) << "frame " << f;
+    EXPECT_EQ(sampleKeys(camera, f, "target"), vec3Json(state.camera.target)) << "frame " << f;
+    EXPECT_EQ(sampleKeys(camera, f, "up"), vec3Json(state.camera.up)) << "frame " << f;
+    EXPECT_EQ(sampleKeys(camera, f, "yfov"), state.camera.yfov) << "frame " << f;
+    EXPECT_EQ(sampleKeys(camera, f, "znear"), planes.znear) << "frame " << f;
+    EXPECT_EQ(sampleKeys(camera, f, "zfar"), planes.zfar) << "frame " << f;
+    EXPECT_EQ(sampleKeys(light, f, "direction"), vec3Json(state.lights.at(0).direction))
+        << "frame " << f;
+    EXPECT_EQ(sampleKeys(light, f, "color"), vec3Json(state.lights.at(0).color)) << "frame " << f;
+  }
+}
+
+// The BIN chunk of a .glb (empty when it has none).
+std::vector<unsigned char> glbBin(const fs::path& path) {
+  const auto bytes = readBytes(path);
+  std::uint32_t jsonLength = 0;
+  std::memcpy(&jsonLength, bytes.data() + 12, 4);
+  const std::size_t at = 20 + jsonLength;
+  if (bytes.size() < at + 8) return {};
+  std::uint32_t binLength = 0;
+  std::memcpy(&binLength, bytes.data() + at, 4);
+  return {bytes.begin() + static_cast<std::ptrdiff_t>(at + 8),
+          bytes.begin() + static_cast<std::ptrdiff_t>(at + 8 + binLength)};
+}
+
+// A tool that keeps scene extras but drops the root's (as Blender and
+// trimesh do) still hands back a file whose offsets import bit for bit.
+TEST_F(ReplayExport, OffsetsImportFromTheDefaultSceneWithoutRootExtras) {
+  const fs::path dir = freshDir();
+  writeText(dir / "strokes.json", kAnimatedStrokes);
+  const fs::path input = locshade::testing::asset("Fox/Fox.glb");
+  const EditedShot edited(context(), dir / "strokes.json", input);
+  writeEditedScene(dir / "edited.glb", edited.scene, edited.shot, *edited.editor);
+  json gltf = glbJson(dir / "edited.glb");
+  const auto bin = glbBin(dir / "edited.glb");
+  gltf.erase("extras");
+  std::ofstream(dir / "scene-only.glb", std::ios::binary)
+      << io::glbBytes(gltf, bin, true, "scene-only.glb");
+  EXPECT_EQ(expectOffsetsRoundTrip(edited, dir / "scene-only.glb"), 1u);
+
+  // A malformed scene copy is named in the error.
+  gltf["scenes"][0]["extras"]["locshade"]["version"] = 7;
+  std::ofstream(dir / "bad.glb", std::ios::binary) << io::glbBytes(gltf, bin, true, "bad.glb");
+  try {
+    readEditedOffsets(scene::load(dir / "bad.glb"));
+    ADD_FAILURE() << "version 7 was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("scenes[0].extras.locshade.version"), std::string::npos)
+        << e.what();
+  }
+  // Without either copy the file is not an export.
+  gltf["scenes"][0].erase("extras");
+  std::ofstream(dir / "plain.glb", std::ios::binary) << io::glbBytes(gltf, bin, true, "plain.glb");
+  EXPECT_FALSE(readEditedOffsets(scene::load(dir / "plain.glb")).has_value());
 }
 
 }  // namespace

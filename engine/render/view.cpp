@@ -92,16 +92,21 @@ glm::dmat4 viewMatrix(const CameraState& camera) {
   return glm::lookAtRH(camera.eye, camera.target, camera.up);
 }
 
-glm::dmat4 projectionMatrix(const CameraState& camera, double aspect, const scene::Bounds& bounds) {
+ClipPlanes clipPlanes(const CameraState& camera, const scene::Bounds& bounds) {
   const double radius = std::max(0.5 * bounds.diagonal(), 1e-9);
   const double distance = glm::length(bounds.centre() - camera.eye);
-  double znear = camera.znear;
-  double zfar = camera.zfar;
+  ClipPlanes planes{camera.znear, camera.zfar};
   // Derived planes: everything within the bounding sphere (doubled, since the
   // animation can leave the frame-0 bounds) stays between them.
-  if (znear <= 0.0) znear = std::max(distance - 2.0 * radius, 1e-3 * radius);
-  if (zfar <= 0.0 || zfar <= znear) zfar = std::max(distance + 2.0 * radius, 2.0 * znear);
-  glm::dmat4 proj = glm::perspectiveRH_ZO(camera.yfov, aspect, znear, zfar);
+  if (planes.znear <= 0.0) planes.znear = std::max(distance - 2.0 * radius, 1e-3 * radius);
+  if (planes.zfar <= 0.0 || planes.zfar <= planes.znear)
+    planes.zfar = std::max(distance + 2.0 * radius, 2.0 * planes.znear);
+  return planes;
+}
+
+glm::dmat4 projectionMatrix(const CameraState& camera, double aspect, const scene::Bounds& bounds) {
+  const ClipPlanes planes = clipPlanes(camera, bounds);
+  glm::dmat4 proj = glm::perspectiveRH_ZO(camera.yfov, aspect, planes.znear, planes.zfar);
   proj[1][1] *= -1.0;  // Vulkan's clip space has y pointing down
   return proj;
 }

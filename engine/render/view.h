@@ -50,6 +50,15 @@ LightState defaultLight(const CameraState& camera);
 // Every KHR_lights_punctual light of the default scene, posed, in node order.
 std::vector<LightState> sceneLights(const scene::Scene& scene, const scene::Pose& pose);
 
+// The near and far planes a frame is projected with: the camera's own, or,
+// where it leaves them at 0, derived from `bounds` (everything within twice
+// the bounding sphere stays between them). Scene units from the eye.
+struct ClipPlanes {
+  double znear = 0.0;
+  double zfar = 0.0;
+};
+ClipPlanes clipPlanes(const CameraState& camera, const scene::Bounds& bounds);
+
 // View and projection matrices (Vulkan clip space: y down, depth 0..1).
 // `bounds` gives near/far planes when the camera leaves them at 0.
 glm::dmat4 viewMatrix(const CameraState& camera);

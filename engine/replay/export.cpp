@@ -1,7 +1,7 @@
 // The edited-scene export (README, "Edited scene export"): the input glTF as
 // written, made self-contained in one .glb, plus one float vertex attribute
-// per (keyframe, column) on every edited primitive and the shot's metadata in
-// the root's extras.locshade.
+// per (keyframe, column) on every edited primitive and the shot's metadata
+// (replay/export_metadata.h) in the root's and every scene's extras.locshade.
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -18,6 +18,7 @@
 #include "error.h"
 #include "io/atomic_file.h"
 #include "io/glb.h"
+#include "replay/export_metadata.h"
 #include "replay/gltf_source.h"
 #include "replay/report.h"
 
@@ -224,87 +225,6 @@ void addEdits(GltfSource& src, BinBuilder& bin, const scene::Scene& scene,
   }
 }
 
-json vec3(const glm::dvec3& v) {
-  return {v.x, v.y, v.z};
-}
-
-// Nodes carrying a KHR_lights_punctual light, in render::sceneLights order.
-std::vector<int> lightNodes(const scene::Scene& scene) {
-  std::vector<int> found;
-  std::vector<int> stack(scene.roots.rbegin(), scene.roots.rend());
-  while (!stack.empty()) {
-    const int n = stack.back();
-    stack.pop_back();
-    const scene::Node& node = scene.nodes[static_cast<std::size_t>(n)];
-    if (node.light >= 0) found.push_back(n);
-    stack.insert(stack.end(), node.children.rbegin(), node.children.rend());
-  }
-  return found;
-}
-
-// The shot's lights as shaded at each keyframe (frame 0 when there is none).
-json lightsJson(const Shot& shot, const std::vector<int>& keyframes) {
-  const std::vector<int> frames = keyframes.empty() ? std::vector<int>{0} : keyframes;
-  const std::vector<int> nodes = lightNodes(*shot.scene);
-  const char* source = shot.log->lights ? "log" : nodes.empty() ? "default" : "scene";
-  json lights = json::array();
-  for (const int frame : frames) {
-    const scene::Pose pose = shot.poseAt(frame);
-    const render::FrameState state = shot.frameState(frame, pose);
-    for (std::size_t l = 0; l < state.lights.size(); ++l) {
-      const render::LightState& light = state.lights[l];
-      using Type = render::LightState::Type;
-      if (lights.size() <= l) {
-        json entry = {{"source", source},
-                      {"type", light.type == Type::Point  ? "point"
-                               : light.type == Type::Spot ? "spot"
-                                                          : "directional"},
-                      {"keys", json::array()}};
-        if (std::string(source) == "scene" && l < nodes.size()) entry["node"] = nodes[l];
-        lights.push_back(std::move(entry));
-      }
-      json key = {{"frame", frame}, {"color", vec3(light.color)}};
-      if (light.type != Type::Point) key["direction"] = vec3(light.direction);
-      if (light.type != Type::Directional) key["position"] = vec3(light.position);
-      lights[l]["keys"].push_back(std::move(key));
-    }
-  }
-  return lights;
-}
-
-json locshadeExtras(const Shot& shot, const Editor& editor) {
-  json keyframes = json::array();
-  for (const int frame : editor.keyframes()) {
-    keyframes.push_back({{"frame", frame}, {"time", double(frame) / shot.fps}});
-  }
-  json columns = json::array();
-  for (const auto& [light, channel] : editor.columns()) {
-    columns.push_back({{"light", light}, {"channel", channel == 1 ? "specular" : "diffuse"}});
-  }
-  const edit::Shading& s = shot.log->shading;
-  return {{"version", 1},
-          {"attribute_prefix", detail::kOffsetPrefix},
-          {"attribute_index", "keyframe * columns.length + column"},
-          {"fps", shot.fps},
-          {"animation", shot.animation >= 0 ? json(shot.animation) : json(nullptr)},
-          {"frame_count", shot.frameCount},
-          {"keyframes", std::move(keyframes)},
-          {"interpolation", "linear between keyframes, held before the first and after the last"},
-          {"columns", std::move(columns)},
-          {"lights", lightsJson(shot, editor.keyframes())},
-          {"shading",
-           {{"threshold", s.threshold},
-            {"specular_threshold", s.specularThreshold},
-            {"shininess", s.shininess},
-            {"tone", edit::describe(s.tone)}}}};
-}
-
-void setRootExtras(json& gltf, json locshade) {
-  json& extras = gltf["extras"];
-  if (!extras.is_object()) extras = json{{"original", extras}};  // extras may be any value
-  extras["locshade"] = std::move(locshade);
-}
-
 }  // namespace
 
 void writeEditedScene(const fs::path& path, const scene::Scene& scene, const Shot& shot,
@@ -322,7 +242,7 @@ void writeEditedScene(const fs::path& path, const scene::Scene& scene, const Sho
     const bool withBin = hadBuffers || !bin.bytes.empty();
     src.json.erase("buffers");
     if (withBin) src.json["buffers"] = json::array({{{"byteLength", bin.bytes.size()}}});
-    setRootExtras(src.json, locshadeExtras(shot, editor));
+    attachMetadata(src.json, exportMetadata(shot, editor, defaultSceneIndex(src.json)));
     const std::string glb = io::glbBytes(src.json, bin.bytes, withBin, "--export " + path.string());
     if (path.has_parent_path()) {
       std::error_code ec;

@@ -71,20 +71,44 @@ std::vector<std::vector<float>> readPrimitive(const sd::LoadContext& ctx,
   return out;
 }
 
+// owner.extras.locshade, or null.
+const json* locshadeOf(const json& owner) {
+  const auto extras = owner.find("extras");
+  if (extras == owner.end() || !extras->is_object()) return nullptr;
+  const auto found = extras->find("locshade");
+  return found == extras->end() ? nullptr : &*found;
+}
+
+// The root's extras.locshade, else the default scene's (a tool that keeps
+// only scene extras still hands back a readable file); `where` names it.
+const json* findMetadata(const json& gltf, std::string& where) {
+  if (const json* root = locshadeOf(gltf)) {
+    where = "extras.locshade";
+    return root;
+  }
+  const auto scenes = gltf.find("scenes");
+  if (scenes == gltf.end() || !scenes->is_array() || scenes->empty()) return nullptr;
+  const auto chosen = gltf.find("scene");
+  const std::size_t index =
+      chosen != gltf.end() && chosen->is_number_unsigned() ? chosen->get<std::size_t>() : 0;
+  if (index >= scenes->size() || !(*scenes)[index].is_object()) return nullptr;
+  where = "scenes[" + std::to_string(index) + "].extras.locshade";
+  return locshadeOf((*scenes)[index]);
+}
+
 }  // namespace
 
 std::optional<ImportedOffsets> readEditedOffsets(const scene::Scene& scene) {
   const detail::GltfSource src = detail::readGltfSource(scene.source);
   detail::requireSameMeshes(src, scene);
-  const auto extras = src.json.find("extras");
-  if (extras == src.json.end() || !extras->is_object() || !extras->contains("locshade")) {
-    return std::nullopt;
-  }
+  std::string field;
+  const json* metadata = findMetadata(src.json, field);
+  if (!metadata) return std::nullopt;
   ImportedOffsets out;
   try {
-    out = readHeader(extras->at("locshade"), src.name + ": extras.locshade");
+    out = readHeader(*metadata, src.name + ": " + field);
   } catch (const json::exception& e) {
-    throw Error(src.name + ": extras.locshade: " + e.what());
+    throw Error(src.name + ": " + field + ": " + e.what());
   }
   const sd::LoadContext ctx{src.model, src.name, src.refusals};
   for (const scene::Instance& inst : scene.instances) {

@@ -21,10 +21,11 @@ struct ImportedOffsets {
 };
 
 // The offsets of `scene`, loaded by scene::load from an export; nullopt when
-// the file has no extras.locshade. Re-reads scene.source through the
-// loader's containment gate. Throws locshade::Error naming the file and field
-// when extras.locshade or an offset attribute is malformed (wrong type or
-// count, a missing attribute, a non-finite value).
+// the file has no extras.locshade (the root's, else the default scene's).
+// Re-reads scene.source through the loader's containment gate. Throws
+// locshade::Error naming the file and field when extras.locshade or an
+// offset attribute is malformed (wrong type or count, a missing attribute, a
+// non-finite value).
 std::optional<ImportedOffsets> readEditedOffsets(const scene::Scene& scene);
 
 }  // namespace locshade::replay
