@@ -111,8 +111,9 @@ int main(int argc, char** argv) {
          "toon (the shading), offset (heat map of the offset: blue negative, red positive), "
          "contours "
          "(lines of L.N + o every 0.1 over the shading, as the paper's Figure 4), before-after "
-         "(unedited | edited side by side)")
-      ->check(CLI::IsMember({"toon", "offset", "contours", "before-after"}))
+         "(unedited | edited side by side), classes (lit / shade / highlight of lights 0-2 in "
+         "R, G, B: 0, 128 or 255, for comparing renderers)")
+      ->check(CLI::IsMember({"toon", "offset", "contours", "before-after", "classes"}))
       ->default_str("toon");
   app.add_flag("--profile", profile,
                "print the per-stroke timing table (the paper's Table 1 columns)");
@@ -145,6 +146,7 @@ int main(int argc, char** argv) {
     options.view = view == "offset"         ? locshade::replay::View::Offset
                    : view == "contours"     ? locshade::replay::View::Contours
                    : view == "before-after" ? locshade::replay::View::BeforeAfter
+                   : view == "classes"      ? locshade::replay::View::Classes
                                             : locshade::replay::View::Toon;
     options.device = device;
     if (!exportPath.empty()) options.exportPath = exportPath;

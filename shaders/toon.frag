@@ -61,8 +61,24 @@ vec3 heat(float o) {
   return t < 0.0 ? mix(vec3(1.0), vec3(0.1, 0.3, 1.0), -t) : mix(vec3(1.0), vec3(1.0, 0.15, 0.1), t);
 }
 
+// The toon bands of lights 0-2 as channel levels (kViewClasses), whatever
+// the tone: 0 shade, 128/255 lit, 1 lit with its highlight.
+vec3 classes(vec4 diffuse, vec4 specular) {
+  vec3 level = vec3(0.0);
+  for (uint l = 0u; l < min(kLights, 3u); ++l) {
+    bool lit = diffuse[l] >= frame.shading.x;
+    bool highlight = lit && specular[l] >= frame.shading.y;
+    level[l] = highlight ? 1.0 : lit ? 128.0 / 255.0 : 0.0;
+  }
+  return level;
+}
+
 void main() {
   const uint view = kView;
+  if (view == kViewClasses) {
+    fragColor = vec4(classes(inDiffuse, inSpecular), 1.0);
+    return;
+  }
   vec3 color;
   // The unedited view draws with the offsets left out (Renderer::recordRaster),
   // so it shades like the toon view.

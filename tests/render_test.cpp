@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 
@@ -203,6 +204,44 @@ TEST_F(RenderTest, UnchangedInputsAreNotRecomputed) {
   renderer.render(next.frame, &third);
   EXPECT_EQ(third.deformDispatches, 1u);
   EXPECT_LE(compareWithReference(renderer, next).position, 1e-5);
+}
+
+// The classes view (the browser test's reference) marks exactly the pixels
+// the toon view shades as shade, lit and highlight: on an untextured figure
+// (base colour 0.8) under one white light the toon colours are known.
+TEST_F(RenderTest, ClassesViewMarksTheToonBands) {
+  const scene::Scene scene = scene::load(testing::asset("RiggedFigure/RiggedFigure.gltf"));
+  render::RenderSettings settings;
+  settings.width = 160;
+  settings.height = 240;
+  render::Renderer renderer(context(), scene, settings);
+  Posed posed = poseAt(scene, 0, renderer.aspect());
+  posed.frame.pose = &posed.pose;
+  posed.frame.shading.specularThreshold = 0.8f;  // low enough for highlights to show
+  const render::FrameImage toon = renderer.render(posed.frame);
+  posed.frame.view = render::ViewMode::Classes;
+  const render::FrameImage classes = renderer.render(posed.frame);
+  ASSERT_EQ(toon.pixels.size(), classes.pixels.size());
+  const auto srgb8 = [](double linear) {
+    const double c = std::clamp(linear, 0.0, 1.0);
+    return 255.0 * (c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055);
+  };
+  // Shade 0.8 x 0.4, lit 0.8, highlight 0.8 + 0.6 (clamped).
+  const std::array<double, 3> expected{srgb8(0.32), srgb8(0.8), srgb8(1.4)};
+  std::array<std::size_t, 3> count{};
+  for (std::size_t p = 0; p < toon.pixels.size(); p += 4) {
+    ASSERT_EQ(classes.pixels[p + 3], toon.pixels[p + 3]) << "pixel " << p / 4 << " coverage";
+    if (toon.pixels[p + 3] == 0) continue;
+    const int level = classes.pixels[p];
+    ASSERT_TRUE(level == 0 || level == 128 || level == 255) << "pixel " << p / 4 << ": " << level;
+    EXPECT_EQ(classes.pixels[p + 1], 0) << "pixel " << p / 4 << ": no second light";
+    const std::size_t band = level == 0 ? 0 : level == 128 ? 1 : 2;
+    ++count[band];
+    // 1 level: the shader's pow() against std::pow.
+    EXPECT_NEAR(toon.pixels[p], expected[band], 1.0)
+        << "pixel " << p / 4 << " is class " << band << " but toon " << int(toon.pixels[p]);
+  }
+  for (std::size_t band = 0; band < 3; ++band) EXPECT_GT(count[band], 50u) << "class " << band;
 }
 
 TEST_F(RenderTest, GoldenFramesOfSkinnedAsset) {

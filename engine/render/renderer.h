@@ -36,7 +36,14 @@ struct ShadingParams {
   glm::vec3 specularColor{0.6f};  // highlight colour added inside the highlight band
 };
 
-enum class ViewMode : std::uint32_t { Toon = 0, Offset = 1, Contours = 2, Unedited = 3 };
+// Classes: lit / shade / highlight of lights 0-2 in R, G, B (layout.h, kViewClasses).
+enum class ViewMode : std::uint32_t {
+  Toon = 0,
+  Offset = 1,
+  Contours = 2,
+  Unedited = 3,
+  Classes = 4
+};
 
 // Offsets to add to an instance's terms this frame: a buffer of
 // `columns` floats per vertex; per light, the column of its diffuse and

@@ -40,6 +40,8 @@ render::ViewMode renderView(View view) {
       return render::ViewMode::Offset;
     case View::Contours:
       return render::ViewMode::Contours;
+    case View::Classes:
+      return render::ViewMode::Classes;
     default:
       return render::ViewMode::Toon;
   }

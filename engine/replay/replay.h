@@ -17,7 +17,7 @@
 namespace locshade::replay {
 
 enum class ImageFormat { Png, Exr };
-enum class View { Toon, Offset, Contours, BeforeAfter };
+enum class View { Toon, Offset, Contours, BeforeAfter, Classes };
 
 struct Progress {
   std::size_t framesDone = 0;
