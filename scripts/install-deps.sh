@@ -9,7 +9,16 @@ packages=(
   libvulkan-dev vulkan-validationlayers mesa-vulkan-drivers glslang-tools
   libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev libeigen3-dev
   libcli11-dev libopenimageio-dev openimageio-tools libgtest-dev
+  chromium
 )
+# Node.js and npm drive the browser test (and gltf-validator): Debian's,
+# unless the machine already has them (a Node.js from elsewhere brings its
+# own npm, which Debian's npm package would conflict with).
+if ! command -v node >/dev/null 2>&1; then
+  packages+=(nodejs npm)
+elif ! command -v npm >/dev/null 2>&1; then
+  packages+=(npm)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

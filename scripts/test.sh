@@ -2,7 +2,9 @@
 # The whole test suite, in three stages (each fails the script on any error):
 #  1. install what is missing, build with warnings as errors into ./build, and
 #     run every CTest test (GPU suites under the Khronos validation layer in
-#     core, synchronization and GPU-assisted modes);
+#     core, synchronization and GPU-assisted modes), then the browser test:
+#     the web player's frames against the engine's in headless Chromium
+#     (scripts/browser-test.sh);
 #  2. the same suite built with AddressSanitizer + UBSan (scripts/sanitize.sh,
 #     CMake preset `asan`, into ./build-asan);
 #  3. fuzzing, time-boxed: replays the saved corpus and every past crash, then
@@ -24,6 +26,8 @@ bash scripts/build.sh
 export MESA_SHADER_CACHE_DIR="$PWD/build/mesa-cache"
 export GLIBC_TUNABLES=glibc.malloc.trim_threshold=268435456
 ctest --test-dir build --output-on-failure -j2 --timeout 600
+echo "== test.sh: the web player against the engine in headless Chromium"
+bash scripts/browser-test.sh
 if [ "$quick" = 1 ]; then exit 0; fi
 unset GLIBC_TUNABLES
 echo "== test.sh: the suite under AddressSanitizer + UBSan"
