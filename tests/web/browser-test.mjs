@@ -31,12 +31,13 @@ const IMAGE_AGREEMENT = 0.99;
 // Measured here (Chromium 156's SwiftShader against lavapipe): untextured
 // surfaces match exactly but for silhouettes and band edges, but where a
 // texture makes the base colour vary per pixel about 10 % of covered pixels
-// differ by exactly one level, evenly up and down. Those are float rounding
-// differences (varying interpolation, pow() in the sRGB encode) and the
-// 0.3 % of JPEG texels that Chromium decodes one to three levels from the
+// differ by exactly one level, evenly up and down: small float differences
+// between the two rasterisers' arithmetic (not traced further: varying
+// interpolation, pow() in the sRGB encode are candidates) and the 0.3 % of
+// JPEG texels that Chromium decodes one to three levels from the
 // engine's stb_image, crossing an 8-bit rounding step. Differences of 2 and
-// more (0.2-0.35 % of covered pixels) are where rasterisation or a band
-// differs: silhouettes and band edges, which TOLERANCE must not hide.
+// more (0.04-0.6 % of covered pixels) are mostly where rasterisation or a
+// band differs, silhouettes and band edges, which TOLERANCE must not hide.
 const TOLERANCE = 1;
 
 // Every sample log with its scene and the frames compared (a --frames spec
@@ -128,6 +129,8 @@ async function compareSample(page, server, sample, args, log) {
   const info = await page.evaluate(() => window.locshadePlayer.info());
   const attributes = Math.max(...info.attributes);
   if (attributes > info.maxVertexAttribs) failures.push(`the player binds ${attributes} vertex attributes, beyond MAX_VERTEX_ATTRIBS ${info.maxVertexAttribs}`);
+  // The README says three.js lowercases the attribute names; keep it true.
+  if (info.offsetNames.join() !== '_locshade_offset_0') failures.push(`three.js named the first offset attribute ${info.offsetNames.join(', ')}, not _locshade_offset_0`);
   const frames = [];
   for (const frame of sample.list) {
     const started = Date.now();

@@ -93,7 +93,7 @@ function offsetTexture(source, meta, vertexCount, maxTextureSize, where) {
     }
   }
   for (const n of names) source.deleteAttribute(n);
-  return { groups, ...floatTexture(data, keyframes * vertexCount * groups, maxTextureSize, `${where} offsets`) };
+  return { groups, firstName: names.sort()[0], ...floatTexture(data, keyframes * vertexCount * groups, maxTextureSize, `${where} offsets`) };
 }
 
 // Morph targets' position and normal deltas: [target][vertex][2] texels.
@@ -246,6 +246,12 @@ export class LocshadeShot {
   // Per primitive drawn: its vertex attributes (at most 5 of WebGL's 16).
   attributeCounts() {
     return this.draws.map((d) => Object.keys(d.mesh.geometry.attributes).length);
+  }
+
+  // The offset attribute names as GLTFLoader gave them (three.js 0.187
+  // lowercases custom attributes: "_locshade_offset_0").
+  offsetAttributeNames() {
+    return [...new Set(this.draws.filter((d) => d.offsets).map((d) => d.offsets.firstName))];
   }
 
   dispose() {
