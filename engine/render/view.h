@@ -70,6 +70,15 @@ std::vector<int> lightNodes(const scene::Scene& scene);
 // of lightNodes.
 std::vector<LightState> sceneLights(const scene::Scene& scene, const scene::Pose& pose);
 
+// The near and far planes a frame is projected with: the camera's own, or,
+// where it leaves them at 0, derived from `bounds` (everything within twice
+// the bounding sphere stays between them). Scene units from the eye.
+struct ClipPlanes {
+  double znear = 0.0;
+  double zfar = 0.0;
+};
+ClipPlanes clipPlanes(const CameraState& camera, const scene::Bounds& bounds);
+
 // View and projection matrices (Vulkan clip space: y down, depth 0..1).
 // `bounds` gives near/far planes when the camera leaves them at 0.
 glm::dmat4 viewMatrix(const CameraState& camera);

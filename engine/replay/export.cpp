@@ -1,7 +1,7 @@
 // The edited-scene export (README, "Edited scene export"): the input glTF as
 // written, made self-contained in one .glb, plus one float vertex attribute
-// per (keyframe, column) on every edited primitive and the shot's metadata in
-// the root's extras.locshade.
+// per (keyframe, column) on every edited primitive and the shot's metadata
+// (replay/export_metadata.h) in the root's and every scene's extras.locshade.
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -18,7 +18,7 @@
 #include "error.h"
 #include "io/atomic_file.h"
 #include "io/glb.h"
-#include "render/view.h"
+#include "replay/export_metadata.h"
 #include "replay/gltf_source.h"
 #include "replay/report.h"
 
@@ -226,73 +226,6 @@ void addEdits(GltfSource& src, BinBuilder& bin, const scene::Scene& scene,
   }
 }
 
-json vec3(const glm::dvec3& v) {
-  return {v.x, v.y, v.z};
-}
-
-// The shot's lights as shaded at each keyframe (frame 0 when there is none).
-json lightsJson(const session::Shot& shot, const std::vector<int>& keyframes) {
-  const std::vector<int> frames = keyframes.empty() ? std::vector<int>{0} : keyframes;
-  const std::vector<int> nodes = render::lightNodes(*shot.scene);
-  const char* source = shot.log->lights ? "log" : nodes.empty() ? "default" : "scene";
-  json lights = json::array();
-  for (const int frame : frames) {
-    const scene::Pose pose = shot.poseAt(frame);
-    const render::FrameState state = shot.frameState(frame, pose);
-    for (std::size_t l = 0; l < state.lights.size(); ++l) {
-      const render::LightState& light = state.lights[l];
-      using Type = render::LightState::Type;
-      if (lights.size() <= l) {
-        json entry = {{"source", source},
-                      {"type", light.type == Type::Point  ? "point"
-                               : light.type == Type::Spot ? "spot"
-                                                          : "directional"},
-                      {"keys", json::array()}};
-        if (std::string(source) == "scene" && l < nodes.size()) entry["node"] = nodes[l];
-        lights.push_back(std::move(entry));
-      }
-      json key = {{"frame", frame}, {"color", vec3(light.color)}};
-      if (light.type != Type::Point) key["direction"] = vec3(light.direction);
-      if (light.type != Type::Directional) key["position"] = vec3(light.position);
-      lights[l]["keys"].push_back(std::move(key));
-    }
-  }
-  return lights;
-}
-
-json locshadeExtras(const session::Shot& shot, const session::OffsetStore& store) {
-  json keyframes = json::array();
-  for (const int frame : store.keyframes()) {
-    keyframes.push_back({{"frame", frame}, {"time", double(frame) / shot.fps}});
-  }
-  json columns = json::array();
-  for (const edit::ColumnKey& column : store.columns().keys()) {
-    columns.push_back({{"light", column.light}, {"channel", edit::describe(column.channel)}});
-  }
-  const edit::Shading& s = shot.log->shading;
-  return {{"version", 1},
-          {"attribute_prefix", detail::kOffsetPrefix},
-          {"attribute_index", "keyframe * columns.length + column"},
-          {"fps", shot.fps},
-          {"animation", shot.animation >= 0 ? json(shot.animation) : json(nullptr)},
-          {"frame_count", shot.frameCount},
-          {"keyframes", std::move(keyframes)},
-          {"interpolation", "linear between keyframes, held before the first and after the last"},
-          {"columns", std::move(columns)},
-          {"lights", lightsJson(shot, store.keyframes())},
-          {"shading",
-           {{"threshold", s.threshold},
-            {"specular_threshold", s.specularThreshold},
-            {"shininess", s.shininess},
-            {"tone", edit::describe(s.tone)}}}};
-}
-
-void setRootExtras(json& gltf, json locshade) {
-  json& extras = gltf["extras"];
-  if (!extras.is_object()) extras = json{{"original", extras}};  // extras may be any value
-  extras["locshade"] = std::move(locshade);
-}
-
 }  // namespace
 
 void writeEditedScene(const fs::path& path, const scene::Scene& scene, const session::Shot& shot,
@@ -310,7 +243,7 @@ void writeEditedScene(const fs::path& path, const scene::Scene& scene, const ses
     const bool withBin = hadBuffers || !bin.bytes.empty();
     src.json.erase("buffers");
     if (withBin) src.json["buffers"] = json::array({{{"byteLength", bin.bytes.size()}}});
-    setRootExtras(src.json, locshadeExtras(shot, store));
+    attachMetadata(src.json, exportMetadata(shot, store, defaultSceneIndex(src.json)));
     const std::string glb = io::glbBytes(src.json, bin.bytes, withBin, "--export " + path.string());
     if (path.has_parent_path()) {
       std::error_code ec;

@@ -22,7 +22,7 @@
 namespace locshade::replay {
 
 enum class ImageFormat { Png, Exr };
-enum class View { Toon, Offset, Contours, BeforeAfter };
+enum class View { Toon, Offset, Contours, BeforeAfter, Classes };
 
 // #333333: far from both tones of a white mesh (lit 1.0, shade 0.4 linear =
 // 0.66 sRGB) and from black ink lines, and neutral in hue.

@@ -151,6 +151,8 @@ std::string describeView(View view) {
       return "contours";
     case View::BeforeAfter:
       return "before-after";
+    case View::Classes:
+      return "classes";
     default:
       return "toon";
   }
