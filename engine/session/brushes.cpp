@@ -344,6 +344,7 @@ std::unique_ptr<PreparedStroke> prepareBoundary(BrushPasses& passes, const Strok
   std::vector<edit::ConstraintPoint> points = edit::extractConstraints(
       in.footprint, in.topology, in.positions, in.term, in.before, in.threshold, brush);
   rec.constraintsMs = msSince(t);
+  rec.constraintsExtracted = points.size();
   const bool hasBoundary =
       std::any_of(points.begin(), points.end(), [](const edit::ConstraintPoint& p) {
         return p.kind == edit::ConstraintPoint::Kind::Boundary;

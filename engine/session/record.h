@@ -20,6 +20,9 @@ struct StrokeRecord {
   std::size_t constraintPoints = 0;  // l: constraint points of the last solve (refinement's too)
   std::size_t constraints = 0;       // RBF centres (|{w_i}|): l for a dense solve, fewer greedy
   std::string solver;                // how the last solve ran (edit::RbfFit::method)
+  // Boundary brushes: the points extraction gave (eq. 5), before
+  // SolveSettings::thin and refinement.
+  std::size_t constraintsExtracted = 0;
   std::size_t refinePasses = 0;
   double residual = 0.0;
   double condition = 0.0;
