@@ -2,9 +2,10 @@
 add_executable(locshade-bench-strokes
   stroke_bench.cpp
   bench_common.cpp
-  bench_meshes.cpp
+  bench_editor.cpp
   bench_pipeline.cpp
   bench_loop.cpp
+  bench_meshes.cpp
   bench_plot.cpp)
 target_include_directories(locshade-bench-strokes PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 locshade_add_shaders(locshade_bench_shaders rbf_eval_ssbo.comp)

@@ -1,79 +1,53 @@
 #pragma once
-// Shared pieces of the stroke benchmark: a scene on the GPU with its welded
-// topology, stroke resolution as the editor does it, the editor driven from
-// an in-memory stroke log, medians, tables and CSV rows.
+// What the stroke benchmark's sections share: a scene on the GPU, medians and
+// repetition counts, and the printed table row / CSV row of one measurement.
 #include <cstddef>
-#include <cstdint>
 #include <fstream>
 #include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
-#include "bench_pipeline.h"
-#include "edit/stroke_log.h"
-#include "mesh/topology.h"
+#include "gpu/context.h"
 #include "render/renderer.h"
-#include "replay/replay.h"
-#include "scene/pose.h"
 #include "scene/scene.h"
-#include "session/shot.h"
 
 namespace locshade::bench {
 
 double median(std::vector<double> v);
 
-// A scene uploaded once, with the same welded topology the editor builds.
+// Repetition count for a measurement whose warm-up run took `warmupMs`:
+// `reps`, fewer when reps runs would exceed `budgetMs`: at least 3 while 3
+// runs take at most twice the budget, else 1; 0 (report the warm-up run
+// itself) when one run takes more than twice the budget.
+std::size_t repsFor(double warmupMs, std::size_t reps, double budgetMs);
+
+// max |a_i − b_i|; -1 when the sizes differ (nothing to compare).
+double maxAbsDiff(const std::vector<float>& a, const std::vector<float>& b);
+
+// A scene uploaded once, with a renderer whose compute passes the editors
+// made on it drive (the benchmark never rasterises: the target is tiny).
 struct SceneRig {
   scene::Scene scene;
   std::unique_ptr<render::Renderer> renderer;
-  std::vector<mesh::Topology> topologies;  // per instance
   SceneRig(gpu::Context& context, scene::Scene s);
   std::size_t vertexCount() const;  // glTF vertices of every instance
 };
 
-// The fields a stroke of `stroke` at its frame reads, after running the
-// renderer's compute passes at that frame. `offsets`: the keyframe offsets
-// before the stroke ([vertex][columns]), or null for none yet.
-struct PosedFields {
-  scene::Pose pose;
-  std::size_t instance = 0;
-  StrokeFields fields;
+// Milliseconds per phase, as session::StrokeRecord splits a stroke.
+struct PhaseMs {
+  double pose = 0.0, footprint = 0.0, constraints = 0.0, solve = 0.0, evaluation = 0.0,
+         smoothing = 0.0, transfer = 0.0, total = 0.0;
 };
-PosedFields poseFields(SceneRig& rig, const session::Shot& shot, const edit::Stroke& stroke,
-                       std::size_t instance, const float* offsets, std::size_t columns,
-                       std::size_t column);
 
-// Resolves a stroke's samples as Editor::resolveSamples does (vertex and
-// triangle samples on the target or only instance, screen rays and world
-// points snapped to the nearest surface) at the pose in `rig`'s renderer.
-// Returns the instance and the geometry (radius and band in scene units).
-struct Resolved {
-  std::size_t instance = 0;
-  StrokeGeometry geometry;
-};
-Resolved resolveStroke(SceneRig& rig, const session::Shot& shot, const edit::Stroke& stroke);
-
-// One editor session over `log` (fresh Editor): strokes 0 .. timed−1 are
-// applied untimed, then timed .. timed+extra; their records are returned.
-// With keep, the keyframe offsets of the timed stroke's instance at its
-// frame are read before and after.
-struct EditorRun {
-  session::StrokeRecord stroke;                // the timed stroke
-  std::optional<session::StrokeRecord> extra;  // the stroke after it (smoothing), if any
-  std::vector<float> before, after;            // [vertex][columns] with keep
-  std::size_t columns = 1, column = 0;
-};
-EditorRun runEditor(gpu::Context& context, SceneRig& rig, const session::Shot& shot,
-                    std::size_t timed, std::size_t extra, bool cpuReference, bool keep);
-
-// A printed table row / CSV row of one measured variant.
+// A printed table row / CSV row of one measured variant. Sizes and fidelity
+// are the editor's StrokeRecord of the measured stroke; -1: not measured.
 struct Row {
-  std::string section, caseName, variant, path;  // path: editor | pieces | loop
-  std::size_t meshVertices = 0, dVertices = 0, cVertices = 0, extracted = 0, centres = 0,
-              refinePasses = 0, reps = 0;
-  PhaseMs ms;
-  double poseMs = 0.0;
+  std::string section, caseName, variant, path;  // path: editor | loop | gpu
+  std::size_t meshVertices = 0, dVertices = 0, cVertices = 0;
+  std::size_t extracted = 0;  // constraint points extracted (before thinning and refinement)
+  std::size_t solved = 0;     // constraint points of the last solve
+  std::size_t centres = 0, refinePasses = 0, reps = 0;
+  PhaseMs ms;  // medians
   double residual = -1.0, fracCOk = -1.0, regionError = -1.0, maxDeltaO = -1.0;
   std::string method;
 };
@@ -87,11 +61,5 @@ class CsvWriter {
  private:
   std::ofstream out_;
 };
-
-// Repetition count for a measurement whose warm-up run took `warmupMs`:
-// `reps`, fewer when reps runs would exceed `budgetMs`: at least 3 while 3
-// runs take at most twice the budget, else 1; 0 (report the warm-up run
-// itself) when one run takes more than twice the budget.
-std::size_t repsFor(double warmupMs, std::size_t reps, double budgetMs);
 
 }  // namespace locshade::bench
