@@ -3,7 +3,7 @@ add_executable(locshade-bench-strokes
   stroke_bench.cpp
   bench_common.cpp
   bench_editor.cpp
-  bench_pipeline.cpp
+  bench_eval.cpp
   bench_loop.cpp
   bench_meshes.cpp
   bench_plot.cpp)

@@ -3,7 +3,7 @@
 #include <thread>
 #include <vector>
 
-#include "bench_pipeline.h"
+#include "bench_eval.h"
 
 namespace locshade::bench {
 

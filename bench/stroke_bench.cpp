@@ -24,8 +24,8 @@
 
 #include "bench_common.h"
 #include "bench_editor.h"
+#include "bench_eval.h"
 #include "bench_meshes.h"
-#include "bench_pipeline.h"
 #include "bench_plot.h"
 #include "edit/stroke_log.h"
 #include "error.h"

@@ -1,4 +1,4 @@
-#include "bench_pipeline.h"
+#include "bench_eval.h"
 
 #include "shaders/layout.h"
 #include "shaders/rbf_eval_ssbo_comp.h"
