@@ -180,14 +180,6 @@ std::vector<edit::Sample> meridianSamples(double radius, double aspect, double t
   return out;
 }
 
-struct SphereRig {
-  SceneRig rig;
-  std::size_t n = 0;  // glTF vertices
-  SphereRig(gpu::Context& context, scene::Scene s) : rig(context, std::move(s)) {
-    n = rig.vertexCount();
-  }
-};
-
 struct Placement {
   std::vector<edit::Sample> samples;
   double radius = 0.0;  // = band
@@ -203,8 +195,8 @@ struct Placement {
 // |D| and the points extracted.
 class StrokeSizer {
  public:
-  StrokeSizer(gpu::Context& context, SphereRig& sr)
-      : trials_(context, sr.rig, sphereLog(), 0, 0, thinned(thinFarthestTo(32))) {}
+  StrokeSizer(gpu::Context& context, SceneRig& sphere)
+      : trials_(context, sphere, sphereLog(), 0, 0, thinned(thinFarthestTo(32))) {}
   // Welded vertices of the sphere per unit area.
   double density() {
     return double(trials_.editor().topology(0).weldedCount()) / (4.0 * std::acos(-1.0));
@@ -282,14 +274,14 @@ struct SyntheticStroke {
 };
 
 StrokeCase syntheticCase(const std::string& section, const std::string& caseName,
-                         const std::string& variant, SphereRig& sr, const SyntheticStroke& st,
+                         const std::string& variant, SceneRig& sphere, const SyntheticStroke& st,
                          std::optional<bool> refine = {},
                          const session::EditorSettings& settings = {}) {
   StrokeCase c;
   c.section = section;
   c.caseName = caseName;
   c.variant = variant;
-  c.rig = &sr.rig;
+  c.rig = &sphere;
   c.log = st.log(1.0, refine);
   c.timed = 1;
   c.settings = settings;
@@ -517,11 +509,11 @@ void sectionLoop(gpu::Context& context, GpuEvaluator& gpu, const Settings& s, Re
   }
 }
 
-void sectionTable1(gpu::Context& context, SphereRig& sr, const std::string& mesh,
+void sectionTable1(gpu::Context& context, SceneRig& sphere, const std::string& mesh,
                    const std::vector<SyntheticStroke>& strokes, const Settings& s,
                    Results& results) {
-  printHeader("Table 1 sizes, light brush, end to end (" + mesh + ", N = " + std::to_string(sr.n) +
-              " glTF vertices); targets 1 / 2 / 5 ms");
+  printHeader("Table 1 sizes, light brush, end to end (" + mesh + ", N = " +
+              std::to_string(sphere.vertexCount()) + " glTF vertices); targets 1 / 2 / 5 ms");
   printRowHeader();
   const double targets[] = {1.0, 2.0, 5.0};
   std::vector<std::string> summary;
@@ -543,7 +535,7 @@ void sectionTable1(gpu::Context& context, SphereRig& sr, const std::string& mesh
     std::map<std::string, Row> rows;
     for (const Variant& v : variants) {
       const Row row = measure(context,
-                              syntheticCase("table1", mesh + "/" + st.name, v.name, sr, st,
+                              syntheticCase("table1", mesh + "/" + st.name, v.name, sphere, st,
                                             v.refine, v.settings),
                               s.reps, s.budgetMs)
                           .row;
@@ -570,8 +562,8 @@ void sectionTable1(gpu::Context& context, SphereRig& sr, const std::string& mesh
   for (const std::string& line : summary) std::printf("%s\n", line.c_str());
 }
 
-void sectionFull(gpu::Context& context, SphereRig& sr, const SyntheticStroke& st, const Settings& s,
-                 Results& results) {
+void sectionFull(gpu::Context& context, SceneRig& sphere, const SyntheticStroke& st,
+                 const Settings& s, Results& results) {
   printHeader(
       "Full-fidelity stroke (|D| ~ 22k, l ~ 2,900): target <= 50 ms, residual <= 1e-3, "
       "region error within 0.005 of the dense solve");
@@ -586,14 +578,14 @@ void sectionFull(gpu::Context& context, SphereRig& sr, const SyntheticStroke& st
     // the dense solve of every point first: the others' max |Δo| is against it
     const Measured dense = measure(
         context,
-        syntheticCase("full", st.name, "dense-null-space" + suffix, sr, st, r, denseAlways()),
+        syntheticCase("full", st.name, "dense-null-space" + suffix, sphere, st, r, denseAlways()),
         s.reps, s.budgetMs, true);
     results.add(dense.row);
     const std::pair<std::string, session::EditorSettings> variants[] = {
         {refine ? "default" : "refine-off", {}},  // greedy 1e-3 above 256 points
         {"greedy-1e-4" + suffix, greedyAlways(1e-4)}};
     for (const auto& [name, settings] : variants) {
-      Measured m = measure(context, syntheticCase("full", st.name, name, sr, st, r, settings),
+      Measured m = measure(context, syntheticCase("full", st.name, name, sphere, st, r, settings),
                            s.reps, s.budgetMs, true);
       m.row.maxDeltaO = maxAbsDiff(m.offsets, dense.offsets);
       results.add(m.row);
@@ -628,23 +620,23 @@ void sectionScaling(gpu::Context& context, const Settings& s, Results& results) 
     const scene::Scene baseScene = sphereScene(fl.base);
     SyntheticStroke st;
     {
-      SphereRig base(context, baseScene);
+      SceneRig base(context, baseScene);
       StrokeSizer sizer(context, base);
       st.placement = placeStroke(sizer, fl.d, 2.0, kStrokeTerm);
     }
-    std::vector<std::unique_ptr<SphereRig>> rigs;
+    std::vector<std::unique_ptr<SceneRig>> rigs;
     for (std::size_t n : ns)
       if (n >= fl.base)
-        rigs.push_back(std::make_unique<SphereRig>(
+        rigs.push_back(std::make_unique<SceneRig>(
             context, padScene(baseScene, n, glm::vec3(0.0f, 0.0f, 10.0f))));
     for (const std::string& v : variants) {
       if (v == "default" && !defaultFits(fl.d)) continue;
       std::vector<StrokeCase> cases;
       for (const auto& rig : rigs)
-        cases.push_back(syntheticCase(
-            "scaling",
-            "D" + std::to_string(fl.d / 1000) + "k/N" + std::to_string(rig->n / 1000) + "k", v,
-            *rig, st, refineOf(v)));
+        cases.push_back(syntheticCase("scaling",
+                                      "D" + std::to_string(fl.d / 1000) + "k/N" +
+                                          std::to_string(rig->vertexCount() / 1000) + "k",
+                                      v, *rig, st, refineOf(v)));
       const std::vector<Row> rows = measureInterleaved(context, cases, s.reps, s.budgetMs);
       std::size_t i = 0;
       for (std::size_t n : ns) {
@@ -683,26 +675,28 @@ void sectionScaling(gpu::Context& context, const Settings& s, Results& results) 
   printHeader("Scaling in |D|: strokes on a sphere of N = " + std::to_string(bigN) +
               " vertices, editor end to end");
   printRowHeader();
-  SphereRig sr(context, sphereScene(bigN));
-  std::vector<SyntheticStroke> strokes;
+  SceneRig sphere(context, sphereScene(bigN));
+  const std::size_t n = sphere.vertexCount();
+  std::vector<std::pair<std::size_t, SyntheticStroke>> strokes;  // (nominal |D|, stroke)
   {
-    StrokeSizer sizer(context, sr);
+    StrokeSizer sizer(context, sphere);
     for (std::size_t d :
          {std::size_t{2'000}, std::size_t{8'000}, std::size_t{32'000}, std::size_t{128'000}}) {
-      if (double(d) > 0.35 * double(sr.n)) continue;
+      if (double(d) > 0.35 * double(n)) continue;
       SyntheticStroke st;
-      st.name = "N" + std::to_string(sr.n / 1000) + "k/D" + std::to_string(d / 1000) + "k";
+      st.name = "N" + std::to_string(n / 1000) + "k/D" + std::to_string(d / 1000) + "k";
       st.placement = placeStroke(sizer, d, 2.0, kStrokeTerm);
-      strokes.push_back(std::move(st));
+      strokes.emplace_back(d, std::move(st));
     }
   }
   std::vector<Row> refineOff;
-  for (const SyntheticStroke& st : strokes) {
+  for (const auto& [d, st] : strokes) {
     for (const std::string& v : variants) {
-      if (v == "default" && !defaultFits(st.placement.dVertices)) continue;
-      const Row row = measure(context, syntheticCase("scaling", st.name, v, sr, st, refineOf(v)),
-                              s.reps, s.budgetMs)
-                          .row;
+      if (v == "default" && !defaultFits(d)) continue;
+      const Row row =
+          measure(context, syntheticCase("scaling", st.name, v, sphere, st, refineOf(v)), s.reps,
+                  s.budgetMs)
+              .row;
       results.add(row);
       if (v == "refine-off") refineOff.push_back(row);
     }
@@ -764,7 +758,7 @@ std::vector<SweepStroke> sampleStrokes(std::vector<std::unique_ptr<SceneRig>>& r
   return out;
 }
 
-void sectionVariants(gpu::Context& context, SphereRig* sphere,
+void sectionVariants(gpu::Context& context, SceneRig* sphere,
                      const std::vector<SyntheticStroke>& table1, const Settings& s,
                      Results& results) {
   printHeader(
@@ -778,7 +772,7 @@ void sectionVariants(gpu::Context& context, SphereRig* sphere,
     if (st.placement.dVertices > 10'000) continue;
     SweepStroke sw;
     sw.name = "sphere/" + st.name;
-    sw.rig = &sphere->rig;
+    sw.rig = sphere;
     sw.timed = 1;
     sw.table1L = st.table1L;
     sw.logFor = [&st](double band, std::optional<bool> refine, int smooth) {
@@ -854,11 +848,11 @@ int run(const Settings& s) {
   }
 
   const bool needTable1 = wants(s, "table1") || wants(s, "full") || wants(s, "variants");
-  std::unique_ptr<SphereRig> sphere;
+  std::unique_ptr<SceneRig> sphere;
   std::vector<SyntheticStroke> table1;
   SyntheticStroke full;
   if (needTable1) {
-    sphere = std::make_unique<SphereRig>(context, sphereScene(s.table1Vertices));
+    sphere = std::make_unique<SceneRig>(context, sphereScene(s.table1Vertices));
     StrokeSizer sizer(context, *sphere);
     const std::pair<std::size_t, std::size_t> sizes[] = {{2011, 68}, {8001, 114}, {31921, 311}};
     for (const auto& [d, l] : sizes) {
