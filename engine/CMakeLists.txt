@@ -4,6 +4,13 @@
 locshade_module(scene DEPS glm::glm TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json stb)
 locshade_module(mesh DEPS locshade_scene)
 locshade_module(edit DEPS locshade_mesh Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
+# The dense kernels of the RBF solve (GEMM, TRSM in the greedy Cholesky) from
+# Debian's OpenBLAS, which picks AVX2 / AVX-512 kernels for the CPU at run
+# time (one binary for every x86-64 machine); Eigen alone is built for
+# baseline SSE2. Only edit/ uses Eigen, so the define stays private to it.
+find_library(LOCSHADE_OPENBLAS openblas REQUIRED)
+target_compile_definitions(locshade_edit PRIVATE EIGEN_USE_BLAS LOCSHADE_OPENBLAS)
+target_link_libraries(locshade_edit PUBLIC ${LOCSHADE_OPENBLAS})
 # The fp64 RBF sums: sqrt without errno, so the compiler vectorises them.
 set_source_files_properties(edit/rbf_sum.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 locshade_module(gpu DEPS Vulkan::Vulkan glm::glm locshade_shaders)

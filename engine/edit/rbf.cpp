@@ -14,10 +14,29 @@
 #include "edit/rbf_sum.h"
 #include "error.h"
 
+#ifdef LOCSHADE_OPENBLAS
+extern "C" void openblas_set_num_threads(int threads);
+#endif
+
 namespace locshade::edit {
 namespace {
 
 using Eigen::Index;
+
+// OpenBLAS on one thread: a stroke's matrices (a few hundred rows per
+// greedy round) are too small for its thread pool, whose idle workers spin
+// in sched_yield; on this 2-core machine two threads measured slower than
+// one (full-fidelity stroke solve, medians: 88-141 ms against 78-83 ms, under
+// load) and they would compete with the replay's image writers.
+void singleThreadedBlas() {
+#ifdef LOCSHADE_OPENBLAS
+  static const bool once = [] {
+    openblas_set_num_threads(1);
+    return true;
+  }();
+  (void)once;
+#endif
+}
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
@@ -591,6 +610,7 @@ class IncrementalFit {
 
 RbfFit solveRbf(std::span<const glm::dvec3> points, std::span<const double> values,
                 const RbfOptions& options) {
+  singleThreadedBlas();
   const Prepared p = prepare(points, values, options);
   RbfFit fit =
       assemble(points, p.frame, p.constraints, fitNormalised(p.constraints, options), options);
@@ -731,6 +751,7 @@ struct RbfGreedySolver::State {
 RbfGreedySolver::RbfGreedySolver(std::span<const glm::dvec3> points, std::span<const double> values,
                                  double tolerance, const RbfGreedyOptions& options)
     : state_(std::make_unique<State>()) {
+  singleThreadedBlas();
   if (!(tolerance >= 0.0) || !std::isfinite(tolerance))
     throw Error("rbf: greedy tolerance must be finite and >= 0 (got " + num(tolerance) + ")");
   if (!(options.growth > 0.0) || !std::isfinite(options.growth) || !(options.denseFraction >= 0.0))
