@@ -701,6 +701,48 @@ std::vector<std::size_t> worstPoints(const std::vector<double>& r, const Prepare
   return out;
 }
 
+// Distances² (normalised units) from every constraint to its nearest centre,
+// kept as centres are added.
+struct NearestCentre {
+  std::vector<double> d2;
+  void add(const Constraints& c, std::size_t centre) {
+    const glm::dvec3 x = c.u[centre];
+    for (std::size_t i = 0; i < d2.size(); ++i) {
+      const glm::dvec3 d = c.u[i] - x;
+      d2[i] = std::min(d2[i], glm::dot(d, d));
+    }
+  }
+  void grow(const Constraints& c, std::span<const std::size_t> centres) {
+    while (d2.size() < c.u.size()) d2.push_back(std::numeric_limits<double>::infinity());
+    for (const std::size_t j : centres) add(c, j);
+  }
+};
+
+// Up to `add` points above tolerance not yet in the fit, by farthest-point
+// order among them from the centres (and the points picked before them):
+// worst-first picks cluster where the residual peaks, so neighbouring picks
+// fix the same error twice; spread picks cover the set with fewer centres.
+// Ties by index. `nearest` gains the picks.
+std::vector<std::size_t> spreadPoints(const std::vector<double>& r, const Prepared& p,
+                                      const std::vector<bool>& inFit, double tolerance,
+                                      std::size_t add, NearestCentre& nearest) {
+  std::vector<std::size_t> candidates;
+  for (std::size_t i = 0; i < inFit.size(); ++i)
+    if (!inFit[i] && r[p.constraints.source[i]] > tolerance) candidates.push_back(i);
+  std::vector<std::size_t> out;
+  while (out.size() < add && out.size() < candidates.size()) {
+    std::size_t best = candidates.size();
+    for (std::size_t k = 0; k < candidates.size(); ++k) {
+      const double d = nearest.d2[candidates[k]];
+      if (d > 0.0 && (best == candidates.size() || d > nearest.d2[candidates[best]])) best = k;
+    }
+    if (best == candidates.size()) break;  // the rest coincide with centres
+    out.push_back(candidates[best]);
+    nearest.add(p.constraints, candidates[best]);
+  }
+  return out;
+}
+
 }  // namespace
 
 struct RbfGreedySolver::State {
@@ -711,6 +753,7 @@ struct RbfGreedySolver::State {
   Prepared p;
   std::optional<IncrementalFit> inc;  // empty: the refit path ran (no extension)
   std::vector<bool> inFit;            // per constraint (merged representative)
+  NearestCentre nearest;              // for RbfGreedySelection::Spread
   RbfFit fit;
   int rounds = 0;
 
@@ -730,7 +773,7 @@ struct RbfGreedySolver::State {
       const std::size_t centres = inc->anchors().size() + inc->size();
       const auto grow =
           static_cast<std::size_t>(std::max(32.0, options.growth * static_cast<double>(centres)));
-      batch = worstPoints(r, p, inFit, tolerance, std::min(grow, cap - std::min(cap, centres)));
+      batch = select(r, std::min(grow, cap - std::min(cap, centres)));
       if (batch.empty()) {
         fit.mergedPoints = p.merged;
         fit.residual = maxOf(r);
@@ -740,6 +783,13 @@ struct RbfGreedySolver::State {
       }
       for (std::size_t i : batch) inFit[i] = true;
     }
+  }
+
+  std::vector<std::size_t> select(const std::vector<double>& r, std::size_t add) {
+    if (options.selection == RbfGreedySelection::Worst)
+      return worstPoints(r, p, inFit, tolerance, add);
+    nearest.grow(p.constraints, {});
+    return spreadPoints(r, p, inFit, tolerance, add, nearest);
   }
 
   void refit() {
@@ -778,6 +828,10 @@ RbfGreedySolver::RbfGreedySolver(std::span<const glm::dvec3> points, std::span<c
     if (st.inFit[i] || st.inc->anchors().size() + batch.size() >= cap) continue;
     st.inFit[i] = true;
     batch.push_back(i);
+  }
+  if (options.selection == RbfGreedySelection::Spread) {
+    st.nearest.grow(st.p.constraints, st.inc->anchors());
+    for (const std::size_t i : batch) st.nearest.add(st.p.constraints, i);
   }
   if (!st.run(std::move(batch))) st.refit();
 }
@@ -820,8 +874,7 @@ bool RbfGreedySolver::extend(std::span<const glm::dvec3> points, std::span<const
   const std::size_t centres = st.inc->anchors().size() + st.inc->size();
   const auto grow =
       static_cast<std::size_t>(std::max(32.0, st.options.growth * static_cast<double>(centres)));
-  std::vector<std::size_t> batch =
-      worstPoints(r, st.p, st.inFit, st.tolerance, std::min(grow, cap - std::min(cap, centres)));
+  std::vector<std::size_t> batch = st.select(r, std::min(grow, cap - std::min(cap, centres)));
   for (std::size_t i : batch) st.inFit[i] = true;
   if (batch.empty()) {
     st.fit.residual = maxOf(r);

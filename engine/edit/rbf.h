@@ -114,16 +114,26 @@ RbfFit solveRbf(std::span<const glm::dvec3> points, std::span<const double> valu
                 RbfSolver solver, double regularisation = 0.0);
 
 // Greedy centre selection (Carr et al. 2001): fit a farthest-point sample of
-// the points, evaluate the residual at every point, add the worst points
-// whose residual exceeds the tolerance, and repeat until every residual is at
-// most `tolerance` (absolute, in the units of the values) or the centre cap is
-// reached. When a round would take more than denseFraction of the points, it
-// fits them all at once instead (a dense solve is then cheaper than more
-// rounds), which bounds the greedy path at about 1.3× the dense solve.
-// φ = r converges slowly: at tolerance 1e-4 a smooth offset sampled densely
-// along boundary curves still needs most of a few thousand points; at 1e-3
-// far fewer. The result reports its residual over all points; compare it with
-// the tolerance to see whether the cap stopped it.
+// the points, evaluate the residual at every point, add points whose
+// residual exceeds the tolerance (RbfGreedyOptions::selection), and repeat until every residual is
+// at most `tolerance` (absolute, in the units of the values) or the centre cap is reached. When a
+// round would take more than denseFraction of the points, it fits them all at once instead (a dense
+// solve is then cheaper than more rounds), which bounds the greedy path at about 1.3× the dense
+// solve. φ = r converges slowly: at tolerance 1e-4 a smooth offset sampled densely along boundary
+// curves still needs most of a few thousand points; at 1e-3 far fewer. The result reports its
+// residual over all points; compare it with the tolerance to see whether the cap stopped it. Which
+// points above tolerance a greedy round adds as centres. Spread is the default: worst-first picks
+// cluster where the residual peaks and fix the same error several times over; measured
+// (drivers/refine_driver
+// --solve-only, tolerance 1e-3, CPU ms): full-fidelity stroke 780 -> 417
+// centres, 21.6 -> 10.5 ms; a broad stroke on a 50k-vertex bust 2,031 ->
+// 1,577 centres, 182 -> 103 ms; a 120-radii thin band 5,857 -> 3,155
+// centres; the 32k Table 1 stroke 366 -> 325 centres.
+enum class RbfGreedySelection {
+  Worst,   // the largest residuals first (Carr et al. 2001)
+  Spread,  // farthest first from the centres, among the points above tolerance
+};
+
 struct RbfGreedyOptions {
   RbfOptions fit;                    // how each subset is fitted
   std::size_t initialCentres = 256;  // size of the first farthest-point sample
@@ -135,6 +145,8 @@ struct RbfGreedyOptions {
   // false, or a factorisation that fails, refits every round instead (the
   // orthogonal null-space method, with the dense switch above).
   bool incremental = true;
+  // Incremental path only (the refit path takes the worst points).
+  RbfGreedySelection selection = RbfGreedySelection::Spread;
 };
 inline constexpr double kDefaultRbfTolerance = 1e-4;
 RbfFit solveRbfGreedy(std::span<const glm::dvec3> points, std::span<const double> values,
