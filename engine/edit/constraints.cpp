@@ -62,11 +62,13 @@ struct Candidate {
   ConstraintPoint point;
 };
 
-// One edge (a in D, b its neighbour; a < b when both are in D): appends its
-// Boundary, KeepOuter and KeepShade points.
-void edgeConstraints(const Footprint& fp, const Reader& r, std::uint32_t a, std::uint32_t b,
-                     double threshold, BoundaryBrush brush, std::vector<Candidate>& out) {
-  const std::uint32_t la = fp.localIndex(a), lb = fp.localIndex(b);
+// One edge (a in D at local index la, b its neighbour at local index lb or
+// kNotInD; a < b when both are in D): appends its Boundary, KeepOuter and
+// KeepShade points. The caller looks lb up once (the map lookups were most
+// of the extraction's time).
+void edgeConstraints(const Footprint& fp, const Reader& r, std::uint32_t a, std::uint32_t la,
+                     std::uint32_t b, std::uint32_t lb, double threshold, BoundaryBrush brush,
+                     std::vector<Candidate>& out) {
   const bool bInD = lb != Footprint::kNotInD;
   const bool aInC = fp.inC[la] != 0, bInC = bInD && fp.inC[lb] != 0;
   const double da = fp.distance[la];
@@ -188,10 +190,12 @@ std::vector<ConstraintPoint> extractConstraints(const Footprint& footprint,
   const Reader reader{topology, positions, term, offset};
   std::vector<Candidate> candidates;
   // every edge touching D once: from its end in D, or from its lower end
-  for (const std::uint32_t a : footprint.vertices) {
+  for (std::uint32_t la = 0; la < footprint.size(); ++la) {
+    const std::uint32_t a = footprint.vertices[la];
     for (const std::uint32_t b : topology.neighbours(a)) {
-      if (b < a && footprint.localIndex(b) != Footprint::kNotInD) continue;
-      edgeConstraints(footprint, reader, a, b, threshold, brush, candidates);
+      const std::uint32_t lb = footprint.localIndex(b);
+      if (b < a && lb != Footprint::kNotInD) continue;
+      edgeConstraints(footprint, reader, a, la, b, lb, threshold, brush, candidates);
     }
   }
   std::stable_sort(candidates.begin(), candidates.end(),

@@ -76,20 +76,30 @@ Footprint computeFootprint(const mesh::Topology& topology, const PositionField& 
   Footprint fp;
   fp.radius = radius;
   fp.reach = reach;
-  fp.outside = grow(topology, positions, centreline, seedWelded, reach);
+  const std::unordered_map<std::uint32_t, double> examined =
+      grow(topology, positions, centreline, seedWelded, reach);
 
-  // Split off the members, in ascending welded order (deterministic).
+  // Split off the members, in ascending welded order (deterministic); the
+  // rest (a ring, far fewer) go to a fresh map instead of being erased from
+  // this one member by member.
   std::vector<std::pair<std::uint32_t, double>> members;
-  for (const auto& [w, d] : fp.outside) {
-    if (d <= reach) members.emplace_back(w, d);
+  members.reserve(examined.size());
+  std::size_t outsideCount = 0;
+  for (const auto& [w, d] : examined) {
+    if (d <= reach)
+      members.emplace_back(w, d);
+    else
+      ++outsideCount;
   }
+  fp.outside.reserve(outsideCount);
+  for (const auto& [w, d] : examined)
+    if (!(d <= reach)) fp.outside.emplace(w, d);
   std::sort(members.begin(), members.end());
   fp.vertices.reserve(members.size());
   fp.distance.reserve(members.size());
   fp.inC.reserve(members.size());
   fp.localOf.reserve(members.size());
   for (const auto& [w, d] : members) {
-    fp.outside.erase(w);
     fp.localOf.emplace(w, static_cast<std::uint32_t>(fp.vertices.size()));
     fp.vertices.push_back(w);
     fp.distance.push_back(d);
