@@ -239,6 +239,34 @@ TEST(LocalRefine, keepPointNextToAWrongVertexIsRelaxed) {
   expectInvariants(k.scene, k.fp, points, f0, c, BoundaryBrush::Light);
 }
 
+TEST(LocalRefine, refinedOffsetsWriteEveryCopyOfEachTarget) {
+  const Case k(BoundaryBrush::Light);
+  const std::vector<double> f0 = firstFit(k.scene, k.fp, k.points, 0.03);
+  const LocalCorrection c = k.correct(f0, BoundaryBrush::Light);
+  const RefinedOffsets w = refinedOffsets(k.fp, k.scene.topology, f0, c);
+  ASSERT_EQ(w.copies.size(), w.values.size());
+  std::size_t n = 0;
+  for (std::size_t t = 0; t < c.targets.size(); ++t) {
+    const std::uint32_t i = c.targets[t];
+    for (const std::uint32_t copy : k.scene.topology.copiesOf(k.fp.vertices[i])) {
+      ASSERT_LT(n, w.copies.size());
+      EXPECT_EQ(w.copies[n], copy) << "entry " << n;
+      EXPECT_EQ(w.values[n], static_cast<float>(f0[i] + c.values[t])) << "entry " << n;
+      ++n;
+    }
+  }
+  EXPECT_EQ(n, w.copies.size());
+  // as stored (fp32), every target still ends in its intended state
+  for (std::size_t t = 0, e = 0; t < c.targets.size(); ++t) {
+    const std::uint32_t i = c.targets[t];
+    const double term = k.scene.term[k.scene.topology.representative[k.fp.vertices[i]]];
+    EXPECT_EQ(term + double(w.values[e]) >= kThreshold,
+              wantLit(k.scene, k.fp, i, BoundaryBrush::Light))
+        << "target " << t;
+    e += k.scene.topology.copiesOf(k.fp.vertices[i]).size();
+  }
+}
+
 TEST(LocalRefine, wendlandIsCompactAndDecreasing) {
   EXPECT_EQ(wendland(0.0), 1.0);
   EXPECT_EQ(wendland(1.0), 0.0);

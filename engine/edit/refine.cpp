@@ -309,6 +309,21 @@ double wendland(double s) {
   return t2 * t2 * (4.0 * s + 1.0);
 }
 
+RefinedOffsets refinedOffsets(const Footprint& footprint, const mesh::Topology& topology,
+                              std::span<const double> firstFit, const LocalCorrection& correction) {
+  assert(firstFit.size() == footprint.size());
+  RefinedOffsets out;
+  for (std::size_t k = 0; k < correction.targets.size(); ++k) {
+    const std::uint32_t i = correction.targets[k];
+    const auto value = static_cast<float>(firstFit[i] + correction.values[k]);
+    for (const std::uint32_t c : topology.copiesOf(footprint.vertices[i])) {
+      out.copies.push_back(c);
+      out.values.push_back(value);
+    }
+  }
+  return out;
+}
+
 double evaluateCorrection(const LocalCorrection& correction, glm::dvec3 x) {
   double g = 0.0;
   for (std::size_t j = 0; j < correction.centres.size(); ++j) {

@@ -112,6 +112,17 @@ LocalCorrection fitLocalCorrection(const Footprint& footprint, const mesh::Topol
                                    std::span<const ConstraintPoint> constraints, double threshold,
                                    BoundaryBrush brush, const LocalRefineOptions& options = {});
 
+// What the editor writes after a correction: the new offset f₀ + g of each
+// target, rounded to fp32 as the keyframe buffer stores it, once per glTF
+// copy of its welded vertex (copies[k] gets values[k]): the entries and
+// values of one scatter pass (shaders/scatter.comp), or of a host write.
+struct RefinedOffsets {
+  std::vector<std::uint32_t> copies;  // glTF vertices
+  std::vector<float> values;
+};
+RefinedOffsets refinedOffsets(const Footprint& footprint, const mesh::Topology& topology,
+                              std::span<const double> firstFit, const LocalCorrection& correction);
+
 // ψ(s) of the correction (s = r / ρ ≥ 0).
 double wendland(double s);
 // g(x) in fp64, x in world units: the reference for a GPU evaluation.
