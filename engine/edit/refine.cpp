@@ -40,15 +40,16 @@ class PointGrid {
   template <class F>
   void near(glm::dvec3 x, F&& f) const {
     const glm::ivec3 c = cellOf(x);
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          const glm::ivec3 n = c + glm::ivec3(dx, dy, dz);
-          if (n.x < 0 || n.y < 0 || n.z < 0) continue;
-          const std::uint64_t k = key(n);
-          auto it = std::lower_bound(entries_.begin(), entries_.end(), Entry{k, 0});
-          for (; it != entries_.end() && it->key == k; ++it) f(it->index);
-        }
+    // x is the key's lowest field: the three cells along x are one key range
+    const int x0 = std::max(c.x - 1, 0);
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dz = -1; dz <= 1; ++dz) {
+        const glm::ivec3 n(x0, c.y + dy, c.z + dz);
+        if (n.y < 0 || n.z < 0) continue;
+        const std::uint64_t first = key(n), last = key(glm::ivec3(c.x + 1, n.y, n.z));
+        auto it = std::lower_bound(entries_.begin(), entries_.end(), Entry{first, 0});
+        for (; it != entries_.end() && it->key <= last; ++it) f(it->index);
+      }
   }
 
  private:

@@ -72,7 +72,7 @@ inline constexpr double kPinGap = 0.15;
 struct LocalRefineOptions {
   double margin = kRefineMargin;    // term units past the threshold at vertex sites
   double support = kRefineSupport;  // ρ in median edge lengths
-  std::size_t maxRounds = 16;       // each round only grows the site set; measured 2-4
+  std::size_t maxRounds = 16;       // each round only grows the site set; measured 1-5
   // A vertex that g moves and leaves closer than this to the threshold
   // becomes a site (at least kStateGuard).
   double protect = kStateGuard;
