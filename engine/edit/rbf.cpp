@@ -14,10 +14,29 @@
 #include "edit/rbf_sum.h"
 #include "error.h"
 
+#ifdef LOCSHADE_OPENBLAS
+extern "C" void openblas_set_num_threads(int threads);
+#endif
+
 namespace locshade::edit {
 namespace {
 
 using Eigen::Index;
+
+// OpenBLAS on one thread: a stroke's matrices (a few hundred rows per
+// greedy round) are too small for its thread pool, whose idle workers spin
+// in sched_yield; on this 2-core machine two threads measured slower than
+// one (full-fidelity stroke solve, medians: 88-141 ms against 78-83 ms, under
+// load) and they would compete with the replay's image writers.
+void singleThreadedBlas() {
+#ifdef LOCSHADE_OPENBLAS
+  static const bool once = [] {
+    openblas_set_num_threads(1);
+    return true;
+  }();
+  (void)once;
+#endif
+}
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
@@ -591,6 +610,7 @@ class IncrementalFit {
 
 RbfFit solveRbf(std::span<const glm::dvec3> points, std::span<const double> values,
                 const RbfOptions& options) {
+  singleThreadedBlas();
   const Prepared p = prepare(points, values, options);
   RbfFit fit =
       assemble(points, p.frame, p.constraints, fitNormalised(p.constraints, options), options);
@@ -681,6 +701,48 @@ std::vector<std::size_t> worstPoints(const std::vector<double>& r, const Prepare
   return out;
 }
 
+// Distances² (normalised units) from every constraint to its nearest centre,
+// kept as centres are added.
+struct NearestCentre {
+  std::vector<double> d2;
+  void add(const Constraints& c, std::size_t centre) {
+    const glm::dvec3 x = c.u[centre];
+    for (std::size_t i = 0; i < d2.size(); ++i) {
+      const glm::dvec3 d = c.u[i] - x;
+      d2[i] = std::min(d2[i], glm::dot(d, d));
+    }
+  }
+  void grow(const Constraints& c, std::span<const std::size_t> centres) {
+    while (d2.size() < c.u.size()) d2.push_back(std::numeric_limits<double>::infinity());
+    for (const std::size_t j : centres) add(c, j);
+  }
+};
+
+// Up to `add` points above tolerance not yet in the fit, by farthest-point
+// order among them from the centres (and the points picked before them):
+// worst-first picks cluster where the residual peaks, so neighbouring picks
+// fix the same error twice; spread picks cover the set with fewer centres.
+// Ties by index. `nearest` gains the picks.
+std::vector<std::size_t> spreadPoints(const std::vector<double>& r, const Prepared& p,
+                                      const std::vector<bool>& inFit, double tolerance,
+                                      std::size_t add, NearestCentre& nearest) {
+  std::vector<std::size_t> candidates;
+  for (std::size_t i = 0; i < inFit.size(); ++i)
+    if (!inFit[i] && r[p.constraints.source[i]] > tolerance) candidates.push_back(i);
+  std::vector<std::size_t> out;
+  while (out.size() < add && out.size() < candidates.size()) {
+    std::size_t best = candidates.size();
+    for (std::size_t k = 0; k < candidates.size(); ++k) {
+      const double d = nearest.d2[candidates[k]];
+      if (d > 0.0 && (best == candidates.size() || d > nearest.d2[candidates[best]])) best = k;
+    }
+    if (best == candidates.size()) break;  // the rest coincide with centres
+    out.push_back(candidates[best]);
+    nearest.add(p.constraints, candidates[best]);
+  }
+  return out;
+}
+
 }  // namespace
 
 struct RbfGreedySolver::State {
@@ -691,6 +753,7 @@ struct RbfGreedySolver::State {
   Prepared p;
   std::optional<IncrementalFit> inc;  // empty: the refit path ran (no extension)
   std::vector<bool> inFit;            // per constraint (merged representative)
+  NearestCentre nearest;              // for RbfGreedySelection::Spread
   RbfFit fit;
   int rounds = 0;
 
@@ -710,7 +773,7 @@ struct RbfGreedySolver::State {
       const std::size_t centres = inc->anchors().size() + inc->size();
       const auto grow =
           static_cast<std::size_t>(std::max(32.0, options.growth * static_cast<double>(centres)));
-      batch = worstPoints(r, p, inFit, tolerance, std::min(grow, cap - std::min(cap, centres)));
+      batch = select(r, std::min(grow, cap - std::min(cap, centres)));
       if (batch.empty()) {
         fit.mergedPoints = p.merged;
         fit.residual = maxOf(r);
@@ -722,6 +785,13 @@ struct RbfGreedySolver::State {
     }
   }
 
+  std::vector<std::size_t> select(const std::vector<double>& r, std::size_t add) {
+    if (options.selection == RbfGreedySelection::Worst)
+      return worstPoints(r, p, inFit, tolerance, add);
+    nearest.grow(p.constraints, {});
+    return spreadPoints(r, p, inFit, tolerance, add, nearest);
+  }
+
   void refit() {
     inc.reset();
     fit = greedyRefit(points, values, tolerance, options, p);
@@ -731,6 +801,7 @@ struct RbfGreedySolver::State {
 RbfGreedySolver::RbfGreedySolver(std::span<const glm::dvec3> points, std::span<const double> values,
                                  double tolerance, const RbfGreedyOptions& options)
     : state_(std::make_unique<State>()) {
+  singleThreadedBlas();
   if (!(tolerance >= 0.0) || !std::isfinite(tolerance))
     throw Error("rbf: greedy tolerance must be finite and >= 0 (got " + num(tolerance) + ")");
   if (!(options.growth > 0.0) || !std::isfinite(options.growth) || !(options.denseFraction >= 0.0))
@@ -757,6 +828,10 @@ RbfGreedySolver::RbfGreedySolver(std::span<const glm::dvec3> points, std::span<c
     if (st.inFit[i] || st.inc->anchors().size() + batch.size() >= cap) continue;
     st.inFit[i] = true;
     batch.push_back(i);
+  }
+  if (options.selection == RbfGreedySelection::Spread) {
+    st.nearest.grow(st.p.constraints, st.inc->anchors());
+    for (const std::size_t i : batch) st.nearest.add(st.p.constraints, i);
   }
   if (!st.run(std::move(batch))) st.refit();
 }
@@ -799,8 +874,7 @@ bool RbfGreedySolver::extend(std::span<const glm::dvec3> points, std::span<const
   const std::size_t centres = st.inc->anchors().size() + st.inc->size();
   const auto grow =
       static_cast<std::size_t>(std::max(32.0, st.options.growth * static_cast<double>(centres)));
-  std::vector<std::size_t> batch =
-      worstPoints(r, st.p, st.inFit, st.tolerance, std::min(grow, cap - std::min(cap, centres)));
+  std::vector<std::size_t> batch = st.select(r, std::min(grow, cap - std::min(cap, centres)));
   for (std::size_t i : batch) st.inFit[i] = true;
   if (batch.empty()) {
     st.fit.residual = maxOf(r);
