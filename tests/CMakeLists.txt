@@ -13,7 +13,9 @@ foreach(src ${test_sources})
   string(REGEX MATCH "^[a-z]+" module ${name})
   add_executable(${name} ${src})
   # GPU-level suites compare against images on disk: they get the whole engine.
-  if(module MATCHES "^(render|replay|session|gpu)$")
+  # cli_*: the command line run as a user runs it (a real binary, which takes
+  # no validation setting: one mode is enough).
+  if(module MATCHES "^(render|replay|session|gpu|cli)$")
     target_link_libraries(${name} PRIVATE locshade_engine locshade_testing)
     # CLI tests run the real binary.
     add_dependencies(${name} locshade-replay)

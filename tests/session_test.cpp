@@ -254,9 +254,13 @@ TEST_F(SessionTest, RefusedStrokesChangeNothing) {
       {"no constraint",
        R"({"frame":0,"brush":"dark","radius":0.007,"band":0.004,"samples":[{"screen":[0.40,0.37]}]})",
        "strokes[2].samples"},
-      {"no constraint on a new keyframe and column",
-       R"({"frame":7,"brush":"light","light":1,"radius":0.6,"band":0.1,"samples":[{"screen":[0.5,0.4]}]})",
+      // frame 7 blends keyframes 0 and 10, whose (0, diffuse) column both hold stroke 0
+      {"no constraint on a new keyframe",
+       R"({"frame":7,"brush":"dark","radius":0.007,"band":0.004,"samples":[{"screen":[0.40,0.37]}]})",
        "strokes[2].samples"},
+      {"the whole surface painted, on a new keyframe and column",
+       R"({"frame":7,"brush":"light","light":1,"radius":0.6,"band":0.1,"samples":[{"screen":[0.5,0.4]}]})",
+       "strokes[2].radius"},
   };
   for (const Refusal& r : refusals) {
     const edit::Stroke stroke = parse(r.stroke);
@@ -397,10 +401,10 @@ TEST_F(SessionTest, WrittenLogReplaysToTheSessionsFrames) {
   EXPECT_EQ(written.strokes.size(), mixed.strokes.size() - 1);
   std::ofstream(dir / "written.json") << text;
 
-  const std::string command = std::string(LOCSHADE_REPLAY_BINARY) + " " +
-                              (dir / "written.json").string() + " " +
-                              testing::asset("LeePerrySmith/LeePerrySmith.glb").string() +
-                              " --frames 0-10:5 --size 128x72 -q -o " + (dir / "out").string();
+  const std::string command =
+      std::string(LOCSHADE_REPLAY_BINARY) + " " + (dir / "written.json").string() + " " +
+      testing::asset("LeePerrySmith/LeePerrySmith.glb").string() +
+      " --frames 0-10:5 --size 128x72 --background transparent -q -o " + (dir / "out").string();
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
   for (int frame : {0, 5, 10}) {
     const render::FrameImage mine = s.render(frame);

@@ -5,8 +5,10 @@
 
 namespace locshade::edit {
 
-// Two edits cover one transposition or a missing and a wrong letter
-// ("raduis", "frams"), and few real field names are that close to another.
+// At most two edits (a transposition, or a missing and a wrong letter:
+// "raduis", "frams"), and at most one per three letters of the word, so a
+// short word is not "corrected" into an unrelated one ("jpg" is 2 edits from
+// "png").
 constexpr std::size_t kMaxDistance = 2;
 
 std::size_t editDistance(std::string_view a, std::string_view b) {
@@ -26,8 +28,9 @@ std::size_t editDistance(std::string_view a, std::string_view b) {
 
 std::string closestWord(std::string_view word, std::span<const std::string_view> known) {
   if (word.size() > 64) return {};
+  const std::size_t limit = std::min(kMaxDistance, std::max<std::size_t>(1, word.size() / 3));
   std::string best;
-  std::size_t bestDistance = kMaxDistance + 1;
+  std::size_t bestDistance = limit + 1;
   for (std::string_view name : known) {
     const std::size_t d = editDistance(word, name);
     if (d < bestDistance && d < std::max(word.size(), name.size())) {

@@ -13,9 +13,10 @@ namespace locshade::edit {
 // Levenshtein distance (insertions, deletions, substitutions of one byte).
 std::size_t editDistance(std::string_view a, std::string_view b);
 
-// The known word closest to `word`, if its distance is at most 2 (and less
-// than the word's length, so "x" does not match "y"); the first of equally
-// close ones. Empty when none is close or `word` is longer than 64 bytes.
+// The known word closest to `word`, if its distance is at most 2 and at most
+// one per three letters of `word` (so "x" does not match "y", nor "jpg"
+// "png"); the first of equally close ones. Empty when none is close or
+// `word` is longer than 64 bytes.
 std::string closestWord(std::string_view word, std::span<const std::string_view> known);
 std::string closestWord(std::string_view word, std::initializer_list<std::string_view> known);
 

@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cctype>
+#include <cstdio>
 #include <array>
 #include <cstdint>
 #include <cstring>
@@ -226,7 +228,40 @@ void addEdits(GltfSource& src, BinBuilder& bin, const scene::Scene& scene,
   }
 }
 
+
+// A relative URI for a file name: RFC 3986 unreserved characters as they
+// are, everything else percent-encoded (glTF URIs are URIs).
+std::string uriOf(const std::string& name) {
+  std::string uri;
+  for (const char ch : name) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (std::isalnum(c) || c == '-' || c == '.' || c == '_' || c == '~') {
+      uri += static_cast<char>(c);
+    } else {
+      char escaped[4];
+      std::snprintf(escaped, sizeof escaped, "%%%02X", c);
+      uri += escaped;
+    }
+  }
+  return uri;
+}
+
+void createParent(const fs::path& path) {
+  if (!path.has_parent_path()) return;
+  std::error_code ec;
+  fs::create_directories(path.parent_path(), ec);
+  if (ec)
+    throw Error("--export " + path.string() + ": cannot create its folder: " + ec.message(),
+                Error::Kind::Runtime);
+}
+
 }  // namespace
+
+bool isGltfJsonPath(const fs::path& path) {
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".gltf";
+}
 
 void writeEditedScene(const fs::path& path, const scene::Scene& scene, const session::Shot& shot,
                       const session::OffsetStore& store) {
@@ -242,17 +277,26 @@ void writeEditedScene(const fs::path& path, const scene::Scene& scene, const ses
     addEdits(src, bin, scene, offsets, store.columns().size());
     const bool withBin = hadBuffers || !bin.bytes.empty();
     src.json.erase("buffers");
-    if (withBin) src.json["buffers"] = json::array({{{"byteLength", bin.bytes.size()}}});
-    attachMetadata(src.json, exportMetadata(shot, store, defaultSceneIndex(src.json)));
-    const std::string glb = io::glbBytes(src.json, bin.bytes, withBin, "--export " + path.string());
-    if (path.has_parent_path()) {
-      std::error_code ec;
-      fs::create_directories(path.parent_path(), ec);
-      if (ec)
-        throw Error("--export " + path.string() + ": cannot create its folder: " + ec.message(),
-                    Error::Kind::Runtime);
+    const bool glb = !isGltfJsonPath(path);
+    const fs::path binPath = fs::path(path).replace_extension(".bin");
+    if (withBin) {
+      json buffer = {{"byteLength", bin.bytes.size()}};
+      if (!glb) buffer["uri"] = uriOf(binPath.filename().string());
+      src.json["buffers"] = json::array({std::move(buffer)});
     }
-    io::writeFileAtomically(path, glb);
+    attachMetadata(src.json, exportMetadata(shot, store, defaultSceneIndex(src.json)));
+    createParent(path);
+    if (glb) {
+      io::writeFileAtomically(
+          path, io::glbBytes(src.json, bin.bytes, withBin, "--export " + path.string()));
+    } else {
+      // The buffer first, so a reader that finds the .gltf finds its .bin whole.
+      if (withBin)
+        io::writeFileAtomically(binPath, std::string_view(reinterpret_cast<const char*>(
+                                                              bin.bytes.data()),
+                                                          bin.bytes.size()));
+      io::writeFileAtomically(path, src.json.dump(1) + "\n");
+    }
   } catch (const json::exception& e) {
     throw Error(src.name + ": " + e.what());
   }

@@ -1,6 +1,7 @@
 #include "replay/replay.h"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <set>
@@ -32,6 +33,15 @@ void checkOptions(const ReplayOptions& o) {
   if (o.width == 0 || o.height == 0 || o.width > 16384 || o.height > 16384)
     throw Error("--size: width and height must be 1..16384, got " + std::to_string(o.width) + "x" +
                 std::to_string(o.height));
+  if (o.exportPath) {
+    std::string ext = o.exportPath->extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (ext != ".glb" && ext != ".gltf")
+      throw Error(
+          "--export: expected a path ending in .glb (one binary file) or .gltf (JSON with "
+          "a .bin beside it), got '" +
+          o.exportPath->string() + "'");
+  }
   if (o.format == ImageFormat::Png && o.view == View::BeforeAfter && o.width > 8192)
     throw Error("--size: before-after doubles the width; at most 8192 wide");
 }
@@ -128,16 +138,17 @@ void warn(const ReplayOptions& options, ReplayResult& result, const std::string&
 
 // Stroke frames and requested frames past the last frame at which anything
 // moves: legal (the pose is held), but usually a mistake.
-void warnAboutFrames(const session::Shot& shot, const std::string& logName,
-                     const ReplayOptions& options, ReplayResult& result) {
+void warnAboutFrames(const session::Shot& shot, const edit::StrokeLog& log,
+                     const std::string& logName, const ReplayOptions& options,
+                     ReplayResult& result) {
   const int last = lastMovingFrame(shot);
   const std::string why =
       shot.animation >= 0 ? "the animation has " + std::to_string(shot.frameCount) + " frames at " +
                                 std::to_string(static_cast<int>(shot.fps)) + " fps"
                           : "the scene has no animation";
   const std::string lastText = "the shot's last frame " + std::to_string(last) + " (" + why + ")";
-  for (std::size_t i = 0; i < shot.log->strokes.size(); ++i) {
-    const int frame = shot.log->strokes[i].frame;
+  for (std::size_t i = 0; i < log.strokes.size(); ++i) {
+    const int frame = log.strokes[i].frame;
     if (frame > last)
       warn(options, result,
            logName + ": strokes[" + std::to_string(i) + "].frame: " + std::to_string(frame) +
@@ -279,7 +290,7 @@ ReplayResult runReplay(const ReplayOptions& options) {
   const std::string logName = options.strokes.string();
   for (std::size_t i = 0; i < log.strokes.size(); ++i)
     inFile(logName, [&] { session.editor().check(log.strokes[i], i); });
-  warnAboutFrames(shot, logName, options, result);
+  warnAboutFrames(shot, log, logName, options, result);
   result.loadMs = msSince(start);
 
   // Strokes replay in full, in log order, whatever frames are rendered: a

@@ -14,6 +14,9 @@ namespace locshade::replay {
 // The report as JSON text (documented in README.md, "report.json").
 std::string reportJson(const ReplayResult& result, const ReplayOptions& options);
 
+// Whether an --export path asks for the JSON form (.gltf + .bin).
+bool isGltfJsonPath(const std::filesystem::path& path);
+
 // What makes two runs render the same frames (report.json "identity"): the
 // inputs' SHA-256 and every setting that changes pixels.
 nlohmann::json frameIdentity(const ReplayOptions& options, const ReplayResult& result);
@@ -26,7 +29,9 @@ std::string describeFrames(const FrameSelection& frames);
 std::string describeView(View view);
 
 // The input scene plus the edits as vertex attributes and extras (README,
-// "Edited scene export"), written atomically as .glb.
+// "Edited scene export"), written atomically: one .glb, or, when `path`
+// ends in .gltf (any case), the JSON with its buffer in a .bin of the same
+// name beside it (images embedded in that buffer either way).
 void writeEditedScene(const std::filesystem::path& path, const scene::Scene& scene,
                       const session::Shot& shot, const session::OffsetStore& offsets);
 

@@ -85,7 +85,7 @@ function checkSampleTable() {
 }
 
 function replay(replayPath, sample, out, extra) {
-  const args = [join(ROOT, sample.log), join(ROOT, sample.scene), '-o', out, '--frames', sample.frames, '--size', `${WIDTH}x${HEIGHT}`, '-q', ...extra];
+  const args = [join(ROOT, sample.log), join(ROOT, sample.scene), '-o', out, '--frames', sample.frames, '--size', `${WIDTH}x${HEIGHT}`, '--background', 'transparent', '-q', ...extra];
   const run = spawnSync(replayPath, args, { encoding: 'utf8' });
   if (run.status !== 0) throw new Error(`locshade-replay ${args.join(' ')} failed (${run.status}): ${run.stderr}`);
 }

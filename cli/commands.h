@@ -1,0 +1,10 @@
+#pragma once
+// The commands of locshade-replay (main.cpp picks one from argv[1]).
+namespace locshade::cli {
+
+// locshade-replay STROKES SCENE [options]
+int runReplayCommand(int argc, char** argv);
+// locshade-replay pick SCENE --frame F --screen U,V [options]; argv[0] is "pick".
+int runPickCommand(int argc, char** argv);
+
+}  // namespace locshade::cli

@@ -1,0 +1,76 @@
+#include "common.h"
+
+#include <cstdio>
+#include <vector>
+
+#include "edit/spelling.h"
+
+namespace locshade::cli {
+namespace {
+
+// Every long and short option name of `app`, with its dashes.
+std::vector<std::string> optionNames(const CLI::App& app) {
+  std::vector<std::string> names;
+  for (const CLI::Option* option : app.get_options()) {
+    for (const std::string& n : option->get_lnames()) names.push_back("--" + n);
+    for (const std::string& n : option->get_snames()) names.push_back("-" + n);
+  }
+  return names;
+}
+
+std::string suggestion(const CLI::App& app, const std::string& word) {
+  const std::vector<std::string> names = optionNames(app);
+  std::vector<std::string_view> views(names.begin(), names.end());
+  const std::string close = edit::closestWord(word, views);
+  return close.empty() ? "" : " (did you mean " + close + "?)";
+}
+
+}  // namespace
+
+void printError(std::string_view message) {
+  std::fprintf(stderr, "locshade-replay: error: %.*s\n", static_cast<int>(message.size()),
+               message.data());
+}
+
+void printWarning(std::string_view message) {
+  std::fprintf(stderr, "locshade-replay: warning: %.*s\n", static_cast<int>(message.size()),
+               message.data());
+}
+
+int handleParseError(const CLI::App& app, const CLI::ParseError& error) {
+  if (error.get_exit_code() == 0) return app.exit(error);  // --help, --version
+  std::string message = error.what();
+  if (dynamic_cast<const CLI::ExtrasError*>(&error)) {
+    message.clear();
+    for (const std::string& extra : app.remaining()) {
+      message += (message.empty() ? "" : "; ");
+      message += extra.starts_with("-") ? "unknown option " + extra + suggestion(app, extra)
+                                        : "unexpected argument '" + extra + "'";
+    }
+    if (message.empty()) message = error.what();
+  }
+  printError(message + "\nrun '" + app.get_name() + " --help' for usage and examples");
+  return kExitInvalid;
+}
+
+void parseSize(const std::string& text, std::uint32_t& width, std::uint32_t& height) {
+  unsigned w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%u%c%u%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X'))
+    throw Error("--size: expected WIDTHxHEIGHT such as 1280x720, got '" + text + "'");
+  width = w;
+  height = h;
+}
+
+std::string chooseFrom(std::string_view option, const std::string& value,
+                       std::initializer_list<std::string_view> allowed) {
+  for (std::string_view a : allowed)
+    if (value == a) return value;
+  std::string list;
+  for (std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+  const std::string close = edit::closestWord(value, allowed);
+  throw Error(std::string(option) + ": expected one of " + list + ", got '" + value + "'" +
+              (close.empty() ? "" : " (did you mean " + close + "?)"));
+}
+
+}  // namespace locshade::cli
