@@ -418,5 +418,46 @@ TEST(Cli, FirstPicturesAreOpaqueFramedFromTheFrontAndQuietKeepsTheProfile) {
   EXPECT_EQ(r.out.find("device:"), std::string::npos);
 }
 
+// ---- the README's "Write your own log" walk-through, pasted as it is --------------
+
+TEST(Cli, ReadmeWalkthroughRunsAsWritten) {
+  const std::string readme = readText(testing::sourceDir() / "README.md");
+  const std::size_t start = readme.find("\n## Write your own log\n");
+  ASSERT_NE(start, std::string::npos) << "README.md has no \"Write your own log\" section";
+  const std::size_t end = readme.find("\n## ", start + 5);
+  const std::string section = readme.substr(start, end - start);
+  std::string script = "set -e\n";
+  std::vector<std::string> picks;
+  for (std::size_t at = section.find("```sh\n"); at != std::string::npos;
+       at = section.find("```sh\n", at)) {
+    const std::size_t body = at + 6, close = section.find("```\n", body);
+    script += section.substr(body, close - body);
+    at = close + 4;
+  }
+  const fs::path dir = testing::tempDir();
+  const fs::path clone = cloneLike(dir);
+  fs::create_directories(clone / "build" / "cli");
+  if (!fs::exists(clone / "build" / "cli" / "locshade-replay"))
+    fs::create_symlink(LOCSHADE_REPLAY_BINARY, clone / "build" / "cli" / "locshade-replay");
+  write(clone / "walkthrough.sh", script);
+  const std::string command = "cd '" + clone.string() + "' && bash walkthrough.sh >out.txt 2>&1";
+  const int status = std::system(command.c_str());
+  const std::string out = readText(clone / "out.txt");
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << script << "\n---\n" << out;
+  EXPECT_TRUE(fs::exists(clone / "my-spot-before" / "frame.0000.png"));
+  EXPECT_TRUE(fs::exists(clone / "my-spot-after" / "frame.0000.png"));
+  // the samples pasted in the log are the ones pick printed
+  const json log = json::parse(readText(clone / "my-spot.json"));
+  const json& samples = log.at("strokes")[0].at("samples");
+  std::vector<json> printed;
+  std::istringstream lines(out);
+  for (std::string line; std::getline(lines, line);)
+    if (line.starts_with("  {\"triangle\"")) printed.push_back(json::parse(line));
+  ASSERT_EQ(printed.size(), 2u) << out;
+  EXPECT_EQ(printed[0], samples[0]);
+  EXPECT_EQ(printed[1], samples[1]);
+  EXPECT_CONTAINS(out, "frac_C_ok");
+}
+
 }  // namespace
 }  // namespace locshade
