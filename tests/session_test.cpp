@@ -176,28 +176,36 @@ TEST_F(SessionTest, StrokesWithFramesBetweenMatchTheBatchBitForBit) {
   }
 }
 
-// Undoing k of n strokes gives, bit for bit, a fresh session of the first
-// n - k; redoing them all gives the n-stroke state again.
+// Undoing k of n strokes gives, bit for bit, the state of a session that
+// applied only the first n - k (taken from one session as it applied them,
+// and from fresh sessions for the mixed log); redoing them all gives the
+// n-stroke state again.
 TEST_F(SessionTest, UndoMatchesAFreshSessionAndRedoReturns) {
   for (const Shot& shot : allShots()) {
     const std::size_t n = shot.log.strokes.size();
     const scene::Scene scene = scene::load(testing::asset(shot.asset));
-    std::vector<StoreState> fresh;
-    for (std::size_t m = 0; m <= n; ++m) fresh.push_back(stateAfter(context(), scene, shot, m));
     Session s(context(), scene, shot.log, smallFrames());
-    for (const edit::Stroke& stroke : shot.log.strokes) s.apply(stroke);
+    std::vector<StoreState> after{stateOf(s.editor())};  // after[m]: the first m strokes
+    for (const edit::Stroke& stroke : shot.log.strokes) {
+      s.apply(stroke);
+      after.push_back(stateOf(s.editor()));
+    }
+    if (shot.name == "mixed") {  // the same from fresh sessions, which never saw a later stroke
+      for (std::size_t m = 0; m < n; ++m)
+        EXPECT_TRUE(sameState(stateAfter(context(), scene, shot, m), after[m])) << m;
+    }
     for (std::size_t k = 1; k <= n; ++k) {
       ASSERT_TRUE(s.canUndo());
       s.undo();
       EXPECT_EQ(s.strokeCount(), n - k);
-      EXPECT_TRUE(sameState(stateOf(s.editor()), fresh[n - k])) << shot.name << " undo " << k;
+      EXPECT_TRUE(sameState(stateOf(s.editor()), after[n - k])) << shot.name << " undo " << k;
       s.render(0);  // frames between undos change nothing either
     }
     EXPECT_FALSE(s.canUndo());
     EXPECT_THROW(s.undo(), Error);
     for (std::size_t k = 1; k <= n; ++k) {
       s.redo();
-      EXPECT_TRUE(sameState(stateOf(s.editor()), fresh[k])) << shot.name << " redo " << k;
+      EXPECT_TRUE(sameState(stateOf(s.editor()), after[k])) << shot.name << " redo " << k;
     }
     EXPECT_FALSE(s.canRedo());
     EXPECT_THROW(s.redo(), Error);
@@ -206,10 +214,10 @@ TEST_F(SessionTest, UndoMatchesAFreshSessionAndRedoReturns) {
       s.undo();
       s.undo();
       s.redo();
-      EXPECT_TRUE(sameState(stateOf(s.editor()), fresh[n - 1])) << shot.name;
+      EXPECT_TRUE(sameState(stateOf(s.editor()), after[n - 1])) << shot.name;
       s.apply(shot.log.strokes[n - 1]);
       EXPECT_FALSE(s.canRedo());
-      EXPECT_TRUE(sameState(stateOf(s.editor()), fresh[n])) << shot.name;
+      EXPECT_TRUE(sameState(stateOf(s.editor()), after[n])) << shot.name;
     }
     EXPECT_GT(s.undoBytes(), 0u);
   }

@@ -1,5 +1,7 @@
 #include "gpu/context.h"
 
+#include "gpu/pipeline.h"
+
 #include <algorithm>
 #include <array>
 #include <cstdlib>
@@ -94,9 +96,20 @@ Context::~Context() {
   release();
 }
 
+const ComputePipeline& Context::computePipeline(std::span<const std::uint32_t> spirv,
+                                                std::uint32_t bindings, std::uint32_t pushBytes,
+                                                const std::string& name,
+                                                std::uint32_t uniformMask) {
+  auto& slot = pipelines_[{spirv.data(), bindings, pushBytes, uniformMask}];
+  if (!slot)
+    slot = std::make_unique<ComputePipeline>(*this, spirv, bindings, pushBytes, name, uniformMask);
+  return *slot;
+}
+
 void Context::release() {
   if (device_) {
     vkDeviceWaitIdle(device_);
+    pipelines_.clear();
     if (fence_) vkDestroyFence(device_, fence_, nullptr);
     if (pool_) vkDestroyCommandPool(device_, pool_, nullptr);
     for (VkDescriptorPool p : descriptorPools_) vkDestroyDescriptorPool(device_, p, nullptr);

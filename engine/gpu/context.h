@@ -7,12 +7,18 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
+#include <span>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace locshade::gpu {
+
+class ComputePipeline;
 
 enum class Validation {
   Off,
@@ -84,6 +90,18 @@ class Context {
   VkDescriptorSet transientDescriptorSet(VkDescriptorSetLayout layout);
   PFN_vkSetDebugUtilsObjectNameEXT setObjectName = nullptr;
 
+  // The compute pipeline of `spirv` with this layout (as ComputePipeline's
+  // constructor takes them), made on the first request and shared by every
+  // later one on this context: a session, editor or renderer made again (a
+  // test fixture, the painter re-opening a log) reuses compiled pipelines.
+  // llvmpipe compiles a pipeline on first use, and under GPU-assisted
+  // validation the instrumented shaders differ per pipeline object, so
+  // Mesa's disk cache cannot help: a fresh rbf_eval pipeline cost ~3 s there.
+  // The pipelines live until the context is destroyed.
+  const ComputePipeline& computePipeline(std::span<const std::uint32_t> spirv,
+                                         std::uint32_t bindings, std::uint32_t pushBytes,
+                                         const std::string& name, std::uint32_t uniformMask = 0);
+
  private:
   void release();
   void createInstance(Validation validation);
@@ -110,6 +128,10 @@ class Context {
   DeviceInfo info_;
   mutable std::mutex messagesMutex_;
   std::vector<std::string> messages_;
+  // computePipeline(): keyed by the SPIR-V's address and the layout.
+  std::map<std::tuple<const std::uint32_t*, std::uint32_t, std::uint32_t, std::uint32_t>,
+           std::unique_ptr<ComputePipeline>>
+      pipelines_;
 };
 
 }  // namespace locshade::gpu

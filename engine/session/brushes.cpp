@@ -422,9 +422,11 @@ BrushPasses::BrushPasses(gpu::Context& c, const EditorSettings& s)
     : context(c),
       settings(s),
       rbf(c),
-      intensity(c, locshade_spv_intensity_comp, 2, sizeof(layout::IntensityPush), "intensity"),
-      smooth(c, locshade_spv_smooth_comp, 5, sizeof(layout::SmoothPush), "smooth"),
-      scatter(c, locshade_spv_scatter_comp, 3, sizeof(layout::ScatterPush), "scatter") {}
+      intensity(c.computePipeline(locshade_spv_intensity_comp, 2, sizeof(layout::IntensityPush),
+                                  "intensity")),
+      smooth(c.computePipeline(locshade_spv_smooth_comp, 5, sizeof(layout::SmoothPush), "smooth")),
+      scatter(c.computePipeline(locshade_spv_scatter_comp, 3, sizeof(layout::ScatterPush),
+                                "scatter")) {}
 
 const BrushEntry& brushEntry(edit::Brush brush) {
   const BrushEntry& entry = kBrushes[static_cast<std::size_t>(brush)];

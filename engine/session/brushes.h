@@ -61,7 +61,8 @@ class BrushPasses {
   gpu::Context& context;
   const EditorSettings& settings;
   RbfPass rbf;
-  gpu::ComputePipeline intensity, smooth, scatter;
+  // Shared per context (Context::computePipeline).
+  const gpu::ComputePipeline &intensity, &smooth, &scatter;
   // Per glTF vertex scratch (grown on demand): a boundary stroke's offsets
   // before it at D, which write() overwrites in the keyframe buffer.
   std::vector<float> beforeD;

@@ -16,8 +16,10 @@ OffsetStore::OffsetStore(gpu::Context& context, std::vector<std::uint32_t> verte
     : context_(context),
       vertexCounts_(std::move(vertexCounts)),
       instances_(vertexCounts_.size()),
-      blend_(context, locshade_spv_blend_comp, 3, sizeof(layout::BlendPush), "blend"),
-      columnsPass_(context, locshade_spv_columns_comp, 2, sizeof(layout::ColumnsPush), "columns") {}
+      blend_(
+          context.computePipeline(locshade_spv_blend_comp, 3, sizeof(layout::BlendPush), "blend")),
+      columnsPass_(context.computePipeline(locshade_spv_columns_comp, 2,
+                                           sizeof(layout::ColumnsPush), "columns")) {}
 
 OffsetStore::~OffsetStore() = default;
 

@@ -89,8 +89,8 @@ class OffsetStore {
   edit::KeyframeTimeline timeline_;
   edit::ColumnSet columns_;
   std::vector<std::unique_ptr<Instance>> instances_;
-  gpu::ComputePipeline blend_;
-  gpu::ComputePipeline columnsPass_;
+  const gpu::ComputePipeline& blend_;  // shared per context (Context::computePipeline)
+  const gpu::ComputePipeline& columnsPass_;
 };
 
 }  // namespace locshade::session

@@ -14,8 +14,8 @@ namespace layout = gpu::layout;
 
 RbfPass::RbfPass(gpu::Context& context)
     : context_(context),
-      pipeline_(context, locshade_spv_rbf_eval_comp, 4, sizeof(layout::RbfPush), "rbf_eval",
-                1u << 2) {}
+      pipeline_(context.computePipeline(locshade_spv_rbf_eval_comp, 4, sizeof(layout::RbfPush),
+                                        "rbf_eval", 1u << 2)) {}
 
 RbfCentres RbfPass::upload(const edit::RbfFit& fit) const {
   RbfCentres c;

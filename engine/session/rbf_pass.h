@@ -50,7 +50,7 @@ class RbfPass {
 
  private:
   gpu::Context& context_;
-  gpu::ComputePipeline pipeline_;
+  const gpu::ComputePipeline& pipeline_;  // shared per context (Context::computePipeline)
 };
 
 }  // namespace locshade::session
