@@ -8,11 +8,11 @@
 #include <OpenImageIO/imagebuf.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iterator>
-#include <regex>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -306,6 +306,22 @@ TEST(Cli, PickedSampleLandsOnTheSameTriangleAndPoint) {
 
 // ---- report.json says what was used -----------------------------------------------
 
+// "x.y.z", digits only. (Not std::regex: GCC 12 at -O1 with ASan warns
+// maybe-uninitialized inside <regex>, and the build treats warnings as errors.)
+bool isVersionTriple(const std::string& text) {
+  int parts = 0;
+  std::size_t i = 0;
+  while (i <= text.size()) {
+    const std::size_t dot = std::min(text.find('.', i), text.size());
+    if (dot == i) return false;
+    for (std::size_t k = i; k < dot; ++k)
+      if (text[k] < '0' || text[k] > '9') return false;
+    ++parts;
+    i = dot + 1;
+  }
+  return parts == 3;
+}
+
 TEST(Cli, ReportSaysWhatWasUsed) {
   const fs::path dir = testing::tempDir();
   const CliRun r =
@@ -314,8 +330,7 @@ TEST(Cli, ReportSaysWhatWasUsed) {
              dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const json report = json::parse(readText(dir / "out" / "report.json"));
-  EXPECT_TRUE(std::regex_match(report.at("device").at("vulkan").get<std::string>(),
-                               std::regex(R"(\d+\.\d+\.\d+)")))
+  EXPECT_TRUE(isVersionTriple(report.at("device").at("vulkan").get<std::string>()))
       << report["device"];
   const json& s = report.at("settings");
   EXPECT_EQ(s.at("frames"), "0-4");
