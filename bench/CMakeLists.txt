@@ -8,7 +8,7 @@ add_executable(locshade-bench-strokes
   bench_meshes.cpp
   bench_plot.cpp)
 target_include_directories(locshade-bench-strokes PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-locshade_add_shaders(locshade_bench_shaders rbf_eval_ssbo.comp)
+locshade_add_shaders(locshade_bench_shaders rbf_eval_ssbo.comp bare_raster.vert bare_raster.frag)
 target_link_libraries(locshade-bench-strokes PRIVATE locshade_engine locshade_bench_shaders
   locshade_oiio CLI11::CLI11 Threads::Threads)
 target_compile_definitions(locshade-bench-strokes PRIVATE
@@ -17,8 +17,9 @@ target_compile_definitions(locshade-bench-strokes PRIVATE
 set_source_files_properties(bench_loop.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 
 # Frame throughput (issue 5: frame replay, scaling, memory); runs locshade-replay as a child.
-add_executable(locshade-bench-frames frame_bench.cpp bench_meshes.cpp)
-target_link_libraries(locshade-bench-frames PRIVATE locshade_engine CLI11::CLI11)
+add_executable(locshade-bench-frames frame_bench.cpp bench_meshes.cpp bare_raster.cpp)
+target_link_libraries(locshade-bench-frames PRIVATE locshade_engine locshade_bench_shaders
+  CLI11::CLI11)
 add_dependencies(locshade-bench-frames locshade-replay)
 target_compile_definitions(locshade-bench-frames PRIVATE LOCSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   LOCSHADE_REPLAY_BINARY="$<TARGET_FILE:locshade-replay>")

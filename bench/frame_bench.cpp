@@ -1,15 +1,16 @@
-// locshade-bench-frames: frame throughput at 1280x720 (issue 5, "Frame
-// replay", "Scaling", "Memory"). Prints medians next to the targets:
-//   per frame (deform + keyframe blend + shading terms + raster + readback) <= 12 ms,
-//   a 120-frame 720p PNG replay <= 3.5 s wall, its peak RSS <= 300 MB,
+// locshade-bench-frames: frame throughput at 1280x720 (issues 5 and 14,
+// "Frame replay", "Scaling", "Memory"). Prints medians next to the targets:
+//   per frame (deform + keyframe blend + shading terms + raster + readback)
+//   <= 1.5x a bare raster of the same triangles in the same run (the yardstick),
+//   a 120-frame 720p PNG replay <= 3.5 s wall, its peak RSS <= 250 MB,
 // and the per-frame cost for N = 30k, 100k, 300k, 1M vertices.
 //
 // Every mesh gets the same two-joint skin and a 120-frame bend animation
 // (written as a .glb to a temporary folder), and a stroke log with two
-// intensity strokes on keyframes 0 and 119, so each frame runs the deform
-// pass, the keyframe blend (t changes every frame), the shading terms, the
-// raster and the readback, exactly as locshade-replay does.
-#include <malloc.h>
+// intensity strokes on keyframes 0 and 119, so each frame skins (in the
+// vertex stage, or through deform.comp on the A/B row), blends the keyframes
+// (t changes every frame), shades, rasterises and reads back, exactly as
+// locshade-replay does.
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -26,14 +27,17 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
 
+#include "bare_raster.h"
 #include "bench_meshes.h"
 #include "edit/stroke_log.h"
 #include "gpu/context.h"
+#include "gpu/host_allocator.h"
 #include "render/renderer.h"
 #include "replay/replay.h"
 #include "scene/load.h"
@@ -48,10 +52,12 @@ using namespace locshade;
 using Clock = std::chrono::steady_clock;
 using nlohmann::json;
 
-constexpr double kFrameTargetMs = 12.0;
+// Issue 14: a frame within 1.5x of what lavapipe needs to draw the same
+// triangles at all (the bare-raster yardstick measured in the same run).
+constexpr double kFrameTargetRatio = 1.5;
 constexpr double kReplayTargetS = 3.5;
-constexpr double kRssTargetMb = 300.0;
-constexpr int kShotFrames = 120;  // the animation: frames 0..119 at 24 fps
+constexpr double kRssTargetMb = 250.0;  // issue 14
+constexpr int kShotFrames = 120;        // the animation: frames 0..119 at 24 fps
 constexpr double kFps = 24.0;
 
 struct Options {
@@ -63,6 +69,7 @@ struct Options {
   int scalingFrames = 24;  // timed frames per scaling mesh
   int replayRuns = 3;      // timed replays (after one warm-up run)
   bool skipReplay = false, skipScaling = false, keep = false;
+  bool computeSkinning = true;  // also time each mesh with skinning through deform.comp
 };
 
 double median(std::vector<double> v) {
@@ -70,6 +77,13 @@ double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// CPU time of the whole process (all threads), ms.
+double cpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
 }
 
 double msSince(Clock::time_point start) {
@@ -225,67 +239,114 @@ BenchCase makeCase(const fs::path& dir, const std::string& name, const scene::Pr
 
 // ---- per-frame medians, in process -----------------------------------------
 
+// Every figure is a CPU wall clock (steady_clock) around one step, as the
+// renderer's FrameTimings: deform (the deform.comp submit, 0 when the vertex
+// stage skins), blend (the editor's keyframe-blend submit), raster (the
+// raster submit: vertex stage, rasterisation, copy to the host buffer),
+// readback (copying the pixels out), render (the whole Renderer::render
+// call) and wall (pose + blend + render, the frame as locshade-replay runs
+// it, encoding aside).
 struct FrameStats {
   std::size_t frames = 0;
-  // deform, terms, raster, readback: GPU timestamps; compute (deform + terms),
-  // render (raster + readback), blend and wall (the whole frame): CPU walls.
-  double deform = 0, terms = 0, compute = 0, blend = 0, raster = 0, readback = 0, render = 0,
-         wall = 0;
+  double deform = 0, blend = 0, raster = 0, readback = 0, render = 0, wall = 0;
+  // The yardstick (bench/bare_raster.h): the same triangles drawn with a
+  // trivial shader, interleaved with the frames; ratio: median of wall / bare.
+  double bare = 0, ratio = 0;
+  // The same two as process CPU time (every thread: the queue thread that runs
+  // the vertex stage, llvmpipe's rasteriser threads, ours): steadier than the
+  // walls when other processes share the cores.
+  double cpu = 0, bareCpu = 0, cpuRatio = 0;
   std::uint32_t deformDispatches = 0;
 };
 
-// Renders frames as runReplay does (pose, keyframe blend, compute passes,
-// raster, readback), after `warmup` untimed frames; medians over `frames`.
-FrameStats measureFrames(gpu::Context& context, const BenchCase& c, const Options& o, int frames) {
+// Renders frames as runReplay does (pose, keyframe blend, render), after
+// `warmup` untimed frames; medians over `frames`. skinInVertexStage false:
+// the compute-skinning path (RenderSettings), for the A/B in one run.
+FrameStats measureFrames(gpu::Context& context, const BenchCase& c, const Options& o, int frames,
+                         bool skinInVertexStage = true) {
   const edit::StrokeLog log = edit::loadStrokeLog(c.log);
   const scene::Scene scene = scene::load(c.glb);
   session::SessionSettings settings;
   settings.render.width = o.width;
   settings.render.height = o.height;
+  settings.render.skinInVertexStage = skinInVertexStage;
   session::Session edits(context, scene, log, settings);
   for (const edit::Stroke& stroke : log.strokes) edits.apply(stroke);
   const session::Shot& shot = edits.shot();
   render::Renderer& renderer = edits.renderer();
   session::Editor& editor = edits.editor();
 
-  std::vector<double> deform, terms, compute, blend, raster, readback, render, wall;
+  bench::BareRaster bare(context, o.width, o.height);
+  std::vector<std::uint8_t> barePixels;
+  const auto drawBare = [&](const render::FrameState& state) {
+    const glm::dmat4 viewProj =
+        render::projectionMatrix(state.camera, renderer.aspect(), state.bounds) *
+        render::viewMatrix(state.camera);
+    double ms = 0.0;
+    for (std::size_t k = 0; k < scene.instances.size(); ++k) {
+      const render::InstanceBuffers& b = renderer.gpuScene().instances()[k];
+      // Rest positions through the instance matrix: the same triangles, unbent.
+      const glm::dmat4 model(scene::instanceMatrix(scene, *state.pose, scene.instances[k]));
+      ms += bare.draw(b.restPos, b.indices, b.indexCount, glm::mat4(viewProj * model), barePixels);
+    }
+    return ms;
+  };
+
+  std::vector<double> deform, blend, raster, readback, render, wall, bareMs, ratio, cpu, bareCpu,
+      cpuRatio;
   FrameStats s;
   const int warmup = 4;
   for (int i = 0; i < warmup + frames; ++i) {
     const int f = (i * 7) % shot.frameCount;  // distinct poses, out of order
+    // The yardstick before the frame on even iterations, after it on odd ones,
+    // so neither always runs on a cache or allocator the other left warm.
+    double bareFrame = 0.0, bareCpuMs = 0.0;
+    const auto timeBare = [&](const render::FrameState& state) {
+      const double cpu0 = cpuMs();
+      bareFrame = drawBare(state);
+      bareCpuMs = cpuMs() - cpu0;
+    };
+    if (i % 2 == 0) {
+      const scene::Pose pose = shot.poseAt(f);
+      timeBare(shot.frameState(f, pose));
+    }
+    const double cpuStart = cpuMs();
     const auto start = Clock::now();
     const scene::Pose pose = shot.poseAt(f);
     render::FrameState state = shot.frameState(f, pose);
     double blendMs = 0.0;
     state.offsets = editor.offsetsAt(f, &blendMs);
-    // The compute passes on their own submit, then the frame: its deform and
-    // terms passes are skipped (inputs unchanged), so render() is raster +
-    // readback. lavapipe writes timestamps when its rasterizer reaches them,
-    // so the CPU walls of the two submits are the reliable split.
-    render::FrameTimings ct, t;
-    renderer.computePasses(state, &ct);
+    render::FrameTimings t;
     const render::FrameImage image = renderer.render(state, &t);
     const double ms = msSince(start);
+    const double frameCpuMs = cpuMs() - cpuStart;
+    if (i % 2 == 1) timeBare(state);
     if (i < warmup) continue;
-    deform.push_back(ct.deformMs);
-    terms.push_back(ct.termsMs);
-    compute.push_back(ct.submitWaitMs);
+    deform.push_back(t.deformMs);
     blend.push_back(blendMs);
     raster.push_back(t.rasterMs);
     readback.push_back(t.readbackMs);
     render.push_back(t.submitWaitMs);
     wall.push_back(ms);
-    s.deformDispatches = std::max(s.deformDispatches, ct.deformDispatches);
+    bareMs.push_back(bareFrame);
+    ratio.push_back(ms / bareFrame);
+    cpu.push_back(frameCpuMs);
+    bareCpu.push_back(bareCpuMs);
+    cpuRatio.push_back(frameCpuMs / bareCpuMs);
+    s.deformDispatches = std::max(s.deformDispatches, t.deformDispatches);
   }
   s.frames = wall.size();
   s.deform = median(deform);
   s.blend = median(blend);
-  s.terms = median(terms);
   s.raster = median(raster);
   s.readback = median(readback);
-  s.compute = median(compute);
   s.render = median(render);
   s.wall = median(wall);
+  s.bare = median(bareMs);
+  s.ratio = median(ratio);
+  s.cpu = median(cpu);
+  s.bareCpu = median(bareCpu);
+  s.cpuRatio = median(cpuRatio);
   return s;
 }
 
@@ -349,39 +410,52 @@ ReplayStats measureReplay(const Options& o, const BenchCase& c, const fs::path& 
 
 // ---- output ----------------------------------------------------------------
 
+// The 1-minute load average, for the header (the machine is shared).
+std::string loadAverage() {
+  double load[3] = {0, 0, 0};
+  if (getloadavg(load, 3) != 3) return "unknown";
+  char text[64];
+  std::snprintf(text, sizeof(text), "%.2f %.2f %.2f", load[0], load[1], load[2]);
+  return text;
+}
+
 const char* verdict(double value, double target) {
   return value <= target ? "met" : "NOT met";
 }
 
 void printFrameHeader() {
-  std::printf("%-14s %9s %9s %6s | %7s %6s %8s | %6s | %7s %7s %8s | %8s  %-18s\n", "mesh",
-              "vertices", "triangles", "frames", "deform", "terms", "compute", "blend", "raster",
-              "readbk", "render", "wall", "target (wall)");
+  std::printf("%-22s %9s %9s %6s | %7s %6s %7s %7s %7s | %7s | %7s %6s  %-14s | %7s %7s %6s\n",
+              "mesh", "vertices", "triangles", "frames", "deform", "blend", "raster", "readbk",
+              "render", "wall", "bare", "ratio", "target (ratio)", "cpu", "bare", "ratio");
 }
 
-void printFrameRow(const BenchCase& c, const FrameStats& s) {
+void printFrameRow(const std::string& name, const BenchCase& c, const FrameStats& s) {
   char target[64];
-  std::snprintf(target, sizeof(target), "<= %.0f ms %s", kFrameTargetMs,
-                verdict(s.wall, kFrameTargetMs));
+  std::snprintf(target, sizeof(target), "<= %.1fx %s", kFrameTargetRatio,
+                verdict(s.ratio, kFrameTargetRatio));
   std::printf(
-      "%-14s %9zu %9zu %6zu | %7.2f %6.2f %8.2f | %6.2f | %7.2f %7.2f %8.2f | %8.2f  %-18s\n",
-      c.name.c_str(), c.vertices, c.triangles, s.frames, s.deform, s.terms, s.compute, s.blend,
-      s.raster, s.readback, s.render, s.wall, target);
+      "%-22s %9zu %9zu %6zu | %7.2f %6.2f %7.2f %7.2f %7.2f | %7.2f | %7.2f %6.2f  %-14s | %7.2f "
+      "%7.2f %6.2f\n",
+      name.c_str(), c.vertices, c.triangles, s.frames, s.deform, s.blend, s.raster, s.readback,
+      s.render, s.wall, s.bare, s.ratio, target, s.cpu, s.bareCpu, s.cpuRatio);
 }
 
-std::string csvRow(const char* section, const BenchCase& c, const FrameStats& s) {
+std::string csvRow(const char* section, const std::string& name, const BenchCase& c,
+                   const FrameStats& s) {
   char row[512];
-  std::snprintf(row, sizeof(row), "%s,%s,%zu,%zu,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,,,",
-                section, c.name.c_str(), c.vertices, c.triangles, s.frames, s.deform, s.terms,
-                s.compute, s.blend, s.raster, s.readback, s.render, s.wall);
+  std::snprintf(row, sizeof(row),
+                "%s,%s,%zu,%zu,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,,,",
+                section, name.c_str(), c.vertices, c.triangles, s.frames, s.deform, s.blend,
+                s.raster, s.readback, s.render, s.wall, s.bare, s.ratio, s.cpu, s.bareCpu,
+                s.cpuRatio);
   return row;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  // As the CLI does: llvmpipe frees and re-allocates its per-frame memory.
-  mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
+  // As the CLI does (gpu/host_allocator.h), so the frames measured are the CLI's.
+  gpu::tuneHostAllocator();
   Options o;
   CLI::App app{"locshade-bench-frames: per-frame cost, 120-frame replay wall time and peak RSS"};
   app.add_option("--ogre", o.ogre, "the 62k-vertex ogre .glb (skipped when missing)");
@@ -392,6 +466,8 @@ int main(int argc, char** argv) {
   app.add_option("--replay-binary", o.replayBinary, "the locshade-replay executable");
   app.add_flag("--skip-replay", o.skipReplay, "no replay wall time / RSS");
   app.add_flag("--skip-scaling", o.skipScaling, "no N = 30k..1M series");
+  app.add_flag("!--no-compute-skinning", o.computeSkinning,
+               "no second row per mesh with skinning through deform.comp (the A/B)");
   app.add_flag("--keep", o.keep, "keep the generated scenes and stroke logs (folder printed)");
   CLI11_PARSE(app, argc, argv);
 
@@ -402,8 +478,9 @@ int main(int argc, char** argv) {
   }
   const fs::path dir = dirTemplate;
   std::vector<std::string> csv{
-      "section,mesh,vertices,triangles,samples,deform_ms,terms_ms,compute_wall_ms,blend_ms,"
-      "raster_ms,readback_ms,render_wall_ms,wall_ms,replay_wall_s,replay_frames_s,peak_rss_mb"};
+      "section,mesh,vertices,triangles,samples,deform_ms,blend_ms,raster_ms,readback_ms,"
+      "render_ms,wall_ms,bare_ms,wall_over_bare,cpu_ms,bare_cpu_ms,cpu_over_bare,replay_wall_s,"
+      "replay_frames_s,peak_rss_mb"};
   try {
     // The frame meshes: spot midpoint-subdivided twice, and the ogre by path.
     std::vector<BenchCase> cases;
@@ -419,16 +496,25 @@ int main(int argc, char** argv) {
 
     gpu::Context context{gpu::ContextOptions{}};
     std::printf(
-        "device: %s (%s)\n%ux%u, medians in ms. deform, terms, raster, readbk: GPU timestamps "
-        "(lavapipe writes them when its rasterizer\nreaches them: unreliable for compute); "
-        "compute (deform + terms submit), blend, render (raster + readback submit) and\nwall "
-        "(pose + blend + compute + render + image copy): CPU walls\n\n",
-        context.info().name.c_str(), context.info().driverInfo.c_str(), o.width, o.height);
+        "device: %s (%s)\n%ux%u, medians in ms, every one a CPU wall (steady_clock): deform "
+        "(deform.comp submit; 0: the vertex\nstage skins), blend (the editor's keyframe-blend "
+        "submit), raster (raster submit: vertex stage, raster, copy to\nhost), readbk (pixels "
+        "out of the mapped buffer), render (Renderer::render), wall (pose + blend + render);\n"
+        "bare: the yardstick, the same triangles with a trivial shader at the same size, "
+        "interleaved; ratio: wall / bare;\ncpu: process CPU time of the frame (all threads) and "
+        "of the yardstick, and their ratio (load: %s)\n\n",
+        context.info().name.c_str(), context.info().driverInfo.c_str(), o.width, o.height,
+        loadAverage().c_str());
     printFrameHeader();
     for (const BenchCase& c : cases) {
       const FrameStats s = measureFrames(context, c, o, o.frames);
-      printFrameRow(c, s);
-      csv.push_back(csvRow("frame", c, s));
+      printFrameRow(c.name, c, s);
+      csv.push_back(csvRow("frame", c.name, c, s));
+      if (o.computeSkinning) {  // the A/B: skinning through deform.comp, as before issue 14
+        const FrameStats k = measureFrames(context, c, o, o.frames, false);
+        printFrameRow(c.name + " deform.comp", c, k);
+        csv.push_back(csvRow("frame-compute-skinning", c.name, c, k));
+      }
     }
 
     if (!o.skipReplay) {
@@ -450,7 +536,7 @@ int main(int argc, char** argv) {
         std::printf("%-14s %8.2f %9.2f %-16s %9.1f %9.1f %-18s\n", c.name.c_str(), r.wallS,
                     r.framesS, t1, r.rssMb, r.maxRssMb, t2);
         char row[512];
-        std::snprintf(row, sizeof(row), "replay,%s,%zu,%zu,%zu,,,,,,,,,%.4f,%.4f,%.2f",
+        std::snprintf(row, sizeof(row), "replay,%s,%zu,%zu,%zu,,,,,,,,,,,,%.4f,%.4f,%.2f",
                       c.name.c_str(), c.vertices, c.triangles, r.runs, r.wallS, r.framesS,
                       r.maxRssMb);
         csv.push_back(row);
@@ -470,9 +556,9 @@ int main(int argc, char** argv) {
         const BenchCase c = makeCase(dir, "sphere-" + std::to_string(n / 1000) + "k",
                                      sphere.primitive(sphere.instances.at(0)));
         const FrameStats s = measureFrames(context, c, o, o.scalingFrames);
-        printFrameRow(c, s);
+        printFrameRow(c.name, c, s);
         series.emplace_back(c.vertices, s.wall);
-        csv.push_back(csvRow("scaling", c, s));
+        csv.push_back(csvRow("scaling", c.name, c, s));
         if (!o.keep) fs::remove(c.glb);
       }
       std::printf("wall per 1k vertices:");

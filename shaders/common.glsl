@@ -18,6 +18,22 @@
 vec3 transformNormal(mat3 m, vec3 n) {
   mat3 cof = mat3(cross(m[1], m[2]), cross(m[2], m[0]), cross(m[0], m[1]));
   float det = dot(m[0], cof[0]);
-  return (det < 0.0 ? -1.0 : 1.0) * (cof * n);
+  // 1 - 2 [det < 0] rather than a select: no branch on (possibly uniform) data.
+  return (1.0 - 2.0 * float(det < 0.0)) * (cof * n);
 }
+
+// n / |n|, or +Z for a zero normal.
+vec3 unitNormal(vec3 n) {
+  float len = length(n);
+  return len > 0.0 ? n / len : vec3(0.0, 0.0, 1.0);
+}
+
+// Linear blend skinning: the weighted sum of four joint matrices read from a
+// uniform block BLOCK (deform.comp; the vertex stage has its own loop,
+// toon_vertex.glsl). On llvmpipe a
+// uniform-block read at a per-vertex index is a gather; a storage-buffer read
+// is a loop over the SIMD lanes per component.
+#define SKIN_MATRIX(BLOCK, JOINTS, WEIGHTS)                            \
+  ((WEIGHTS).x * BLOCK[(JOINTS).x] + (WEIGHTS).y * BLOCK[(JOINTS).y] + \
+   (WEIGHTS).z * BLOCK[(JOINTS).z] + (WEIGHTS).w * BLOCK[(JOINTS).w])
 #endif

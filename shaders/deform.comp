@@ -41,8 +41,7 @@ void main() {
     uvec4 j = joints[v];
     vec4 w = weights[v];
     if (pc.counts.z == kSkinUniform) {
-      m = w.x * jointBlock[j.x] + w.y * jointBlock[j.y] + w.z * jointBlock[j.z] +
-          w.w * jointBlock[j.w];
+      m = SKIN_MATRIX(jointBlock, j, w);
     } else {
       // A loop, not the expression above: llvmpipe runs both sides of a
       // branch under a mask, and a loop of zero trips costs one masked pass.
@@ -52,9 +51,7 @@ void main() {
     }
   }
   vec3 wp = (m * vec4(p, 1.0)).xyz;
-  vec3 wn = transformNormal(mat3(m), nrm);
-  float len = length(wn);
-  wn = len > 0.0 ? wn / len : vec3(0.0, 0.0, 1.0);
+  vec3 wn = unitNormal(transformNormal(mat3(m), nrm));
   STORE3(outPos, v, wp);
   STORE3(outNrm, v, wn);
 }

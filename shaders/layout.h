@@ -76,14 +76,29 @@ struct TermsPush {
   uvec4 counts;     // x: vertices, y: light count
 };
 
-// toon.vert/frag push constants.
-// (The offsets and the light count reach toon.vert as vertex attributes and
-// a specialization constant; the slots stay -1 and counts.x is informative.)
+// Where the raster pass's vertex stage takes positions and normals from
+// (toon_vertex.glsl, specialization constant 3):
+// rigid: rest geometry, to world by the push constant's model matrix;
+LOCSHADE_CONST kVertexRigid = 0;
+// deformed: deform.comp's output, already in world space (morph targets, and
+// skins beyond kUniformJoints);
+LOCSHADE_CONST kVertexDeformed = 1;
+// skinned: rest geometry skinned in the vertex stage from the joint block.
+LOCSHADE_CONST kVertexSkinned = 2;
+
+// The toon fragment stage's palette (toon.frag, Renderer): for a primitive of
+// one base colour in the toon tone, every pixel is one of few colours, one per
+// combination of (shade, lit, lit + highlight) per light, computed once per
+// frame on the CPU (sRGB-encoded for 8-bit targets). Entry index: per light l,
+// 2 bits at 2 l: 0 shade, 1 lit, 2 lit and highlighted.
+LOCSHADE_CONST kPaletteEntries = 256;  // 4^kMaxLights
+
+// toon.vert/frag push constants (everything else that selects a variant is a
+// specialization constant, see Renderer's raster pass).
 struct ToonPush {
-  mat4 viewProjModel;  // clip from the positions buffer's space
-  ivec4 diffuseSlot;   // unused (-1)
-  ivec4 specularSlot;  // unused (-1)
-  uvec4 counts;        // x: light count, y: offset columns (0: none), z: view mode, w: encode sRGB
+  mat4 clipFromLocal;      // clip from the vertex stage's local space (composed in double)
+  vec4 worldFromLocal[3];  // rows of the affine world-from-local matrix (rigid only)
+  vec4 params;             // x: keyframe weight t (two offset keys: mix(a, b, t))
 };
 
 // Points each rbf_eval invocation accumulates against every centre it loads

@@ -18,20 +18,12 @@ void main() {
   uint v = INVOCATION_INDEX();
   if (v >= pc.counts.x) return;
   vec3 p = (pc.model * vec4(LOAD3(pos, v), 1.0)).xyz;
-  vec3 n = transformNormal(mat3(pc.model), LOAD3(nrm, v));
-  float len = length(n);
-  n = len > 0.0 ? n / len : vec3(0.0, 0.0, 1.0);
-  vec3 toEye = frame.eye.xyz - p;
-  float eyeLen = length(toEye);
-  vec3 view = eyeLen > 0.0 ? toEye / eyeLen : n;
+  vec3 n = unitNormal(transformNormal(mat3(pc.model), LOAD3(nrm, v)));
+  vec3 view = towardsEye(frame.eye.xyz, p, n);
   uint lights = pc.counts.y;
   for (uint l = 0u; l < lights; ++l) {
-    float cone;
-    vec3 L = toLight(frame.lights[l], p, cone);
-    vec3 h = L + view;
-    float hLen = length(h);
-    h = hLen > 0.0 ? h / hLen : n;
-    terms[(v * lights + l) * 2u] = cone * dot(L, n);
-    terms[(v * lights + l) * 2u + 1u] = cone * dot(h, n);
+    vec2 t = shadingTerms(frame.lights[l], uint(frame.lights[l].position.w), p, n, view);
+    terms[(v * lights + l) * 2u] = t.x;
+    terms[(v * lights + l) * 2u + 1u] = t.y;
   }
 }

@@ -13,17 +13,26 @@
 
 // A uniform block: read per fragment, see PipelineLayout's uniformMask.
 layout(std140, binding = 0) uniform Frame { FrameData frame; };
-layout(push_constant) uniform Push { ToonPush pc; };
 
 // The variant: --view mode and tone (specialization constants, Renderer::Raster).
 layout(constant_id = 0) const uint kView = kViewToon;
 layout(constant_id = 1) const uint kTone = kToneToon;
 // Lights of the frame (1..kMaxLights): the light loops unroll.
 layout(constant_id = 2) const uint kLights = 1;
+// 1: an 8-bit target (sRGB-encoded here), 0: a float target (linear).
+layout(constant_id = 14) const uint kEncodeSrgb = 1;
+// 1: the primitive has one base colour and the tone is toon: each pixel reads
+// its colour from the palette (layout.h), already clamped and encoded, so the
+// base colour is not interpolated and no pixel pays for shade() and pow().
+layout(constant_id = 15) const uint kPalette = 0;
+layout(std140, binding = 2) uniform Palette { vec4 palette[kPaletteEntries]; };
 
 layout(location = 0) in vec4 inColor;
-layout(location = 1) in vec4 inDiffuse;
-layout(location = 2) in vec4 inSpecular;
+// (diffuse, specular) of lights 0, 1 and of lights 2, 3 (toon.vert): one
+// interpolated slot for up to two lights, which is what lavapipe's triangle
+// setup and interpolation cost per slot.
+layout(location = 1) in vec4 inTerms01;
+layout(location = 2) in vec4 inTerms23;
 layout(location = 3) in vec4 inOffset;
 layout(location = 0) out vec4 fragColor;
 
@@ -73,7 +82,25 @@ vec3 classes(vec4 diffuse, vec4 specular) {
   return level;
 }
 
+// The palette entry of this pixel: per light, shade / lit / lit + highlight,
+// as shade() decides them.
+uint paletteIndex(vec4 diffuse, vec4 specular) {
+  uint index = 0u;
+  for (uint l = 0u; l < kLights; ++l) {
+    uint lit = diffuse[l] >= frame.shading.x ? 1u : 0u;
+    uint highlight = lit & (specular[l] >= frame.shading.y ? 1u : 0u);
+    index |= (lit + highlight) << (2u * l);
+  }
+  return index;
+}
+
 void main() {
+  const vec4 inDiffuse = vec4(inTerms01.x, inTerms01.z, inTerms23.x, inTerms23.z);
+  const vec4 inSpecular = vec4(inTerms01.y, inTerms01.w, inTerms23.y, inTerms23.w);
+  if (kPalette != 0u) {
+    fragColor = palette[paletteIndex(inDiffuse, inSpecular)];
+    return;
+  }
   const uint view = kView;
   if (view == kViewClasses) {
     fragColor = vec4(classes(inDiffuse, inSpecular), 1.0);
@@ -98,7 +125,7 @@ void main() {
   color = clamp(color, 0.0, 1.0);
   // 8-bit frames go to a UNORM target holding sRGB-encoded values (llvmpipe's
   // sRGB attachment encode costs about as much as the whole toon shader).
-  if (pc.counts.w != 0u) {
+  if (kEncodeSrgb != 0u) {
     color = mix(color * 12.92, 1.055 * pow(color, vec3(1.0 / 2.4)) - 0.055, step(0.0031308, color));
   }
   fragColor = vec4(color, 1.0);

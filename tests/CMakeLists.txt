@@ -37,7 +37,10 @@ foreach(src ${test_sources})
   endif()
 endforeach()
 
-# Test-only compute shaders (tests/shaders/): the deliberate hazard and
-# out-of-bounds read gpu_validation_test expects the validation modes to report.
-locshade_add_shaders(locshade_test_shaders shaders/test_copy.comp shaders/test_read_at.comp)
+# Test-only shaders (tests/shaders/): the deliberate hazard and out-of-bounds
+# read gpu_validation_test expects the validation modes to report, and
+# render_test's capture of the raster pass's vertex stage.
+locshade_add_shaders(locshade_test_shaders shaders/test_copy.comp shaders/test_read_at.comp
+  shaders/capture_toon.vert shaders/capture_toon.frag)
 target_link_libraries(gpu_validation_test PRIVATE locshade_test_shaders)
+target_link_libraries(render_test PRIVATE locshade_test_shaders)

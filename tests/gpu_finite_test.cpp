@@ -128,6 +128,8 @@ render::RenderSettings tiny() {
 }
 
 // A NaN light direction: the deform pass is clean, the terms pass is not.
+// A frame, whose vertex stage computes the terms where the CPU cannot read
+// them, is stopped before it draws, naming the frame block it would read.
 TEST_F(FiniteTest, NanLightDirectionIsCaughtAfterTermsPass) {
   const scene::Scene scene = scene::load(testing::asset("CesiumMan/CesiumMan.gltf"));
   render::Renderer renderer(context(), scene, tiny());
@@ -135,16 +137,23 @@ TEST_F(FiniteTest, NanLightDirectionIsCaughtAfterTermsPass) {
   f.state.pose = &f.pose;
   ASSERT_FALSE(f.state.lights.empty());
   EXPECT_NO_THROW(renderer.render(f.state));
+  EXPECT_NO_THROW(renderer.computePasses(f.state));
   const glm::dvec3 direction = f.state.lights[0].direction;
   f.state.lights[0].direction.y = std::numeric_limits<double>::quiet_NaN();
-  const std::string message = errorOf([&] { renderer.render(f.state); });
+  const std::string message = errorOf([&] { renderer.computePasses(f.state); });
   EXPECT_NE(message.find("GPU pass terms (instance 0) wrote a non-finite value: float 0 of "),
             std::string::npos)
       << message;
   EXPECT_NE(message.find("is nan (vertex 0, component 0 of 2)"), std::string::npos) << message;
+  const std::string frame = errorOf([&] { renderer.render(f.state); });
+  // lights[0].direction.y: float 5 of the frame block (layout.h GpuLight).
+  EXPECT_NE(frame.find("GPU pass toon frame block would read a non-finite input: float 5 of "),
+            std::string::npos)
+      << frame;
   // The next valid frame renders again.
   f.state.lights[0].direction = direction;
   EXPECT_NO_THROW(renderer.computePasses(f.state));
+  EXPECT_NO_THROW(renderer.render(f.state));
 }
 
 // A NaN morph weight poisons every deformed position.

@@ -361,8 +361,8 @@ TEST_F(SessionTest, ColumnRelayoutKeepsEveryValue) {
   EXPECT_TRUE(sameState(stateOf(s.editor()), before));
 }
 
-// A stroke on the frame already posed reuses the pose and its BVH; after a
-// frame of another pose is rendered it poses again (and computes the same).
+// A stroke on the frame already posed reuses the pose and its BVH; once the
+// posed buffers hold another frame it poses again (and computes the same).
 TEST_F(SessionTest, StrokesReuseTheirFramesPoseAndBvhWhileCurrent) {
   const scene::Scene man = scene::load(testing::asset("CesiumMan/CesiumMan.gltf"));
   const Shot shot = sampleShot("cesiumman-animated.json", "CesiumMan/CesiumMan.gltf");
@@ -379,17 +379,26 @@ TEST_F(SessionTest, StrokesReuseTheirFramesPoseAndBvhWhileCurrent) {
   const StrokeRecord b = s.apply(again);  // same frame, nothing rendered between
   EXPECT_FALSE(b.posed);
   EXPECT_FALSE(b.bvhBuilt);
-  s.render(0);  // the same frame and camera: the pose on the GPU stays current
-  EXPECT_FALSE(s.apply(again).posed);
-  s.render(24);  // another pose
+  EXPECT_LT(b.poseMs, a.poseMs);
+  // Rendering other frames re-poses only if the render rewrote the posed
+  // buffers (the raster skins CesiumMan in its vertex stage, so it does not).
+  for (int frame : {0, 24}) {
+    const std::uint64_t generation = s.renderer().poseGeneration();
+    s.render(frame);
+    const bool rewritten = s.renderer().poseGeneration() != generation;
+    const StrokeRecord r = s.apply(again);
+    EXPECT_EQ(r.posed, rewritten) << "after rendering frame " << frame;
+    EXPECT_FALSE(r.bvhBuilt);
+  }
+  // posing frame 24 for a pick does rewrite them: the next stroke at 0 poses again
+  ASSERT_TRUE(s.editor().resolver().pick(24, {0.5, 0.45}).has_value());
   const StrokeRecord c = s.apply(again);
   EXPECT_TRUE(c.posed);
   EXPECT_FALSE(c.bvhBuilt);  // the BVH of frame 0 is kept across the re-pose
-  EXPECT_LT(b.poseMs, a.poseMs);
 
-  // and the re-posed stroke computed exactly what it would have
+  // and every stroke computed exactly what it would have with nothing between
   Session plain(context(), man, shot.log, smallFrames());
-  for (int i = 0; i < 4; ++i) plain.apply(i == 0 ? first : again);
+  for (int i = 0; i < 5; ++i) plain.apply(i == 0 ? first : again);
   EXPECT_TRUE(sameState(stateOf(s.editor()), stateOf(plain.editor())));
 }
 

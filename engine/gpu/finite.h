@@ -21,7 +21,14 @@ class Buffer;
 void checkFinite(const Buffer& buffer, std::size_t floatCount, std::string_view pass,
                  std::size_t floatsPerVertex = 0);
 
-// The same, only when context.checkFinite().
+// For a pass whose outputs the CPU cannot read (the raster pass's vertex
+// stage): its per-frame input buffer before the pass, e.g. "GPU pass toon
+// (instance 0) joint matrices would read a non-finite input: float 3 of 32 is
+// nan; 1 non-finite float in all".
+void checkFiniteInput(const Buffer& buffer, std::size_t floatCount, std::string_view pass,
+                      std::string_view input);
+
+// The same as checkFinite, only when context.checkFinite().
 inline void checkFinite(const Context& context, const Buffer& buffer, std::size_t floatCount,
                         std::string_view pass, std::size_t floatsPerVertex = 0) {
   if (context.checkFinite()) checkFinite(buffer, floatCount, pass, floatsPerVertex);

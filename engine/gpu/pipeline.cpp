@@ -1,13 +1,27 @@
 #include "gpu/pipeline.h"
 
+#include <array>
 #include <cassert>
 #include <vector>
 
 #include "gpu/buffer.h"
 #include "gpu/check.h"
 #include "gpu/context.h"
+#include "gpu/target.h"
 
 namespace locshade::gpu {
+namespace {
+
+void nameObject(Context& context, VkPipeline pipeline, const std::string& name) {
+  if (!context.setObjectName || name.empty()) return;
+  VkDebugUtilsObjectNameInfoEXT info{VK_STRUCTURE_TYPE_DEBUG_UTILS_OBJECT_NAME_INFO_EXT};
+  info.objectType = VK_OBJECT_TYPE_PIPELINE;
+  info.objectHandle = reinterpret_cast<std::uint64_t>(pipeline);
+  info.pObjectName = name.c_str();
+  VK_CHECK(context.setObjectName(context.device(), &info));
+}
+
+}  // namespace
 
 PipelineLayout::PipelineLayout(Context& context, std::uint32_t bindings, std::uint32_t pushBytes,
                                VkShaderStageFlags stages, std::uint32_t uniformMask)
@@ -100,13 +114,7 @@ ComputePipeline::ComputePipeline(Context& context, std::span<const std::uint32_t
   info.layout = layout_.handle();
   VK_CHECK(
       vkCreateComputePipelines(context.device(), VK_NULL_HANDLE, 1, &info, nullptr, &pipeline_));
-  if (context.setObjectName && !name.empty()) {
-    VkDebugUtilsObjectNameInfoEXT nameInfo{VK_STRUCTURE_TYPE_DEBUG_UTILS_OBJECT_NAME_INFO_EXT};
-    nameInfo.objectType = VK_OBJECT_TYPE_PIPELINE;
-    nameInfo.objectHandle = reinterpret_cast<std::uint64_t>(pipeline_);
-    nameInfo.pObjectName = name.c_str();
-    VK_CHECK(context.setObjectName(context.device(), &nameInfo));
-  }
+  nameObject(context, pipeline_, name);
 }
 
 ComputePipeline::~ComputePipeline() {
@@ -122,6 +130,92 @@ void ComputePipeline::dispatch(VkCommandBuffer cb, std::initializer_list<const B
   const std::uint32_t y = (groups + kMaxGroups - 1) / kMaxGroups;
   const std::uint32_t x = (groups + y - 1) / y;
   vkCmdDispatch(cb, x, y, 1);
+}
+
+GraphicsPipeline::GraphicsPipeline(Context& context, const PipelineLayout& layout,
+                                   const GraphicsPipelineDesc& desc)
+    : device_(context.device()) {
+  ShaderModule vert(device_, desc.vertexSpirv);
+  ShaderModule frag(device_, desc.fragmentSpirv);
+  std::vector<VkSpecializationMapEntry> entries;
+  for (std::uint32_t i = 0; i < desc.specialization.size(); ++i)
+    entries.push_back({i, i * std::uint32_t{sizeof(std::uint32_t)}, sizeof(std::uint32_t)});
+  const VkSpecializationInfo specialization{
+      static_cast<std::uint32_t>(entries.size()), entries.data(),
+      desc.specialization.size() * sizeof(std::uint32_t), desc.specialization.data()};
+  std::array<VkPipelineShaderStageCreateInfo, 2> stages{};
+  for (auto& s : stages) {
+    s.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+    s.pName = "main";
+    s.pSpecializationInfo = entries.empty() ? nullptr : &specialization;
+  }
+  stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
+  stages[0].module = vert.handle();
+  stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
+  stages[1].module = frag.handle();
+
+  VkPipelineVertexInputStateCreateInfo vertexInput{
+      VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+  vertexInput.vertexBindingDescriptionCount = static_cast<std::uint32_t>(desc.bindings.size());
+  vertexInput.pVertexBindingDescriptions = desc.bindings.data();
+  vertexInput.vertexAttributeDescriptionCount = static_cast<std::uint32_t>(desc.attributes.size());
+  vertexInput.pVertexAttributeDescriptions = desc.attributes.data();
+  VkPipelineInputAssemblyStateCreateInfo assembly{
+      VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+  assembly.topology = desc.topology;
+  VkPipelineViewportStateCreateInfo viewport{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+  viewport.viewportCount = 1;
+  viewport.scissorCount = 1;
+  VkPipelineRasterizationStateCreateInfo raster{
+      VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+  raster.polygonMode = VK_POLYGON_MODE_FILL;
+  raster.cullMode = VK_CULL_MODE_NONE;  // glTF meshes are often open or single-sided
+  raster.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+  raster.lineWidth = 1.0f;
+  VkPipelineMultisampleStateCreateInfo multisample{
+      VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+  multisample.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
+  VkPipelineDepthStencilStateCreateInfo depth{
+      VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+  depth.depthTestEnable = VK_TRUE;
+  depth.depthWriteEnable = VK_TRUE;
+  depth.depthCompareOp = VK_COMPARE_OP_LESS;
+  VkPipelineColorBlendAttachmentState blendAttachment{};
+  blendAttachment.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
+                                   VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
+  VkPipelineColorBlendStateCreateInfo blend{
+      VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+  blend.attachmentCount = 1;
+  blend.pAttachments = &blendAttachment;
+  const std::array<VkDynamicState, 2> dynamicStates{VK_DYNAMIC_STATE_VIEWPORT,
+                                                    VK_DYNAMIC_STATE_SCISSOR};
+  VkPipelineDynamicStateCreateInfo dynamic{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
+  dynamic.dynamicStateCount = static_cast<std::uint32_t>(dynamicStates.size());
+  dynamic.pDynamicStates = dynamicStates.data();
+  VkPipelineRenderingCreateInfo rendering{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
+  rendering.colorAttachmentCount = 1;
+  rendering.pColorAttachmentFormats = &desc.colorFormat;
+  rendering.depthAttachmentFormat = RenderTarget::kDepthFormat;
+
+  VkGraphicsPipelineCreateInfo info{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
+  info.pNext = &rendering;
+  info.stageCount = static_cast<std::uint32_t>(stages.size());
+  info.pStages = stages.data();
+  info.pVertexInputState = &vertexInput;
+  info.pInputAssemblyState = &assembly;
+  info.pViewportState = &viewport;
+  info.pRasterizationState = &raster;
+  info.pMultisampleState = &multisample;
+  info.pDepthStencilState = &depth;
+  info.pColorBlendState = &blend;
+  info.pDynamicState = &dynamic;
+  info.layout = layout.handle();
+  VK_CHECK(vkCreateGraphicsPipelines(device_, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline_));
+  nameObject(context, pipeline_, desc.name);
+}
+
+GraphicsPipeline::~GraphicsPipeline() {
+  vkDestroyPipeline(device_, pipeline_, nullptr);
 }
 
 void passBarrier(VkCommandBuffer cb) {

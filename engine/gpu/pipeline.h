@@ -3,13 +3,15 @@
 //   ComputePipeline blend(ctx, locshade_spv_blend_comp, 3, sizeof(BlendPush));
 //   blend.dispatch(cb, {&a, &b, &out}, &push, groups);
 // Every binding is a storage buffer, in a descriptor set taken from the
-// context's transient pool (Context::transientDescriptorSet).
+// context's transient pool (Context::transientDescriptorSet). A raster pass
+// is a GraphicsPipeline: its two shaders, vertex streams and colour format.
 #include <vulkan/vulkan.h>
 
 #include <cstdint>
 #include <initializer_list>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace locshade::gpu {
 
@@ -79,6 +81,38 @@ class ComputePipeline {
   Context& context_;
   PipelineLayout layout_;
   std::uint32_t pushBytes_;
+  VkPipeline pipeline_ = VK_NULL_HANDLE;
+};
+
+// What a raster pipeline differs in; everything else is fixed for a
+// RenderTarget: no culling (glTF meshes are often open or
+// single-sided), depth test LESS with writes, one colour attachment without
+// blending, viewport and scissor dynamic, one sample.
+struct GraphicsPipelineDesc {
+  std::span<const std::uint32_t> vertexSpirv;
+  std::span<const std::uint32_t> fragmentSpirv;
+  // constant_id i of both stages is specialization[i] (uint32 each).
+  std::vector<std::uint32_t> specialization;
+  std::vector<VkVertexInputBindingDescription> bindings;
+  std::vector<VkVertexInputAttributeDescription> attributes;
+  VkFormat colorFormat = VK_FORMAT_R8G8B8A8_UNORM;
+  VkPrimitiveTopology topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+  std::string name;  // debug-utils object name (validation messages)
+};
+
+class GraphicsPipeline {
+ public:
+  // For dynamic rendering into a RenderTarget of `desc.colorFormat` (depth:
+  // RenderTarget::kDepthFormat); `layout` must outlive the pipeline.
+  GraphicsPipeline(Context& context, const PipelineLayout& layout,
+                   const GraphicsPipelineDesc& desc);
+  ~GraphicsPipeline();
+  GraphicsPipeline(const GraphicsPipeline&) = delete;
+  GraphicsPipeline& operator=(const GraphicsPipeline&) = delete;
+  VkPipeline handle() const { return pipeline_; }
+
+ private:
+  VkDevice device_;
   VkPipeline pipeline_ = VK_NULL_HANDLE;
 };
 

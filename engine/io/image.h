@@ -15,8 +15,15 @@ struct ImageView {
 
 // Writes `image` to `path`: 8-bit sRGB PNG, or half-float linear EXR when the
 // path ends in .exr (converting RGBA8 sRGB input to linear if needed). PNGs
-// use zlib level 1 without row filters: 2-4x faster than the defaults for
-// about 1.3x the size, which matters when writing frames at 30+ frames/s.
+// use zlib level 1 without row filters. Measured on a 1280x720 ogre frame
+// (2-core machine under load, medians): level 1 / no filter 29 KB in 10-12 ms;
+// level 6 / no filter 11 KB in 40 ms (76 ms per frame in a replay); level 1
+// with OIIO's default adaptive filters 29 KB in 114 ms; level 0 3.7 MB in
+// 34 ms (the write dominates). libpng called directly with Z_RLE was no
+// faster (10.9 ms, 24 KB) and libdeflate 1.14 slower on these mostly empty
+// frames (20-23 ms). Toon frames are flat colour over a transparent
+// background, so deflate's fastest level already finds the runs; the extra
+// time of anything stronger buys a smaller file that replays do not need.
 void writeImage(const std::filesystem::path& path, const ImageView& image);
 
 }  // namespace locshade::io

@@ -1,7 +1,10 @@
 #include "render/gpu_scene.h"
 
 #include <algorithm>
+#include <array>
+#include <cstring>
 #include <string>
+#include "render/triangle_order.h"
 
 #include "gpu/context.h"
 #include "scene/pose.h"
@@ -27,6 +30,22 @@ gpu::Buffer upload(gpu::Context& context, const std::vector<T>& data, VkBufferUs
   return buffer;
 }
 
+// Each vertex's (joint, weight) pairs by descending weight, zero weights last
+// (stable: equal weights keep their order). The sum is the same skin; the
+// vertex stage stops at the first zero weight (toon_vertex.glsl).
+void sortInfluences(std::vector<glm::uvec4>& joints, std::vector<glm::vec4>& weights) {
+  for (std::size_t v = 0; v < joints.size(); ++v) {
+    std::array<std::pair<float, std::uint32_t>, 4> taps;
+    for (int k = 0; k < 4; ++k) taps[std::size_t(k)] = {weights[v][k], joints[v][k]};
+    std::stable_sort(taps.begin(), taps.end(),
+                     [](const auto& a, const auto& b) { return a.first > b.first; });
+    for (int k = 0; k < 4; ++k) {
+      weights[v][k] = taps[std::size_t(k)].first;
+      joints[v][k] = taps[std::size_t(k)].second;
+    }
+  }
+}
+
 // Concatenates one attribute of every morph target: [target][vertex][3].
 std::vector<glm::vec3> morphArray(const scene::Primitive& prim, bool normals) {
   std::vector<glm::vec3> out;
@@ -44,8 +63,9 @@ std::vector<glm::vec3> morphArray(const scene::Primitive& prim, bool normals) {
 }  // namespace
 
 GpuScene::GpuScene(gpu::Context& context, const scene::Scene& scene)
-    : dummy_(context, 256, kStorage, "dummy"),
+    : dummy_(context, 256, kStorage | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, "dummy"),
       uniformDummy_(context, kJointBlockBytes, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, "uniformDummy") {
+  std::memset(dummy_.mapped(), 0, dummy_.size());
   instances_.reserve(scene.instances.size());
   for (std::size_t i = 0; i < scene.instances.size(); ++i) {
     const scene::Instance& inst = scene.instances[i];
@@ -59,15 +79,22 @@ GpuScene::GpuScene(gpu::Context& context, const scene::Scene& scene)
     for (const auto& t : prim.targets) b.morphNormals = b.morphNormals || !t.normalDeltas.empty();
 
     b.restPos = upload(context, prim.positions, kStorageVertex, tag + "restPos", uploadedBytes_);
-    b.restNrm = upload(context, prim.normals, kStorage, tag + "restNrm", uploadedBytes_);
-    b.indices = upload(context, prim.indices, VK_BUFFER_USAGE_INDEX_BUFFER_BIT, tag + "indices",
-                       uploadedBytes_);
+    b.restNrm = upload(context, prim.normals, kStorageVertex, tag + "restNrm", uploadedBytes_);
+    // The raster pass's copy of the triangles in vertex-cache order
+    // (render/triangle_order.h); prim.indices stay as loaded for everything else.
+    const std::vector<std::uint32_t> order =
+        tipsify(prim.indices, prim.vertexCount(), kRasterCacheSize);
+    b.indices =
+        upload(context, order, VK_BUFFER_USAGE_INDEX_BUFFER_BIT, tag + "indices", uploadedBytes_);
     b.colors = upload(context, prim.baseColors, kStorageVertex, tag + "colors", uploadedBytes_);
     if (b.skinned) {
       const auto& skin = scene.skins[static_cast<std::size_t>(
           scene.nodes[static_cast<std::size_t>(inst.node)].skin)];
-      b.joints = upload(context, prim.joints, kStorage, tag + "joints", uploadedBytes_);
-      b.weights = upload(context, prim.weights, kStorage, tag + "weights", uploadedBytes_);
+      std::vector<glm::uvec4> joints = prim.joints;
+      std::vector<glm::vec4> weights = prim.weights;
+      sortInfluences(joints, weights);
+      b.joints = upload(context, joints, kStorageVertex, tag + "joints", uploadedBytes_);
+      b.weights = upload(context, weights, kStorageVertex, tag + "weights", uploadedBytes_);
       // A skin that fits deform.comp's uniform block gets a buffer of the
       // block's size, bound both as the block and as the storage buffer.
       b.uniformJoints = skin.joints.size() <= gpu::layout::kUniformJoints;
@@ -90,7 +117,15 @@ GpuScene::GpuScene(gpu::Context& context, const scene::Scene& scene)
     const VkDeviceSize vec3Bytes = sizeof(float) * 3 * VkDeviceSize{b.vertexCount};
     if (b.deforms()) {
       b.pos = gpu::Buffer(context, vec3Bytes, kStorageVertex, tag + "pos");
-      b.nrm = gpu::Buffer(context, vec3Bytes, kStorage, tag + "nrm");
+      b.nrm = gpu::Buffer(context, vec3Bytes, kStorageVertex, tag + "nrm");
+    }
+    b.flatColor = !prim.baseColors.empty() &&
+                  std::all_of(prim.baseColors.begin(), prim.baseColors.end(),
+                              [&](const glm::vec4& c) { return c == prim.baseColors.front(); });
+    if (b.flatColor) {
+      b.baseColor = prim.baseColors.front();
+      b.palette = gpu::Buffer(context, sizeof(glm::vec4) * gpu::layout::kPaletteEntries,
+                              VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, tag + "palette");
     }
     b.terms = gpu::Buffer(context,
                           sizeof(float) * 2 * gpu::layout::kMaxLights * VkDeviceSize{b.vertexCount},

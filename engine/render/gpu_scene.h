@@ -34,15 +34,30 @@ struct InstanceBuffers {
   gpu::Buffer pos;            // deformed positions, world space (deforming only)
   gpu::Buffer nrm;            // deformed normals, world space (deforming only)
   gpu::Buffer terms;          // [vertex][light][2]: L.N, H.N (sized for kMaxLights)
+  // One base colour for every vertex (no texture, no COLOR_0): the toon tone
+  // reads its pixels' colours from `palette` (render/palette.h, a uniform
+  // block of kPaletteEntries vec4), rewritten when the frame data changes.
+  bool flatColor = false;
+  glm::vec4 baseColor{1.0f};
+  gpu::Buffer palette;
+  std::uint64_t paletteFrame = 0;  // the Renderer frame-data version it holds (0: none)
 
   // What the buffers above hold now, so unchanged inputs are neither uploaded
   // again nor recomputed (a held pose, a static mesh under a fixed light).
+  // Versions, not "changed this frame" flags: a frame that the vertex stage
+  // skins uploads joints without deforming, and the next computePasses must
+  // still see that pos/nrm are older than the joints.
   std::vector<glm::mat4> lastJoints;
   std::vector<float> lastWeights;
-  glm::mat4 lastModel{0.0f};
-  bool inputsChanged = true;  // joints or weights written this frame
-  bool deformValid = false;   // pos/nrm hold the deformation of the last inputs
-  bool termsValid = false;    // terms hold the shading of the current geometry and frame data
+  std::uint64_t inputsVersion = 0;  // bumped when joints or weights are written
+  bool deformValid = false;         // pos/nrm hold the deformation of deformedInputs
+  std::uint64_t deformedInputs = 0;
+  glm::mat4 deformedModel{0.0f};
+  std::uint64_t geometryVersion = 0;  // bumped when pos/nrm or a rigid matrix change
+  glm::mat4 rigidModel{0.0f};         // rigid instances: the matrix of geometryVersion
+  bool termsValid = false;            // terms hold the shading of termsGeometry, termsFrame
+  std::uint64_t termsGeometry = 0;
+  std::uint64_t termsFrame = 0;  // Renderer's frame-data version
 
   // The positions/normals the shading passes read: deformed (world space)
   // or rest (mesh space, with the instance matrix).
@@ -55,7 +70,9 @@ class GpuScene {
   GpuScene(gpu::Context& context, const scene::Scene& scene);
   std::vector<InstanceBuffers>& instances() { return instances_; }
   const std::vector<InstanceBuffers>& instances() const { return instances_; }
-  // A small buffer bound where a pass's binding is unused (never read).
+  // A small buffer of zeros bound where a pass's binding is unused (never
+  // read), and the raster pass's zero stream (stride 0) for the attributes a
+  // variant does not use.
   const gpu::Buffer& dummy() const { return dummy_; }
   // Bound as deform.comp's joint block when an instance does not use it.
   const gpu::Buffer& uniformDummy() const { return uniformDummy_; }

@@ -1,11 +1,16 @@
 #pragma once
-// Per-frame orchestration: pose -> deform pass -> shading-term pass -> toon
-// raster -> readback, recorded into one command buffer per frame with GPU
-// timestamps between the passes.
+// Per-frame orchestration. A frame (render) is one raster submit whose vertex
+// stage poses, shades and offsets every vertex (toon_vertex.glsl: rigid
+// instances through their matrix, skins of up to kUniformJoints joints
+// skinned there, the L.N / H.N terms, and the keyframe blend when it is given
+// both keyframes), preceded by a compute submit only for what the vertex
+// stage cannot do (deform.comp: morph targets, larger skins). The editor's
+// computePasses runs deform and terms as compute passes so their results stay
+// readable in gpuScene().
+#include <array>
 #include <cstdint>
 #include <map>
 #include <memory>
-#include <tuple>
 #include <vector>
 
 #include "gpu/buffer.h"
@@ -13,8 +18,10 @@
 #include "gpu/pipeline.h"
 #include "gpu/target.h"
 #include "render/gpu_scene.h"
+#include "render/toon_pipeline.h"
 #include "render/view.h"
 #include "scene/pose.h"
+#include "shaders/layout.h"
 
 namespace locshade::render {
 
@@ -26,6 +33,14 @@ struct RenderSettings {
   // premultiplied). Transparent black by default; the replay's default is
   // opaque (replay::ReplayOptions::background).
   glm::vec4 background{0.0f};
+  // Skins of up to kUniformJoints joints (without morph targets) are skinned in
+  // the raster pass's vertex stage. false: through deform.comp first, as before
+  // (for benchmarks and tests that compare the two paths).
+  bool skinInVertexStage = true;
+  // Primitives of one base colour in the toon tone read each pixel's colour
+  // from a palette made once per frame (render/palette.h). false: toon.frag
+  // shades every pixel (tests compare the two).
+  bool flatColorPalette = true;
 };
 
 // The toon shader's parameters (the stroke log's `shading` object).
@@ -49,15 +64,20 @@ enum class ViewMode : std::uint32_t {
   Classes = 4
 };
 
-// Offsets to add to an instance's terms this frame: a buffer of
-// `columns` floats per vertex; per light, the column of its diffuse and
-// specular offset, or -1 when that channel is unedited.
-// An instance's offsets for the frame, as the raster pass fetches them (vertex
-// attributes): [vertex][kOffsetSlots] floats, slot 2 * light + channel
-// (0 diffuse, 1 specular), 0 where unedited. The buffer needs vertex-buffer
-// usage; replay::Editor::offsetsAt's blend writes it.
+// An instance's offsets for the frame, fetched by the raster pass as vertex
+// attributes from `a` (and `b`): [vertex][columns] floats, slot 2 * light +
+// channel (0 diffuse, 1 specular) in column slotColumn[slot], -1 where that
+// channel is unedited. With `b`, the vertex stage blends the two keyframes,
+// mix(a, b, weight) (section 3.2), so no blend pass runs; without, `a` is the
+// frame's offsets as they are. The default layout is what blend.comp's frame
+// mode writes ([vertex][kOffsetSlots], slot s in column s). Buffers need
+// vertex-buffer usage.
 struct OffsetBinding {
-  const gpu::Buffer* buffer = nullptr;
+  const gpu::Buffer* buffer = nullptr;                // a
+  const gpu::Buffer* next = nullptr;                  // b, or null
+  float weight = 0.0f;                                // t of mix(a, b, t)
+  std::uint32_t columns = gpu::layout::kOffsetSlots;  // >= 1; slots read columns 0..7
+  std::array<std::int32_t, gpu::layout::kOffsetSlots> slotColumn{0, 1, 2, 3, 4, 5, 6, 7};
 };
 
 struct FrameState {
@@ -70,13 +90,20 @@ struct FrameState {
   std::vector<OffsetBinding> offsets;  // per instance, or empty: no edits
 };
 
-// GPU time per pass of the last frame, milliseconds (timestamps), and counts.
+// Where the time of one renderer call went, in milliseconds, and counts.
+// Every time is a CPU wall clock (std::chrono::steady_clock) around one step:
+// lavapipe runs a submit on its queue thread and the fence wait returns when
+// all of it has finished, so the wall around a submit is what its work cost.
+// (GPU timestamps are not used: lavapipe writes them when its rasterizer
+// thread reaches them, after compute work that ran earlier on the queue
+// thread.) Each kind of pass has its own submit (~0.1 ms each) for that.
 struct FrameTimings {
-  double deformMs = 0.0;
-  double termsMs = 0.0;
-  double rasterMs = 0.0;
-  double readbackMs = 0.0;
-  double submitWaitMs = 0.0;  // CPU wall time of record + submit + wait
+  double deformMs = 0.0;      // the deform.comp submit (record + submit + wait); 0: none ran
+  double termsMs = 0.0;       // the terms.comp submit (computePasses only)
+  double rasterMs = 0.0;      // the raster submit: vertex stage, rasterisation, copy to the
+                              // host-visible buffer (render only)
+  double readbackMs = 0.0;    // copying the pixels out of the mapped buffer (render only)
+  double submitWaitMs = 0.0;  // the whole call: uploads, the submits above, finite checks
   std::uint32_t deformDispatches = 0;
   std::uint32_t termDispatches = 0;
   std::uint32_t passesSkipped = 0;  // deform/terms dispatches whose inputs had not changed
@@ -99,7 +126,9 @@ class Renderer {
   // Runs the compute passes (deform, terms) for `frame` and waits; the posed
   // geometry and terms stay resident in gpuScene() (used by the editing code).
   void computePasses(const FrameState& frame, FrameTimings* timings = nullptr);
-  // Compute passes, raster and readback of one frame.
+  // One frame: deform.comp for the instances that need it, then the raster
+  // pass and the readback. Leaves the terms in gpuScene() as they were, and
+  // the posed geometry of every instance the vertex stage poses itself.
   FrameImage render(const FrameState& frame, FrameTimings* timings = nullptr);
 
   // Bumped whenever a compute pass rewrites the posed positions, normals or
@@ -109,6 +138,12 @@ class Renderer {
   // differs, so rendering another frame never changes what a stroke computes.
   std::uint64_t poseGeneration() const { return poseGeneration_; }
 
+  // What the raster pass binds for `instance` in `frame` (toon_pipeline.h);
+  // the vertex stage reads it with frameData() after the frame's uploads
+  // (render, computePasses). Tests capture the vertex stage with it.
+  ToonDraw toonDraw(const FrameState& frame, std::size_t instance) const;
+  const gpu::Buffer& frameData() const { return frameData_; }
+
   GpuScene& gpuScene() { return gpuScene_; }
   const scene::Scene& scene() const { return scene_; }
   const RenderSettings& settings() const { return settings_; }
@@ -117,14 +152,18 @@ class Renderer {
 
  private:
   struct Raster;
-  // Uploads the frame's inputs, records the passes, submits and waits.
-  FrameTimings runFrame(const FrameState& frame, bool raster);
   void writeFrameData(const FrameState& frame);
   void writePerFrameInputs(const FrameState& frame, std::uint64_t& uploaded);
-  void recordCompute(VkCommandBuffer cb, const FrameState& frame, FrameTimings& t);
+  // Whether instance b's pixels read its palette in `frame`.
+  bool usesPalette(const InstanceBuffers& b, const FrameState& frame) const;
+  void writePalettes(const FrameState& frame, std::uint64_t& uploaded);
+  // Whether the raster pass skins instance i itself (no deform.comp for it).
+  bool vertexStageSkins(const InstanceBuffers& b) const;
+  // Deform (deformAll: every deforming instance, else only those the vertex
+  // stage cannot pose) and, with terms, the terms pass; one submit each.
+  void runCompute(const FrameState& frame, bool deformAll, bool terms, FrameTimings& t);
   void recordRaster(VkCommandBuffer cb, const FrameState& frame);
-  const Raster& rasterFor(const FrameState& frame, std::uint32_t lights);
-  void readTimestamps(FrameTimings& t, bool raster);
+  const Raster& rasterFor(const ToonVariant& variant);
   VkClearColorValue clearColor() const;
 
   gpu::Context& context_;
@@ -133,16 +172,15 @@ class Renderer {
   GpuScene gpuScene_;
   gpu::Buffer frameData_;
   std::vector<std::uint8_t> lastFrameData_;  // what frameData_ holds
-  bool frameDataChanged_ = true;
-  gpu::ComputePipeline deform_;
-  gpu::ComputePipeline terms_;
-  // Toon pipelines per (view mode, tone, light count), created on first use.
-  std::map<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>, std::unique_ptr<Raster>>
-      rasters_;
+  std::uint64_t frameDataVersion_ = 0;       // bumped when frameData_ is rewritten
+  const gpu::ComputePipeline& deform_;       // shared per context (Context::computePipeline)
+  const gpu::ComputePipeline& terms_;
+  gpu::PipelineLayout rasterLayout_;  // every toon variant's: frame block, joint block, ToonPush
+  // Toon pipelines per specialization (view, tone, lights, vertex source,
+  // offset layout, encoding), created on first use.
+  std::map<std::vector<std::uint32_t>, std::unique_ptr<Raster>> rasters_;
   gpu::RenderTarget target_;
   std::uint64_t poseGeneration_ = 0;
-  VkQueryPool queries_ = VK_NULL_HANDLE;
-  double timestampPeriodNs_ = 0.0;
 };
 
 // Converts scene-side light/camera state into the shader's FrameData block.

@@ -50,13 +50,14 @@ json strokeJson(const StrokeRecord& s) {
 json frameJson(const FrameRecord& f) {
   return {{"frame", f.frame},
           {"reused", f.reused},
+          // CPU walls (report "clocks"; no GPU timestamps: lavapipe writes
+          // them when its rasterizer thread reaches them).
           {"ms",
            {{"blend", f.blendMs},
-            {"deform_gpu", f.gpu.deformMs},
-            {"terms_gpu", f.gpu.termsMs},
-            {"raster_gpu", f.gpu.rasterMs},
-            {"readback_gpu", f.gpu.readbackMs},
-            {"submit_wait", f.gpu.submitWaitMs},
+            {"deform", f.gpu.deformMs},
+            {"raster", f.gpu.rasterMs},
+            {"readback", f.gpu.readbackMs},
+            {"renderer", f.gpu.submitWaitMs},
             {"render", f.renderMs},
             {"write", f.writeMs}}},
           {"deform_dispatches", f.gpu.deformDispatches},
@@ -231,6 +232,15 @@ std::string reportJson(const ReplayResult& r, const ReplayOptions& o) {
                                                    [](const FrameRecord& f) { return f.reused; })},
                    {"median_frame_render_ms", median(renderMs)},
                    {"median_frame_write_ms", median(writeMs)}}}};
+  // Format 2: frames[].ms renamed for what they measure, all CPU walls.
+  report["clocks"] = {
+      {"every ms figure", "CPU wall time (std::chrono::steady_clock) around the step it names"},
+      {"frames[].ms",
+       "blend: the editor's keyframe-blend submit; deform: the deform.comp submit (0 when the "
+       "vertex stage poses every instance); raster: the raster submit (vertex stage, "
+       "rasterisation, copy to host memory); readback: copying the pixels out; renderer: the "
+       "whole Renderer::render call; render: the frame (pose, blend, renderer); write: encoding "
+       "and writing it, on a writer thread"}};
   return report.dump(2) + "\n";
 }
 
