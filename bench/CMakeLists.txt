@@ -23,3 +23,10 @@ target_link_libraries(locshade-bench-frames PRIVATE locshade_engine locshade_ben
 add_dependencies(locshade-bench-frames locshade-replay)
 target_compile_definitions(locshade-bench-frames PRIVATE LOCSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   LOCSHADE_REPLAY_BINARY="$<TARGET_FILE:locshade-replay>")
+
+# Refinement, global against local (edit/refine.h), CPU only; the bust it
+# measures is read from ../shared/assets by path when present.
+add_executable(locshade-bench-refine refine_bench.cpp bench_meshes.cpp)
+target_include_directories(locshade-bench-refine PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(locshade-bench-refine PRIVATE locshade_engine CLI11::CLI11 Threads::Threads)
+target_compile_definitions(locshade-bench-refine PRIVATE LOCSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -124,7 +124,7 @@ RbfFit solveRbf(std::span<const glm::dvec3> points, std::span<const double> valu
 // residual over all points; compare it with the tolerance to see whether the cap stopped it. Which
 // points above tolerance a greedy round adds as centres. Spread is the default: worst-first picks
 // cluster where the residual peaks and fix the same error several times over; measured
-// (drivers/refine_driver
+// (locshade-bench-refine
 // --solve-only, tolerance 1e-3, CPU ms): full-fidelity stroke 780 -> 417
 // centres, 21.6 -> 10.5 ms; a broad stroke on a 50k-vertex bust 2,031 ->
 // 1,577 centres, 182 -> 103 ms; a 120-radii thin band 5,857 -> 3,155

@@ -54,7 +54,7 @@ namespace locshade::edit {
 // so a bump reaches into its vertex's one-ring triangles (g is continuous
 // there, not a spike that ends at the vertex) while a neighbour moves by at
 // most ~4% of it and seldom flips. Larger supports cascade: wrong vertices
-// beget wrong neighbours round after round (drivers/refine_driver, 32k
+// beget wrong neighbours round after round (locshade-bench-refine, 32k
 // stroke: 5 rounds at 1.5, 7 at 2.0, the 16-round cap at 2.5 with 2-6× the
 // cost; 1.2 is cheaper still but barely reaches the ring).
 inline constexpr double kRefineSupport = 1.5;

@@ -1,11 +1,13 @@
-// A CPU-only measuring driver for the stroke solve and refinement (not a test,
-// not part of the build): reproduces the stroke benchmark's sphere strokes
+// locshade-bench-refine: a CPU-only benchmark of the stroke solve and of
+// refinement, global against local (edit/refine.h, not yet wired into the
+// editor; this is where its cost was measured): reproduces the stroke benchmark's sphere strokes
 // (Table 1 sizes and the full-fidelity stroke, placed as
 // bench/stroke_bench.cpp places them) plus a broad stroke on a dense bust and
 // a long thin band, and times footprint, constraints, the editor's solve rule,
 // the fp64 first evaluation, the editor's global refinement (extend + full
 // re-evaluation, up to 8 passes) and the local correction (edit/refine.h).
-// Medians of interleaved repetitions. Build: drivers/build.sh.
+// Medians of interleaved repetitions. Built with the project:
+// ./build/bench/locshade-bench-refine
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,10 +15,13 @@
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
+#include <fstream>
 #include <functional>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "bench_meshes.h"
 #include "edit/constraints.h"
@@ -26,6 +31,7 @@
 #include "mesh/bvh.h"
 #include "mesh/topology.h"
 #include "scene/load.h"
+#include "session/settings.h"
 
 using namespace locshade;
 using Clock = std::chrono::steady_clock;
@@ -44,10 +50,10 @@ static double median(std::vector<double> v) {
   return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
-// the editor's constants (replay/editor.h)
-constexpr std::size_t kDenseSolveLimit = 256;
-constexpr double kGreedyTolerance = 1e-3;
-constexpr std::size_t kMaxRefinePasses = 8;
+// The editor's own constants (session/settings.h), so its rule is measured.
+using session::kDenseSolveLimit;
+using session::kGreedyTolerance;
+using session::kMaxRefinePasses;
 
 struct MeshRig {
   std::vector<glm::vec3> pos;
@@ -323,21 +329,30 @@ void report(const char* name, const MeshRig& m, const Geometry& g, int reps, boo
 
 int main(int argc, char** argv) {
   int reps = 5;
-  bool global = true;
+  bool noGlobal = false;
   std::string only;
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--reps")) reps = std::atoi(argv[++i]);
-    if (!std::strcmp(argv[i], "--no-global")) global = false;
-    if (!std::strcmp(argv[i], "--only")) only = argv[++i];
-    if (!std::strcmp(argv[i], "--solve-only")) gSolveOnly = std::atoi(argv[++i]);
-  }
+  CLI::App app{
+      "locshade-bench-refine: a stroke's solve and refinement on the CPU, the editor's "
+      "global refinement (extend + re-evaluate all of D) against the local correction "
+      "(edit/refine.h); medians in ms"};
+  app.add_option("--reps", reps, "interleaved repetitions per stroke")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  app.add_flag("--no-global", noGlobal, "skip the global refinement (slow on large strokes)");
+  app.add_option("--only", only,
+                 "run the strokes whose name contains this: sphere/D2011, sphere/D8001, "
+                 "sphere/D31921, full, band, bust");
+  app.add_option("--solve-only", gSolveOnly, "time N solves of each stroke's constraints only")
+      ->check(CLI::Range(0, 100000));
+  CLI11_PARSE(app, argc, argv);
+  const bool global = !noGlobal;
   auto want = [&](const std::string& n) {
     return only.empty() || n.find(only) != std::string::npos;
   };
   {
     const MeshRig sphere(bench::sphereScene(300'000), glm::dvec3(1, 0, 0));
     const double density = double(sphere.topo.weldedCount()) / (4.0 * M_PI);
-    for (std::size_t d : {2011, 8001, 31921}) {
+    for (std::size_t d : {std::size_t{2011}, std::size_t{8001}, std::size_t{31921}}) {
       const std::string name = "sphere/D" + std::to_string(d);
       if (!want(name)) continue;
       const double r0 = std::sqrt(double(d) / density / (4.0 * M_PI + 8.0));
@@ -373,9 +388,13 @@ int main(int argc, char** argv) {
       report("thin-band-20k", sphere, g, reps, global);
     }
   }
-  if (want("bust")) {
-    const scene::Scene s = scene::load(std::string(LOCSHADE_SOURCE_DIR) +
-                                       "/../shared/assets/gltf/static/nefertiti.glb");
+  const std::string bustPath =
+      std::string(LOCSHADE_SOURCE_DIR) + "/../shared/assets/gltf/static/nefertiti.glb";
+  if (want("bust") && !std::ifstream(bustPath)) {
+    std::printf("bust-22k: skipped (%s not found; it is measured by path, not bundled)\n",
+                bustPath.c_str());
+  } else if (want("bust")) {
+    const scene::Scene s = scene::load(bustPath);
     // light from the front-left; a broad stroke down the shaded side of the face
     const MeshRig bust(s, glm::dvec3(0.8, 0.2, 0.6));
     const glm::dvec3 a(-60, 60, 120), b(-60, -20, 120);
