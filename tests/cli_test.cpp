@@ -352,6 +352,15 @@ TEST(Cli, ReportSaysWhatWasUsed) {
   EXPECT_EQ(files,
             (std::vector<std::string>{"frame.0000.png", "frame.0001.png", "frame.0002.png",
                                       "frame.0003.png", "frame.0004.png", "e.glb", "report.json"}));
+  // Format 3: every frame figure is a CPU wall named for its step, and the
+  // report says so; no GPU-timestamp field is left.
+  EXPECT_EQ(report.at("report_format"), 3);
+  EXPECT_TRUE(report.at("clocks").contains("frames[].ms"));
+  const json& ms = report.at("frames").at(0).at("ms");
+  for (const char* step : {"blend", "deform", "raster", "readback", "renderer", "render", "write"})
+    EXPECT_TRUE(ms.contains(step)) << step;
+  EXPECT_FALSE(ms.contains("deform_gpu"));
+  EXPECT_FALSE(ms.contains("terms_gpu"));
 }
 
 // ---- sensible first pictures -------------------------------------------------------

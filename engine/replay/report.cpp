@@ -185,7 +185,10 @@ std::string reportJson(const ReplayResult& r, const ReplayOptions& o) {
   json views = json::array();
   for (const ViewRange& v : r.views) views.push_back(viewJson(v, r));
   json report = {{"locshade_version", kVersion},
-                 {"report_format", 2},
+                 // 1: the first; 2: settings, views, files, warnings, the
+                 // Vulkan version as text; 3: frames[].ms renamed for what
+                 // they measure (CPU walls) and "clocks" added.
+                 {"report_format", 3},
                  {"device",
                   {{"name", r.device.name},
                    {"driver", r.device.driverName},
@@ -232,7 +235,7 @@ std::string reportJson(const ReplayResult& r, const ReplayOptions& o) {
                                                    [](const FrameRecord& f) { return f.reused; })},
                    {"median_frame_render_ms", median(renderMs)},
                    {"median_frame_write_ms", median(writeMs)}}}};
-  // Format 2: frames[].ms renamed for what they measure, all CPU walls.
+  // Format 3: frames[].ms renamed for what they measure, all CPU walls.
   report["clocks"] = {
       {"every ms figure", "CPU wall time (std::chrono::steady_clock) around the step it names"},
       {"frames[].ms",
