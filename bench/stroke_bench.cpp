@@ -122,6 +122,13 @@ session::EditorSettings denseAlways(edit::RbfSolver solver = edit::RbfSolver::Nu
   e.solve.denseSolver = solver;
   return e;
 }
+// Refinement by global passes (extend the RBF with the wrong vertices, solve
+// and evaluate over all of D again): round 1's default, now the variant.
+session::EditorSettings globalRefinement() {
+  session::EditorSettings e;
+  e.solve.refinement = session::Refinement::Global;
+  return e;
+}
 session::EditorSettings greedyAlways(double tolerance) {
   session::EditorSettings e;
   e.solve.denseLimit = 0;
@@ -305,9 +312,21 @@ struct PlotEntry {
   int family, group;
 };
 
-enum Family { kDefault, kPaper, kFp64, kBand, kSmooth, kThin, kSolver, kGreedy, kFamilies };
-const char* kFamilyNames[kFamilies] = {"editor default (fp32 GPU, refine)",
+enum Family {
+  kDefault,
+  kPaper,
+  kGlobal,
+  kFp64,
+  kBand,
+  kSmooth,
+  kThin,
+  kSolver,
+  kGreedy,
+  kFamilies
+};
+const char* kFamilyNames[kFamilies] = {"editor default (fp32 GPU, local refine)",
                                        "refine off (paper)",
+                                       "global refine (round 1)",
                                        "fp64 CPU",
                                        "band x0.5 / x2",
                                        "+ smoothing 2 / 8",
@@ -336,6 +355,7 @@ std::vector<SweepVariant> sweepVariants(std::size_t table1L) {
   std::vector<SweepVariant> v{
       {"default", kDefault, 1.0, {}, 0, {}},
       {"refine-off", kPaper, 1.0, false, 0, {}},
+      {"refine-global", kGlobal, 1.0, {}, 0, globalRefinement()},
       {"fp64-cpu", kFp64, 1.0, {}, 0, cpuReference()},
       {"fp64-cpu-refine-off", kFp64, 1.0, false, 0, cpuReference()},
       {"band-x0.5", kBand, 0.5, {}, 0, {}},
@@ -512,8 +532,10 @@ void sectionLoop(gpu::Context& context, GpuEvaluator& gpu, const Settings& s, Re
 void sectionTable1(gpu::Context& context, SceneRig& sphere, const std::string& mesh,
                    const std::vector<SyntheticStroke>& strokes, const Settings& s,
                    Results& results) {
-  printHeader("Table 1 sizes, light brush, end to end (" + mesh + ", N = " +
-              std::to_string(sphere.vertexCount()) + " glTF vertices); targets 1 / 2 / 5 ms");
+  printHeader(
+      "Table 1 sizes, light brush, end to end (" + mesh +
+      ", N = " + std::to_string(sphere.vertexCount()) +
+      " glTF vertices); targets: the paper's 1 / 2 / 5 ms, refined (default) 3 / 10 / 50 ms");
   printRowHeader();
   const double targets[] = {1.0, 2.0, 5.0};
   std::vector<std::string> summary;
@@ -526,8 +548,10 @@ void sectionTable1(gpu::Context& context, SceneRig& sphere, const std::string& m
       std::optional<bool> refine;
       session::EditorSettings settings;
     };
-    std::vector<Variant> variants{
-        {"default", {}, {}}, {"refine-off", false, {}}, {"fp64-cpu", {}, cpuReference()}};
+    std::vector<Variant> variants{{"default", {}, {}},
+                                  {"refine-off", false, {}},
+                                  {"refine-global", {}, globalRefinement()},
+                                  {"fp64-cpu", {}, cpuReference()}};
     if (st.table1L > 0) {
       variants.push_back({thin, {}, thinned(thinFarthestTo(st.table1L))});
       variants.push_back({thin + "-refine-off", false, thinned(thinFarthestTo(st.table1L))});
@@ -549,11 +573,12 @@ void sectionTable1(gpu::Context& context, SceneRig& sphere, const std::string& m
     char line[512];
     std::snprintf(line, sizeof line,
                   "  |D| %zu, l %zu extracted (paper %zu): target %.0f ms; editor default %.1f ms "
-                  "(%.0fx), refine-off %.1f ms (%.0fx); thinned to l = %zu: %.1f ms refined, "
+                  "(%.0fx), refine-global %.1f ms, refine-off %.1f ms (%.0fx); thinned to l = %zu: "
+                  "%.1f ms refined, "
                   "%.1f ms refine-off (%.1fx, region error %.3f)",
                   rows["default"].dVertices, rows["default"].extracted, st.table1L, target,
-                  total("default"), total("default") / target, total("refine-off"),
-                  total("refine-off") / target, st.table1L, total(thin),
+                  total("default"), total("default") / target, total("refine-global"),
+                  total("refine-off"), total("refine-off") / target, st.table1L, total(thin),
                   total(thin + "-refine-off"), total(thin + "-refine-off") / target,
                   rows.count(thin + "-refine-off") ? rows[thin + "-refine-off"].regionError : -1.0);
     summary.push_back(line);
@@ -565,7 +590,8 @@ void sectionTable1(gpu::Context& context, SceneRig& sphere, const std::string& m
 void sectionFull(gpu::Context& context, SceneRig& sphere, const SyntheticStroke& st,
                  const Settings& s, Results& results) {
   printHeader(
-      "Full-fidelity stroke (|D| ~ 22k, l ~ 2,900): target <= 50 ms, residual <= 1e-3, "
+      "Full-fidelity stroke (|D| ~ 22k, l ~ 2,900): targets <= 35 ms refine off, <= 60 ms refined; "
+      "residual <= 1e-3, "
       "region error within 0.005 of the dense solve");
   std::printf(
       "stroke: %zu samples along a meridian, radius %.4f = band, |D| %zu, l %zu extracted\n",
@@ -583,8 +609,10 @@ void sectionFull(gpu::Context& context, SceneRig& sphere, const SyntheticStroke&
     results.add(dense.row);
     const std::pair<std::string, session::EditorSettings> variants[] = {
         {refine ? "default" : "refine-off", {}},  // greedy 1e-3 above 256 points
-        {"greedy-1e-4" + suffix, greedyAlways(1e-4)}};
+        {"greedy-1e-4" + suffix, greedyAlways(1e-4)},
+        {refine ? "refine-global" : "", globalRefinement()}};
     for (const auto& [name, settings] : variants) {
+      if (name.empty()) continue;  // global refinement only where refinement runs
       Measured m = measure(context, syntheticCase("full", st.name, name, sphere, st, r, settings),
                            s.reps, s.budgetMs, true);
       m.row.maxDeltaO = maxAbsDiff(m.offsets, dense.offsets);
@@ -603,7 +631,6 @@ void sectionScaling(gpu::Context& context, const Settings& s, Results& results) 
   const auto refineOf = [](const std::string& v) {
     return v == "default" ? std::nullopt : std::optional<bool>{false};
   };
-  const auto defaultFits = [](std::size_t d) { return d <= 8'000; };  // refined: slow above
 
   // (a) flat in N: a region on a base sphere, bit-identical on meshes padded
   // with a disconnected second sphere up to N vertices.
@@ -630,7 +657,6 @@ void sectionScaling(gpu::Context& context, const Settings& s, Results& results) 
         rigs.push_back(std::make_unique<SceneRig>(
             context, padScene(baseScene, n, glm::vec3(0.0f, 0.0f, 10.0f))));
     for (const std::string& v : variants) {
-      if (v == "default" && !defaultFits(fl.d)) continue;
       std::vector<StrokeCase> cases;
       for (const auto& rig : rigs)
         cases.push_back(syntheticCase("scaling",
@@ -692,7 +718,6 @@ void sectionScaling(gpu::Context& context, const Settings& s, Results& results) 
   std::vector<Row> refineOff;
   for (const auto& [d, st] : strokes) {
     for (const std::string& v : variants) {
-      if (v == "default" && !defaultFits(d)) continue;
       const Row row =
           measure(context, syntheticCase("scaling", st.name, v, sphere, st, refineOf(v)), s.reps,
                   s.budgetMs)

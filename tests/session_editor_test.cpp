@@ -30,11 +30,14 @@ struct Rig {
   Editor editor;
 
   Rig(gpu::Context& context, const std::string& json, const std::string& asset, bool cpu = false)
+      : Rig(context, json, asset, withCpu(cpu)) {}
+  Rig(gpu::Context& context, const std::string& json, const std::string& asset,
+      const EditorSettings& settings)
       : log(edit::parseStrokeLog(json, "test.json")),
         scene(scene::load(testing::asset(asset))),
         shot(resolveShot(log, scene, 16.0 / 9.0)),
         renderer(context, scene, smallImage()),
-        options(withCpu(cpu)),
+        options(settings),
         editor(context, renderer, shot, options) {
     for (std::size_t i = 0; i < log.strokes.size(); ++i) editor.check(log.strokes[i], i);
   }
@@ -233,6 +236,59 @@ TEST_F(EditorTest, SampleStrokesHonourThePaintedRegion) {
       }
     }
   }
+}
+
+// Refinement's local correction (SolveSettings::Refinement::Local, the
+// default) puts right every vertex the first fit left wrong while changing
+// the first fit only near them; the global passes (the variant) re-solve and
+// change all of D. lee-remove-dark: the first fit leaves vertices of D wrong.
+TEST_F(EditorTest, LocalRefinementCorrectsOnlyNearTheWrongVertices) {
+  const std::string json = readFile(testing::sourceDir() / "strokes" / "lee-remove-dark.json");
+  const std::string asset = "LeePerrySmith/LeePerrySmith.glb";
+  std::string paperJson = json;
+  paperJson.insert(paperJson.find('{') + 1, "\"refine\":false,");
+  Rig paper(context(), paperJson, asset);
+  Rig local(context(), json, asset);
+  EditorSettings globalSettings;
+  globalSettings.solve.refinement = Refinement::Global;
+  Rig global(context(), json, asset, globalSettings);
+  ASSERT_EQ(local.log.strokes.size(), 1u);
+
+  const StrokeRecord p = paper.apply(0);
+  const StrokeRecord l = local.apply(0);
+  const StrokeRecord g = global.apply(0);
+  EXPECT_EQ(p.refinement, "");
+  EXPECT_GT(p.regionError, 0.0);  // the paper's mode leaves part of C wrong here
+  EXPECT_EQ(l.refinement, "local");
+  EXPECT_GE(l.refinePasses, 1u);
+  EXPECT_EQ(l.fracCOk, 1.0);
+  EXPECT_EQ(l.regionError, 0.0);
+  EXPECT_EQ(g.refinement, "global");
+  EXPECT_GE(g.refinePasses, 1u);
+  EXPECT_GE(g.fracCOk, 0.99);
+
+  // Against the first fit (refine off: the same first solve and evaluation),
+  // the local correction changes vertices of D only, fewer than half of them
+  // (measured: 338 of the 1,170 glTF vertices of D, where the paper's mode
+  // leaves 16 % of C wrong); the global passes change nearly all of D (1,170).
+  const std::vector<float> first = paper.editor.keyframeOffsets(0, 0);
+  const std::vector<float> o = local.editor.keyframeOffsets(0, 0);
+  const std::vector<float> og = global.editor.keyframeOffsets(0, 0);
+  const std::set<std::uint32_t> region(local.editor.lastRegion().begin(),
+                                       local.editor.lastRegion().end());
+  std::size_t changedLocal = 0, changedGlobal = 0;
+  for (std::size_t v = 0; v < first.size(); ++v) {
+    const bool inD = region.count(static_cast<std::uint32_t>(v)) != 0;
+    if (!inD) {
+      ASSERT_EQ(std::memcmp(&first[v], &o[v], sizeof(float)), 0) << "vertex " << v;
+      continue;
+    }
+    changedLocal += first[v] != o[v];
+    changedGlobal += first[v] != og[v];
+  }
+  EXPECT_GT(changedLocal, 0u);
+  EXPECT_LT(changedLocal * 2, region.size()) << changedLocal << " of " << region.size();
+  EXPECT_GT(changedGlobal * 10, region.size() * 9) << changedGlobal << " of " << region.size();
 }
 
 // Screen samples that hit nothing, and indices out of range, are refused

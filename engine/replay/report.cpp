@@ -26,6 +26,7 @@ json strokeJson(const StrokeRecord& s) {
           {"constraints", s.constraints},
           {"solver", s.solver},
           {"refine_passes", s.refinePasses},
+          {"refinement", s.refinement},
           {"residual", s.residual},
           {"condition", s.condition},
           // Region fidelity applies to the boundary brushes only.

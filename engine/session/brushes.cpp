@@ -8,6 +8,7 @@
 #include "edit/brush_twins.h"
 #include "edit/constraints.h"
 #include "edit/rbf.h"
+#include "edit/refine.h"
 #include "error.h"
 #include "gpu/finite.h"
 #include "shaders/intensity_comp.h"
@@ -305,6 +306,12 @@ class BoundaryStroke : public PreparedStroke {
       evaluate(in, fit, targets, out);
       rec.evalMs += msSince(t);
       if (!in.refine || pass == passes_.settings.solve.maxRefinePasses) break;
+      if (pass == 0 && passes_.settings.solve.refinement == Refinement::Local) {
+        if (refineLocally(in, out, old, current, brush, rec)) break;
+        rec.refinement = "global after local";
+      } else if (pass == 0) {
+        rec.refinement = "global";
+      }
       t = Clock::now();
       const std::vector<edit::ConstraintPoint> extra = edit::refinementPoints(
           fp, in.topology, in.positions, in.term, old, current, in.threshold, brush);
@@ -338,6 +345,45 @@ class BoundaryStroke : public PreparedStroke {
     for (const edit::ConstraintPoint& c : p)
       r = std::max(r, std::abs(edit::evaluateRbf(fit, c.position) - c.value));
     return r;
+  }
+
+  // The local correction on top of the first fit, whose values (fp32, as
+  // stored) `current` reads: fitted on the CPU (a sparse solve whose rounds
+  // evaluate g at every candidate vertex anyway, so the values written are
+  // the fit's own), then written into the column at the copies of the
+  // vertices within its support (a host write into the mapped keyframe
+  // buffer, as the fp64 reference path writes; the GPU is idle, the
+  // evaluation above waited for it). False, with nothing written, when the
+  // correction left a vertex wrong or could not be fitted: the caller falls
+  // back to global passes from the first fit.
+  bool refineLocally(const StrokeInputs& in, const OffsetTarget& out, const edit::FloatField& old,
+                     const edit::FloatField& current, edit::BoundaryBrush brush,
+                     StrokeRecord& rec) {
+    const edit::Footprint& fp = in.footprint;
+    auto t = Clock::now();
+    std::vector<double> firstFit(fp.size());
+    for (std::size_t i = 0; i < fp.size(); ++i)
+      firstFit[i] = current.at(in.topology.representative[fp.vertices[i]]);
+    edit::LocalCorrection correction;
+    try {
+      correction = edit::fitLocalCorrection(fp, in.topology, in.positions, in.term, old, firstFit,
+                                            points_, in.threshold, brush);
+    } catch (const Error&) {
+      rec.solveMs += msSince(t);
+      return false;  // not positive definite: the global passes need no such system
+    }
+    rec.solveMs += msSince(t);
+    if (correction.wrongAfter > 0) return false;
+    t = Clock::now();
+    const edit::RefinedOffsets refined =
+        edit::refinedOffsets(fp, in.topology, firstFit, correction);
+    float* keys = out.keys.as<float>().data();
+    for (std::size_t k = 0; k < refined.copies.size(); ++k)
+      keys[std::size_t{refined.copies[k]} * out.columns + out.column] = refined.values[k];
+    rec.evalMs += msSince(t);
+    rec.refinePasses = correction.rounds;
+    rec.refinement = "local";
+    return true;
   }
 
   // `fit` at every copy of D into the target column.

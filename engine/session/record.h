@@ -23,7 +23,12 @@ struct StrokeRecord {
   // Boundary brushes: the points extraction gave (eq. 5), before
   // SolveSettings::thin and refinement.
   std::size_t constraintsExtracted = 0;
+  // Refinement's rounds (local: the correction's fit rounds; global: extra
+  // solves) and how it ran: "local", "global", "global after local" (the
+  // local correction left a vertex wrong), or "" (refine off, or not a
+  // boundary brush).
   std::size_t refinePasses = 0;
+  std::string refinement;
   double residual = 0.0;
   double condition = 0.0;
   double fracCOk = 0.0;      // boundary brushes only (edit::isBoundary)

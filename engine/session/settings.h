@@ -33,7 +33,26 @@ inline constexpr double kGreedyTolerance = 1e-3;
 // 32k-vertex benchmark stroke reaches the cap.
 inline constexpr std::size_t kMaxRefinePasses = 8;
 
+// How refinement puts right the vertices of D that the first fit leaves in
+// the wrong state (stroke-log spec, "Refinement").
+// - Local (default): a compactly supported correction on top of the first
+//   fit (edit/refine.h): Wendland bumps at the wrong vertices, pinned to 0 at
+//   the keep points near them, fitted by a sparse solve and evaluated only
+//   within its support, so its cost follows the corrected area and the first
+//   fit's values stay exactly where nothing was wrong. Measured end to end
+//   (locshade-bench-strokes --sections table1,full --reps 3, quiet 2-core
+//   machine): Table 1 sizes 3.0 / 11.6 / 27.3 ms local against 3.0 / 16.9 /
+//   235 ms global (refine off 2.8 / 7.8 / 22.5), the full-fidelity stroke
+//   26.4 ms against 93.3 ms; region error 0 on all of them.
+// - Global: the wrong vertices join the stroke's constraint points and the
+//   RBF is solved and evaluated over all of D again, up to maxRefinePasses
+//   (the first round's method; a benchmark variant, and the fallback when
+//   the local correction stops with a vertex still wrong or its system is
+//   not positive definite).
+enum class Refinement { Local, Global };
+
 struct SolveSettings {
+  Refinement refinement = Refinement::Local;
   // Dense up to this many constraint points, greedy above (0: always greedy;
   // SIZE_MAX: always dense).
   std::size_t denseLimit = kDenseSolveLimit;
