@@ -291,6 +291,28 @@ TEST_F(EditorTest, LocalRefinementCorrectsOnlyNearTheWrongVertices) {
   EXPECT_GT(changedGlobal * 10, region.size() * 9) << changedGlobal << " of " << region.size();
 }
 
+// When the local correction's rounds stop with a vertex still wrong, nothing
+// of it is written and the global passes run from the first fit: the result
+// is bit for bit that of Refinement::Global.
+TEST_F(EditorTest, LocalRefinementFallsBackToGlobalPassesExactly) {
+  const std::string json = readFile(testing::sourceDir() / "strokes" / "lee-remove-dark.json");
+  const std::string asset = "LeePerrySmith/LeePerrySmith.glb";
+  EditorSettings oneRound;
+  oneRound.solve.maxLocalRounds = 1;  // lee-remove-dark needs 2
+  EditorSettings globalSettings;
+  globalSettings.solve.refinement = Refinement::Global;
+  Rig fallback(context(), json, asset, oneRound);
+  Rig global(context(), json, asset, globalSettings);
+  const StrokeRecord f = fallback.apply(0);
+  const StrokeRecord g = global.apply(0);
+  EXPECT_EQ(f.refinement, "global after local");
+  EXPECT_EQ(f.refinePasses, g.refinePasses);
+  const std::vector<float> of = fallback.editor.keyframeOffsets(0, 0);
+  const std::vector<float> og = global.editor.keyframeOffsets(0, 0);
+  ASSERT_EQ(of.size(), og.size());
+  EXPECT_EQ(std::memcmp(of.data(), og.data(), of.size() * sizeof(float)), 0);
+}
+
 // Screen samples that hit nothing, and indices out of range, are refused
 // with the stroke and field named.
 TEST_F(EditorTest, BadSamplesNameTheStroke) {

@@ -366,8 +366,10 @@ class BoundaryStroke : public PreparedStroke {
       firstFit[i] = current.at(in.topology.representative[fp.vertices[i]]);
     edit::LocalCorrection correction;
     try {
+      edit::LocalRefineOptions options;
+      options.maxRounds = passes_.settings.solve.maxLocalRounds;
       correction = edit::fitLocalCorrection(fp, in.topology, in.positions, in.term, old, firstFit,
-                                            points_, in.threshold, brush);
+                                            points_, in.threshold, brush, options);
     } catch (const Error&) {
       rec.solveMs += msSince(t);
       return false;  // not positive definite: the global passes need no such system

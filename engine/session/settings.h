@@ -10,6 +10,7 @@
 
 #include "edit/constraints.h"
 #include "edit/rbf.h"
+#include "edit/refine.h"
 
 namespace locshade::session {
 
@@ -59,6 +60,9 @@ struct SolveSettings {
   double greedyTolerance = kGreedyTolerance;
   edit::RbfSolver denseSolver = edit::RbfSolver::NullSpace;
   std::size_t maxRefinePasses = kMaxRefinePasses;
+  // Rounds of the local correction (edit::LocalRefineOptions::maxRounds; each
+  // round adds the vertices the correction itself left wrong; measured 1-5).
+  std::size_t maxLocalRounds = edit::LocalRefineOptions{}.maxRounds;
   // Measurement only (bench/, never the product): a subset of the extracted
   // constraint points to solve with instead of all of them (the thinning
   // variants of the stroke benchmark). Empty: all points.
