@@ -4,7 +4,8 @@
 #     run every CTest test (GPU suites under the Khronos validation layer in
 #     core, synchronization and GPU-assisted modes), then the browser test:
 #     the web player's frames against the engine's in headless Chromium
-#     (scripts/browser-test.sh);
+#     (scripts/browser-test.sh), and Blender's glTF importer against the
+#     exports (scripts/blender-test.sh; bpy from PyPI, skipped without it);
 #  2. the same suite built with AddressSanitizer + UBSan (scripts/sanitize.sh,
 #     CMake preset `asan`, into ./build-asan);
 #  3. fuzzing, time-boxed: replays the saved corpus and every past crash, then
@@ -28,6 +29,8 @@ export GLIBC_TUNABLES=glibc.malloc.trim_threshold=268435456
 ctest --test-dir build --output-on-failure -j2 --timeout 600
 echo "== test.sh: the web player against the engine in headless Chromium"
 bash scripts/browser-test.sh
+echo "== test.sh: Blender's glTF importer against the exports (skipped where bpy cannot be installed)"
+bash scripts/blender-test.sh
 if [ "$quick" = 1 ]; then exit 0; fi
 unset GLIBC_TUNABLES
 echo "== test.sh: the suite under AddressSanitizer + UBSan"
