@@ -1,8 +1,8 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-// Keyframe interpolation (section 3.2): the frame's offsets are the linear
-// blend of the two neighbouring keyframes' offsets, out = a + t (b - a)
-// (see BlendPush in layout.h for the two output layouts).
+// Keyframe seeding (stroke-log spec, "Keyframe seeding"): a new keyframe
+// starts from the linear blend of its two neighbours, out = mix(a, b, t), the
+// same mix the raster pass's vertex stage makes for a frame (section 3.2).
 #include "common.glsl"
 layout(local_size_x = 64) in;
 
@@ -13,20 +13,6 @@ layout(push_constant) uniform Push { BlendPush pc; };
 
 void main() {
   uint i = INVOCATION_INDEX();
-  if (pc.counts.y == 0u) {
-    if (i >= pc.counts.x) return;
-    outValues[i] = mix(a[i], b[i], pc.params.x);
-    return;
-  }
-  // one invocation per (vertex, slot): the vertex-attribute layout of the
-  // raster pass, so it fetches the offsets with no copy
-  uint v = i / kOffsetSlots, s = i % kOffsetSlots;
-  if (v >= pc.counts.x) return;
-  int c = s < 4u ? pc.slotColumn0[s] : pc.slotColumn1[s - 4u];
-  float value = 0.0;
-  if (c >= 0) {
-    uint k = v * pc.counts.z + uint(c);
-    value = mix(a[k], b[k], pc.params.x);
-  }
-  outValues[i] = value;
+  if (i >= pc.counts.x) return;
+  outValues[i] = mix(a[i], b[i], pc.params.x);
 }

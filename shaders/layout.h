@@ -137,18 +137,15 @@ struct ScatterPush {
   uvec4 counts;  // x: entries, z: offset column, w: offset columns
 };
 
-// blend.comp push constants: out = mix(a, b, t) over `count` floats.
-// Mode counts.y = 0: out[i] = mix(a[i], b[i], t) for i < counts.x floats
-// (seeding a keyframe). Mode 1: the frame's offsets as the raster pass fetches
-// them, out[v * kOffsetSlots + s] for counts.x vertices and every slot
-// s = 2 * light + channel, from column slotColumn[s] of the [vertex][counts.z]
-// keyframes (-1: an unedited slot, written 0).
+// blend.comp push constants: out[i] = mix(a[i], b[i], t) for i < counts.x
+// floats (seeding a keyframe from its neighbours). Frames are not blended by
+// a pass: the raster pass's vertex stage mixes the two keyframes around the
+// frame (toon_vertex.glsl), reading slot s = 2 * light + channel from a
+// keyframe column.
 LOCSHADE_CONST kOffsetSlots = 2 * kMaxLights;
 struct BlendPush {
-  vec4 params;        // x: t
-  uvec4 counts;       // x: floats (mode 0) or vertices (mode 1), y: mode, z: keyframe columns
-  ivec4 slotColumn0;  // slots 0-3: light 0 diffuse, light 0 specular, light 1 diffuse, ...
-  ivec4 slotColumn1;  // slots 4-7: lights 2 and 3
+  vec4 params;   // x: t
+  uvec4 counts;  // x: floats
 };
 
 // columns.comp push constants: a keyframe buffer re-laid out with one column

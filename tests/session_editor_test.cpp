@@ -155,24 +155,79 @@ TEST_F(EditorTest, MidFrameIsLinearBlendOfKeyframes) {
   const std::vector<float> k1 = s.editor.keyframeOffsets(0, 1);
   // Keyframe 40 was seeded from keyframe 0 (the only one at that point).
   EXPECT_FLOAT_EQ(k1[500], k0[500]);
+  // Frames between keyframes bind both keyframes with the frame's weight
+  // (the raster pass mixes them; render_test checks that against fp64).
   for (int frame : {10, 20, 30}) {
     const auto bindings = s.editor.offsetsAt(frame);
     ASSERT_EQ(bindings.size(), 1u);
-    const auto blended = bindings[0].buffer->as<float>();
     const double t = frame / 40.0;
+    EXPECT_EQ(bindings[0].weight, static_cast<float>(t));
+    ASSERT_NE(bindings[0].next, nullptr);
     double maxError = 0.0;
     for (std::size_t v = 0; v < k0.size(); ++v)
-      maxError = std::max(maxError, std::abs(double(blended[v * gpu::layout::kOffsetSlots]) -
-                                             ((1 - t) * k0[v] + t * k1[v])));
+      maxError =
+          std::max(maxError, std::abs(bindings[0].slotValue(static_cast<std::uint32_t>(v), 0) -
+                                      ((1 - t) * k0[v] + t * k1[v])));
     EXPECT_LE(maxError, 1e-6) << "frame " << frame;
-  }
-  // Held before the first and after the last keyframe.
-  const auto after = s.editor.offsetsAt(80)[0].buffer->as<float>();
-  // [vertex][kOffsetSlots]: light 0 diffuse in slot 0, every unedited slot 0
-  for (std::size_t v = 0; v < k1.size(); ++v) {
-    ASSERT_EQ(after[v * gpu::layout::kOffsetSlots], k1[v]);
     for (std::uint32_t slot = 1; slot < gpu::layout::kOffsetSlots; ++slot)
-      ASSERT_EQ(after[v * gpu::layout::kOffsetSlots + slot], 0.0f) << "vertex " << v;
+      EXPECT_EQ(bindings[0].slotValue(0, slot), 0.0) << "unedited slot " << slot;
+  }
+  // Held before the first and after the last keyframe: that keyframe alone.
+  const auto after = s.editor.offsetsAt(80);
+  EXPECT_EQ(after[0].next, nullptr);
+  EXPECT_EQ(after[0].buffer->as<float>().data(), s.editor.offsets().keys(0, 1).as<float>().data());
+  const auto before = s.editor.offsetsAt(0);
+  EXPECT_EQ(before[0].next, nullptr);
+}
+
+// A keyframe between two others starts from their blend (spec "Keyframe
+// seeding"), made by shaders/blend.comp: against the fp64 blend, 1e-6 (fp32
+// mix of offsets of O(1)), outside the new stroke's own region.
+TEST_F(EditorTest, SeededKeyframeIsTheFp64BlendOfItsNeighbours) {
+  const std::string json =
+      R"({"locshade":1,"units":"diagonal","strokes":[)"
+      R"({"frame":0,"brush":"intensity","magnitude":0.4,"radius":0.1,"samples":[{"vertex":500}]},)"
+      R"({"frame":40,"brush":"intensity","magnitude":-0.3,"radius":0.1,"samples":[{"vertex":900}]},)"
+      R"({"frame":10,"brush":"intensity","magnitude":0.2,"radius":0.05,"samples":[{"vertex":2000}]}]})";
+  Rig s(context(), json, "CesiumMan/CesiumMan.gltf");
+  s.apply(0);
+  s.apply(1);
+  const std::vector<float> k0 = s.editor.keyframeOffsets(0, 0);
+  const std::vector<float> k40 = s.editor.keyframeOffsets(0, 1);
+  s.apply(2);
+  ASSERT_EQ(s.editor.keyframes(), (std::vector<int>{0, 10, 40}));
+  const std::set<std::uint32_t> region(s.editor.lastRegion().begin(), s.editor.lastRegion().end());
+  const std::vector<float> k10 = s.editor.keyframeOffsets(0, 1);
+  double maxError = 0.0, maxOffset = 0.0;
+  for (std::size_t v = 0; v < k10.size(); ++v) {
+    if (region.count(static_cast<std::uint32_t>(v))) continue;
+    const double expected = 0.75 * double(k0[v]) + 0.25 * double(k40[v]);
+    maxError = std::max(maxError, std::abs(double(k10[v]) - expected));
+    maxOffset = std::max(maxOffset, std::abs(expected));
+  }
+  EXPECT_GT(maxOffset, 0.1);  // both neighbours' edits are there
+  EXPECT_LE(maxError, 1e-6);
+}
+
+// A stroke on a light the shot has but the renderer does not shade (the
+// fifth of five) is refused, saying so; so a keyframe buffer never holds more
+// columns than the raster pass's slots (OffsetStore::blendFrame).
+TEST_F(EditorTest, StrokeOnALightBeyondTheShadedOnesIsRefused) {
+  std::string lights;
+  for (int l = 0; l < 5; ++l)
+    lights += std::string(l ? "," : "") + R"({"type":"directional","direction":[0.6,-0.5,-0.6]})";
+  const std::string json =
+      R"({"locshade":1,"units":"diagonal","lights":[)" + lights +
+      R"(],"strokes":[{"frame":0,"light":4,"brush":"intensity","magnitude":0.1,"radius":0.1,"samples":[{"vertex":500}]}]})";
+  try {
+    Rig s(context(), json, "CesiumMan/CesiumMan.gltf");
+    FAIL() << "a stroke on light 4 of 5 was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("strokes[0].light: 4 is a light the renderer does not "
+                                         "shade (it shades the first 4 of the shot's 5 lights, "
+                                         "0-3)"),
+              std::string::npos)
+        << e.what();
   }
 }
 

@@ -381,4 +381,13 @@ FrameImage Renderer::render(const FrameState& frame, FrameTimings* timings) {
   return image;
 }
 
+double OffsetBinding::slotValue(std::uint32_t vertex, std::uint32_t slot) const {
+  const std::int32_t c = slotColumn.at(slot);
+  if (!buffer || c < 0) return 0.0;
+  const std::size_t at = std::size_t{vertex} * columns + static_cast<std::size_t>(c);
+  const double a = buffer->as<const float>()[at];
+  if (!next) return a;
+  return a + double(weight) * (double(next->as<const float>()[at]) - a);
+}
+
 }  // namespace locshade::render

@@ -78,6 +78,9 @@ struct OffsetBinding {
   float weight = 0.0f;                                // t of mix(a, b, t)
   std::uint32_t columns = gpu::layout::kOffsetSlots;  // >= 1; slots read columns 0..7
   std::array<std::int32_t, gpu::layout::kOffsetSlots> slotColumn{0, 1, 2, 3, 4, 5, 6, 7};
+  // The offset of slot s (2·light + channel) at glTF vertex v, read from the
+  // host-mapped buffers, in double: a + t·(b − a) (0 for an unedited slot).
+  double slotValue(std::uint32_t vertex, std::uint32_t slot) const;
 };
 
 struct FrameState {

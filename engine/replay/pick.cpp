@@ -39,19 +39,22 @@ void fillShading(session::Session& session, PickResult& r) {
     return v;
   };
   const std::vector<render::OffsetBinding> offsets = session.editor().offsetsAt(r.frame);
-  const float* slots = r.instance < offsets.size() && offsets[r.instance].buffer
-                           ? offsets[r.instance].buffer->as<const float>().data()
-                           : nullptr;
+  const render::OffsetBinding* binding =
+      r.instance < offsets.size() && offsets[r.instance].buffer ? &offsets[r.instance] : nullptr;
+  const auto interpolateSlot = [&](std::uint32_t slot) {
+    double v = 0.0;
+    for (int c = 0; c < 3; ++c) v += r.barycentric[c] * binding->slotValue(corner[c], slot);
+    return v;
+  };
   resolver.pose(r.frame);
   for (int l = 0; l < session.shot().lights && l < int(gpu::layout::kMaxLights); ++l) {
     PickedLight light;
     light.light = l;
     light.lDotN = interpolate(resolver.term(r.instance, {l, edit::Channel::Diffuse}));
     light.hDotN = interpolate(resolver.term(r.instance, {l, edit::Channel::Specular}));
-    if (slots) {
-      const std::size_t stride = gpu::layout::kOffsetSlots;
-      light.diffuseOffset = interpolate({slots, stride, std::size_t(2 * l)});
-      light.specularOffset = interpolate({slots, stride, std::size_t(2 * l + 1)});
+    if (binding) {
+      light.diffuseOffset = interpolateSlot(static_cast<std::uint32_t>(2 * l));
+      light.specularOffset = interpolateSlot(static_cast<std::uint32_t>(2 * l + 1));
     }
     r.lights.push_back(light);
   }

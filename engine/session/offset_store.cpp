@@ -1,6 +1,7 @@
 #include "session/offset_store.h"
 
 #include <algorithm>
+#include <array>
 #include <cassert>
 
 #include "gpu/finite.h"
@@ -47,8 +48,10 @@ gpu::Buffer OffsetStore::newKeyBuffer(std::size_t instance, std::size_t columns)
   const std::size_t floats =
       std::size_t{vertexCounts_[instance]} * std::max<std::size_t>(columns, 1);
   // at least 16 bytes: Vulkan buffers may not be empty
+  // a vertex buffer too: the raster pass fetches keyframes directly (blendFrame)
   return gpu::Buffer(context_, std::max<VkDeviceSize>(sizeof(float) * floats, 16),
-                     VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "keyframe");
+                     VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                     "keyframe");
 }
 
 const gpu::Buffer* OffsetStore::PendingKeyframe::seedOf(std::size_t instance) const {
@@ -161,9 +164,6 @@ void OffsetStore::addInstance(std::size_t instance) {
     std::fill_n(b.as<float>().data(), b.size() / sizeof(float), 0.0f);
     e->keys.push_back(std::move(b));
   }
-  e->frame = gpu::Buffer(
-      context_, sizeof(float) * layout::kOffsetSlots * VkDeviceSize{vertexCounts_[instance]},
-      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, "offsets");
   instances_[instance] = std::move(e);
 }
 
@@ -177,36 +177,26 @@ std::vector<render::OffsetBinding> OffsetStore::blendFrame(int frame) {
   if (timeline_.empty()) return bindings;
   bindings.resize(instances_.size());
   const edit::BlendKey key = timeline_.blendKey(frame);
-  layout::BlendPush push{};
-  push.params.x = static_cast<float>(key.t);
-  push.slotColumn0 = glm::ivec4(-1);
-  push.slotColumn1 = glm::ivec4(-1);
+  std::array<std::int32_t, layout::kOffsetSlots> slotColumn;
+  slotColumn.fill(-1);
   for (std::size_t c = 0; c < columns_.size(); ++c) {
     const edit::ColumnKey column = columns_.keys()[c];
-    if (column.light >= static_cast<int>(layout::kMaxLights)) continue;  // never shaded
+    // Shot::checkLight admits only lights the renderer shades, so there are
+    // at most kOffsetSlots columns, each a slot of its own.
+    assert(column.light >= 0 && column.light < static_cast<int>(layout::kMaxLights));
     const int slot = 2 * column.light + (column.channel == edit::Channel::Specular ? 1 : 0);
-    (slot < 4 ? push.slotColumn0[slot] : push.slotColumn1[slot - 4]) = static_cast<int>(c);
+    slotColumn[static_cast<std::size_t>(slot)] = static_cast<std::int32_t>(c);
   }
-  context_.submit([&](VkCommandBuffer cb) {
-    for (std::size_t i = 0; i < instances_.size(); ++i) {
-      if (!instances_[i]) continue;
-      Instance& e = *instances_[i];
-      push.counts =
-          glm::uvec4(vertexCounts_[i], 1u, static_cast<std::uint32_t>(columns_.size()), 0u);
-      blend_.dispatch(cb, {&e.keys[key.a], &e.keys[key.b], &e.frame}, &push,
-                      gpu::groupsFor(std::uint64_t{vertexCounts_[i]} * layout::kOffsetSlots,
-                                     layout::kGroupSize));
-    }
-    gpu::passBarrier(cb);
-  });
   for (std::size_t i = 0; i < instances_.size(); ++i) {
     if (!instances_[i]) continue;
-    const gpu::Buffer& out = instances_[i]->frame;
-    gpu::checkFinite(
-        context_, out, out.size() / sizeof(float),
-        "blend (frame " + std::to_string(frame) + ", instance " + std::to_string(i) + ")",
-        layout::kOffsetSlots);
-    bindings[i].buffer = &out;
+    render::OffsetBinding& binding = bindings[i];
+    binding.buffer = &instances_[i]->keys[key.a];
+    // t == 0 (at a keyframe, before the first, after the last): key a is the
+    // frame's offsets exactly
+    binding.next = key.t != 0.0 ? &instances_[i]->keys[key.b] : nullptr;
+    binding.weight = static_cast<float>(key.t);
+    binding.columns = static_cast<std::uint32_t>(std::max<std::size_t>(columns_.size(), 1));
+    binding.slotColumn = slotColumn;
   }
   return bindings;
 }

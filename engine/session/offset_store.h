@@ -1,7 +1,7 @@
 #pragma once
 // The GPU side of the keyframe store: per edited instance, one offset buffer
 // per keyframe ([glTF vertex][column] floats, column order of
-// edit::ColumnSet), and the frame blend the raster pass fetches. It follows
+// edit::ColumnSet), and which two the raster pass mixes for a frame. It follows
 // the rules of edit::KeyframeTimeline / edit::ColumnSet and can grow and
 // shrink by exactly one step at a time (a keyframe, a column, an instance),
 // which is what a stroke and its undo need. Instances no stroke touched hold
@@ -64,22 +64,25 @@ class OffsetStore {
   // columns bit for bit, the new one 0); returns its index.
   std::uint32_t addColumn(edit::ColumnKey key);
   void removeLastColumn();
-  // Zero buffers for every keyframe of an unedited instance, and its blend target.
+  // Zero buffers for every keyframe of an unedited instance.
   void addInstance(std::size_t instance);
   void removeInstance(std::size_t instance);
 
   // ---- frames ----
   edit::BlendKey blendKey(int frame) const { return timeline_.blendKey(frame); }
-  // Blends the keyframes around `frame` into each edited instance's frame
-  // buffer, in the raster pass's layout (render::OffsetBinding: [vertex]
-  // [kOffsetSlots], slot 2·light + channel, 0 where unedited), one dispatch
-  // per instance in one submit. Empty when nothing is edited.
+  // The offsets of `frame` for the raster pass, per edited instance (empty
+  // when nothing is edited): the two keyframe buffers around the frame as
+  // they are, with the weight t and which column holds each slot
+  // (2·light + channel); the raster pass's vertex stage mixes them
+  // (shaders/toon_vertex.glsl, mix(a, b, t); key a alone at a keyframe or
+  // outside the keyed range). No pass and no submit: a blend pass into a
+  // frame buffer took 4.8 ms of a 37 ms frame on the 62k-vertex ogre at
+  // 1280x720.
   std::vector<render::OffsetBinding> blendFrame(int frame);
 
  private:
   struct Instance {
     std::vector<gpu::Buffer> keys;  // parallel to timeline_
-    gpu::Buffer frame;              // the blended frame (vertex-attribute layout)
   };
   gpu::Buffer newKeyBuffer(std::size_t instance, std::size_t columns) const;
   void relayout(std::size_t columnsIn, std::size_t columnsOut);

@@ -54,9 +54,15 @@ scene::Pose Shot::poseAt(int frame) const {
 }
 
 void Shot::checkLight(const edit::Stroke& stroke, std::size_t index) const {
-  if (stroke.light >= std::min(lights, static_cast<int>(gpu::layout::kMaxLights)))
+  constexpr int shaded = static_cast<int>(gpu::layout::kMaxLights);
+  if (stroke.light >= lights)
     throw Error(strokeField(index, "light") + ": " + std::to_string(stroke.light) +
                 " is out of range (the shot has " + std::to_string(lights) + " light(s))");
+  if (stroke.light >= shaded)
+    throw Error(strokeField(index, "light") + ": " + std::to_string(stroke.light) +
+                " is a light the renderer does not shade (it shades the first " +
+                std::to_string(shaded) + " of the shot's " + std::to_string(lights) +
+                " lights, 0-" + std::to_string(shaded - 1) + ")");
 }
 
 int Shot::lightCount() const {
