@@ -507,7 +507,7 @@ TEST_F(RenderTest, VertexStageSkinningTermsAndBlendMatchFp64Reference) {
 }
 
 // Rigid instances through their matrices, one offset buffer used as it is
-// (blend.comp's frame layout, [vertex][kOffsetSlots]).
+// (one column per slot, [vertex][kOffsetSlots]: OffsetBinding's default).
 TEST_F(RenderTest, VertexStageRigidInstancesMatchFp64Reference) {
   const scene::Scene scene = scene::load(testing::asset("BoxAnimated/BoxAnimated.glb"));
   render::RenderSettings settings;

@@ -240,8 +240,8 @@ std::string reportJson(const ReplayResult& r, const ReplayOptions& o) {
   report["clocks"] = {
       {"every ms figure", "CPU wall time (std::chrono::steady_clock) around the step it names"},
       {"frames[].ms",
-       "blend: choosing the keyframes the frame mixes (a blend.comp submit only for logs whose "
-       "shaded columns lie beyond the first 8; the raster pass's vertex stage mixes them); deform: "
+       "blend: choosing the two keyframes the frame mixes (no GPU work: the raster pass's vertex "
+       "stage mixes them); deform: "
        "the deform.comp submit (0 when the "
        "vertex stage poses every instance); raster: the raster submit (vertex stage, "
        "rasterisation, copy to host memory); readback: copying the pixels out; renderer: the "

@@ -75,7 +75,8 @@ class Editor {
     return store_.keyframeOffsets(instance, k);
   }
   edit::BlendKey blendKey(int frame) const { return store_.blendKey(frame); }
-  // The frame's blended offsets (OffsetStore::blendFrame); blendMs: its wall time.
+  // The keyframes the raster pass mixes for the frame, with the weight
+  // (OffsetStore::blendFrame); blendMs: its wall time.
   std::vector<render::OffsetBinding> offsetsAt(int frame, double* blendMs = nullptr);
   const mesh::Topology& topology(std::size_t instance) const {
     return resolver_.topology(instance);
