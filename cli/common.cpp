@@ -25,15 +25,21 @@ std::string suggestion(const CLI::App& app, const std::string& word) {
   return close.empty() ? "" : " (did you mean " + close + "?)";
 }
 
+const char* programName = "locshade-replay";
+
 }  // namespace
 
+void setProgramName(const char* name) {
+  programName = name;
+}
+
 void printError(std::string_view message) {
-  std::fprintf(stderr, "locshade-replay: error: %.*s\n", static_cast<int>(message.size()),
+  std::fprintf(stderr, "%s: error: %.*s\n", programName, static_cast<int>(message.size()),
                message.data());
 }
 
 void printWarning(std::string_view message) {
-  std::fprintf(stderr, "locshade-replay: warning: %.*s\n", static_cast<int>(message.size()),
+  std::fprintf(stderr, "%s: warning: %.*s\n", programName, static_cast<int>(message.size()),
                message.data());
 }
 

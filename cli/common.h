@@ -15,6 +15,9 @@ constexpr int kExitOk = 0;
 constexpr int kExitFailure = 1;  // the device, the file system, anything else
 constexpr int kExitInvalid = 2;  // invalid input or usage
 
+// The program name printed before messages ("locshade-replay" unless set;
+// `name` must outlive every call).
+void setProgramName(const char* name);
 // "locshade-replay: error: <message>" on stderr.
 void printError(std::string_view message);
 void printWarning(std::string_view message);

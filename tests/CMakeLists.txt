@@ -15,7 +15,10 @@ foreach(src ${test_sources})
   # GPU-level suites compare against images on disk: they get the whole engine.
   # cli_*: the command line run as a user runs it (a real binary, which takes
   # no validation setting: one mode is enough).
-  if(module MATCHES "^(render|replay|session|gpu|cli)$")
+  if(module STREQUAL "paint")
+    # The painter's protocol and request guard (cli/paint), on the GPU.
+    target_link_libraries(${name} PRIVATE locshade_paint locshade_testing)
+  elseif(module MATCHES "^(render|replay|session|gpu|cli)$")
     target_link_libraries(${name} PRIVATE locshade_engine locshade_testing)
     # CLI tests run the real binary.
     add_dependencies(${name} locshade-replay)
@@ -29,7 +32,7 @@ foreach(src ${test_sources})
   # accesses that lavapipe forgives.
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "LOCSHADE_VALIDATION=core")
-  if(module MATCHES "^(render|replay|session|gpu)$")
+  if(module MATCHES "^(render|replay|session|gpu|paint)$")
     foreach(mode sync gpuav)
       add_test(NAME ${name}.${mode} COMMAND ${name})
       set_tests_properties(${name}.${mode} PROPERTIES ENVIRONMENT "LOCSHADE_VALIDATION=${mode}")

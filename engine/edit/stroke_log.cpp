@@ -124,6 +124,9 @@ class DomBuilder {
   using binary_t = Json::binary_t;
 
   Json root;
+  // Reading one stroke (parseStroke) rather than a log: the root is the
+  // stroke object, so its "samples" array is the capped one.
+  bool singleStroke = false;
 
   bool null() { return push(Json(nullptr)); }
   bool boolean(bool value) { return push(Json(value)); }
@@ -212,6 +215,10 @@ class DomBuilder {
 
   Role roleOfNext(bool isArray) const {
     if (!isArray) return Role::Other;
+    if (singleStroke)
+      return frames_.size() == 1 && frames_[0].node->is_object() && frames_[0].key == "samples"
+                 ? Role::Samples
+                 : Role::Other;
     if (frames_.size() == 1 && frames_[0].node->is_object() && frames_[0].key == "strokes")
       return Role::Strokes;
     if (frames_.size() == 3 && frames_[1].role == Role::Strokes && frames_[2].node->is_object() &&
@@ -851,6 +858,29 @@ StrokeLog parseStrokeLog(std::string_view json, std::string_view sourceName) {
   } catch (const Json::exception& e) {
     // Not expected (every access is checked first), but keep the one error type.
     throw Error(prefix + "invalid stroke log: " + e.what());
+  }
+}
+
+Stroke parseStroke(std::string_view json, std::size_t index, std::string_view sourceName) {
+  const std::string prefix = sourceName.empty() ? "" : std::string(sourceName) + ": ";
+  const std::string path = item("strokes", index);
+  if (json.size() > kMaxStrokeLogBytes)
+    throw Error(prefix + path + ": a stroke may be at most " + std::to_string(kMaxStrokeLogBytes) +
+                " bytes, got " + std::to_string(json.size()));
+  try {
+    DomBuilder dom;
+    dom.singleStroke = true;
+    try {
+      if (!Json::sax_parse(json.begin(), json.end(), &dom)) fail("", "invalid JSON");
+    } catch (const FieldError& e) {
+      // The builder's paths start at the stroke: put them under strokes[index].
+      fail(e.path.empty() ? path : path + (e.path[0] == '[' ? "" : ".") + e.path, e.message);
+    }
+    return readStroke(dom.root, path);
+  } catch (const FieldError& e) {
+    throw Error(prefix + (e.path.empty() ? "" : e.path + ": ") + e.message);
+  } catch (const Json::exception& e) {
+    throw Error(prefix + "invalid stroke: " + e.what());
   }
 }
 

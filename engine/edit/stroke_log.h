@@ -197,6 +197,11 @@ inline bool refines(const StrokeLog& log, const Stroke& stroke) {
 // Parses and checks a stroke log held in memory. sourceName (usually the
 // file name) prefixes every error message; empty: no prefix.
 StrokeLog parseStrokeLog(std::string_view json, std::string_view sourceName);
+// Parses one stroke (a JSON object) by the rules and caps a log's stroke
+// `index` is read with, e.g. a stroke sent to the painter; errors name
+// "strokes[index].field", after sourceName (empty: no prefix). Checks that
+// need the log (the light's range, the target) come later, as for a log.
+Stroke parseStroke(std::string_view json, std::size_t index, std::string_view sourceName);
 // Reads a stroke log file (a regular file of at most kMaxStrokeLogBytes) and
 // parses it; messages start with the path as given.
 StrokeLog loadStrokeLog(const std::filesystem::path& path);

@@ -18,16 +18,6 @@ ordered_json vec3(const glm::dvec3& v) {
   return ordered_json::array({v.x, v.y, v.z});
 }
 
-// A name that SurfaceResolver::findTarget maps back to `instance`, or "".
-std::string targetFor(const session::SurfaceResolver& resolver, const scene::Scene& scene,
-                      std::size_t instance) {
-  const scene::Instance& inst = scene.instances[instance];
-  for (const std::string& name : {scene.nodes[static_cast<std::size_t>(inst.node)].name,
-                                  scene.meshes[static_cast<std::size_t>(inst.mesh)].name})
-    if (!name.empty() && resolver.findTarget(name) == int(instance)) return name;
-  return {};
-}
-
 void fillShading(session::Session& session, PickResult& r) {
   session::SurfaceResolver& resolver = session.editor().resolver();
   const auto& indices = session.scene().primitive(session.scene().instances[r.instance]).indices;
@@ -151,7 +141,7 @@ PickResult pick(const PickOptions& o) {
   const scene::Instance& inst = scene.instances[r.instance];
   r.node = scene.nodes[static_cast<std::size_t>(inst.node)].name;
   r.mesh = scene.meshes[static_cast<std::size_t>(inst.mesh)].name;
-  r.target = targetFor(session.editor().resolver(), scene, r.instance);
+  r.target = session.editor().resolver().targetName(r.instance);
   if (r.target.empty() && scene.instances.size() > 1)
     r.warnings.push_back(
         "the primitive hit has no node or mesh name that selects it, so a "

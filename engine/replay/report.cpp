@@ -9,8 +9,6 @@
 #include "replay/version.h"
 
 namespace locshade::replay {
-namespace {
-
 using nlohmann::json;
 
 json strokeJson(const StrokeRecord& s) {
@@ -47,6 +45,8 @@ json strokeJson(const StrokeRecord& s) {
             {"transfer", s.transferMs},
             {"total", s.totalMs}}}};
 }
+
+namespace {
 
 json frameJson(const FrameRecord& f) {
   return {{"frame", f.frame},

@@ -28,6 +28,10 @@ std::string describeFrames(const FrameSelection& frames);
 // A replay View's --view name.
 std::string describeView(View view);
 
+// One stroke's record as report.json's "strokes" entries hold it (the
+// painter sends the same object).
+nlohmann::json strokeJson(const session::StrokeRecord& record);
+
 // The input scene plus the edits as vertex attributes and extras (README,
 // "Edited scene export"), written atomically: one .glb, or, when `path`
 // ends in .gltf (any case), the JSON with its buffer in a .bin of the same

@@ -66,6 +66,7 @@ class Editor {
   OffsetStore& offsets() { return store_; }
   const OffsetStore& offsets() const { return store_; }
   SurfaceResolver& resolver() { return resolver_; }
+  const SurfaceResolver& resolver() const { return resolver_; }
   const Shot& shot() const { return shot_; }
 
   // Shorthands for the store and the resolver.

@@ -41,6 +41,14 @@ const mesh::Topology& SurfaceResolver::topology(std::size_t instance) const {
   return *slot;
 }
 
+std::string SurfaceResolver::targetName(std::size_t instance) const {
+  const scene::Instance& inst = scene_.instances[instance];
+  for (const std::string& name : {scene_.nodes[static_cast<std::size_t>(inst.node)].name,
+                                  scene_.meshes[static_cast<std::size_t>(inst.mesh)].name})
+    if (!name.empty() && findTarget(name) == int(instance)) return name;
+  return {};
+}
+
 int SurfaceResolver::findTarget(const std::string& name) const {
   for (std::size_t i = 0; i < scene_.instances.size(); ++i)
     if (scene_.nodes[static_cast<std::size_t>(scene_.instances[i].node)].name == name)

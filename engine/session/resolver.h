@@ -56,6 +56,9 @@ class SurfaceResolver {
   // The names a target may take, for messages: "Head", "Body", ... (nodes
   // with a mesh, then meshes), each once.
   std::string targetNames() const;
+  // A name findTarget maps back to `instance` (its node's, else its mesh's),
+  // or "" when none does (unnamed, or the name is shared).
+  std::string targetName(std::size_t instance) const;
 
   // Every check of `stroke` (the log's stroke `index`) that needs the scene
   // but no pose: the light exists, the target exists, vertex and triangle

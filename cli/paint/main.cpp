@@ -1,0 +1,142 @@
+// locshade-paint SCENE [--log STROKES.json] [options]: paint light and shade
+// in a browser on the engine, and save the stroke log locshade-replay replays.
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "common.h"
+#include "edit/stroke_log.h"
+#include "error.h"
+#include "gpu/context.h"
+#include "paint/guard.h"
+#include "paint/protocol.h"
+#include "paint/server.h"
+#include "replay/replay.h"
+#include "scene/load.h"
+
+namespace fs = std::filesystem;
+using namespace locshade;
+
+namespace {
+
+constexpr const char* kFooter = R"(
+Open the printed URL in a browser on this machine. Drag on the character to
+paint with the chosen brush; Alt+drag or right-drag orbits, Shift+drag pans,
+the wheel zooms; Ctrl+Z / Ctrl+Shift+Z undo and redo, Ctrl+S saves the log.
+Strokes are recorded as {"triangle", "barycentric"} samples, so the saved log
+replays from any camera:
+
+  locshade-paint assets/LeePerrySmith/LeePerrySmith.glb --log my-strokes.json
+  locshade-replay my-strokes.json assets/LeePerrySmith/LeePerrySmith.glb
+
+The server listens on 127.0.0.1 only (unless --host says otherwise) and
+answers only requests that carry the random token in the printed URL, with a
+Host and Origin naming this server. It writes only the --log and --export
+paths. The messages are in docs/paint-protocol.md, for other front ends.
+Ctrl+C stops it (strokes not saved are lost).
+
+Exit codes: 0 stopped cleanly, 2 invalid input or usage, 1 other failure.)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  cli::setProgramName("locshade-paint");
+  CLI::App app{
+      "locshade-paint: paint toon light and shade on a glTF scene in a browser "
+      "(Todo et al. 2007), on the same engine as locshade-replay",
+      "locshade-paint"};
+  app.footer(kFooter);
+  std::string scenePath, logPath, exportPath, size = "960x540", host = "127.0.0.1",
+                                              validation = "off", device, up = "auto";
+  int port = 0, frames = 0;
+  app.add_option("scene", scenePath, "the scene to paint on (.gltf or .glb)")->required();
+  app.add_option("--log", logPath,
+                 "the stroke log: loaded and shown if it exists, written by Save (atomically); "
+                 "without it the page cannot save");
+  app.add_option("--export", exportPath,
+                 "where Export writes the edited scene (.glb, or .gltf + .bin), as "
+                 "locshade-replay --export writes it");
+  app.add_option("--port", port, "the port to listen on; 0 (the default): any free port")
+      ->check(CLI::Range(0, 65535));
+  app.add_option("--host", host,
+                 "the address to listen on (default 127.0.0.1: this machine only; another "
+                 "address lets other machines in, token still required)");
+  app.add_option("--size", size, "frame size WIDTHxHEIGHT (also the aspect strokes are painted in)")
+      ->capture_default_str();
+  app.add_option("--frames", frames,
+                 "frames on the timeline (default: the animation's; 48 for a scene without "
+                 "animation, so shading can still be keyframed; always enough for the log)")
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--up", up,
+                 "the default camera's up axis when neither the log nor the scene has a camera: "
+                 "auto (from the scene's bounds), y or z")
+      ->capture_default_str();
+  app.add_option("--device", device, "a substring of the Vulkan device name to use");
+  app.add_option("--validation", validation,
+                 "run under the Khronos validation layer: off, core, sync or gpuav (messages "
+                 "are printed, and counted in the protocol's state)")
+      ->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return cli::handleParseError(app, e);
+  }
+
+  return cli::guarded([&] {
+    paint::PainterSettings settings;
+    settings.scenePath = scenePath;
+    if (frames > 0) settings.frames = frames;
+    // locshade-replay's default background, so a saved log replays to the
+    // page's frames byte for byte.
+    settings.session.render.background = replay::kDefaultBackground;
+    cli::parseSize(size, settings.session.render.width, settings.session.render.height);
+    const std::string axis = cli::chooseFrom("--up", up, {"auto", "y", "z"});
+    if (axis != "auto") settings.session.up = axis == "z" ? render::UpAxis::Z : render::UpAxis::Y;
+    const std::string mode =
+        cli::chooseFrom("--validation", validation, {"off", "core", "sync", "gpuav"});
+    gpu::ContextOptions contextOptions;
+    contextOptions.deviceName = device;
+    contextOptions.validation = mode == "core"    ? gpu::Validation::Core
+                                : mode == "sync"  ? gpu::Validation::Synchronization
+                                : mode == "gpuav" ? gpu::Validation::GpuAssisted
+                                                  : gpu::Validation::Off;
+    // Refuse what would only fail later, at the first save or export.
+    for (const auto& [option, path] : {std::pair{"--log", logPath}, {"--export", exportPath}}) {
+      if (path.empty()) continue;
+      const fs::path parent = fs::absolute(path).parent_path();
+      if (!fs::is_directory(parent))
+        throw Error(std::string(option) + " " + path + ": the folder " + parent.string() +
+                    " does not exist");
+    }
+    edit::StrokeLog log;
+    if (!logPath.empty()) {
+      settings.logPath = logPath;
+      if (fs::exists(logPath)) log = edit::loadStrokeLog(logPath);
+    }
+    if (!exportPath.empty()) settings.exportPath = exportPath;
+    const scene::Scene scene = scene::load(scenePath);
+    gpu::Context context(contextOptions);
+    settings.onValidationMessage = [](const std::string& m) {
+      cli::printWarning("validation: " + m);
+    };
+    paint::Painter painter(context, scene, log, std::move(settings));
+
+    paint::ServerOptions serverOptions;
+    serverOptions.host = host;
+    serverOptions.port = static_cast<std::uint16_t>(port);
+    serverOptions.token = paint::randomToken();
+    paint::Server server(
+        serverOptions, [&](std::string_view message) { return painter.handle(message); },
+        [](const std::string& line) {
+          std::fprintf(stderr, "locshade-paint: %s\n", line.c_str());
+        });
+    std::printf("locshade-paint: %s on %s, %zu stroke(s) applied\n", scenePath.c_str(),
+                context.info().name.c_str(), painter.session().strokeCount());
+    std::printf("locshade-paint: open %s in a browser (Ctrl+C stops the server)\n",
+                server.url().c_str());
+    std::fflush(stdout);
+    server.run();
+    return cli::kExitOk;
+  });
+}

@@ -1,0 +1,371 @@
+// The painter's protocol (cli/paint/protocol.h) on LeePerrySmith, without
+// sockets: a painted stroke is recorded as triangle samples and the saved log
+// replays to the painter's frame byte for byte; undo and redo give the frames
+// before and after; every bad message gets one error and changes nothing;
+// save, export, set-camera and pick do what docs/paint-protocol.md says.
+// The request guard (cli/paint/guard.h) is tested at the end.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <iterator>
+
+#include "edit/stroke_log.h"
+#include "paint/guard.h"
+#include "paint/protocol.h"
+#include "scene/load.h"
+#include "testing/assets.h"
+#include "testing/gpu.h"
+
+namespace locshade::paint {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string readText(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The sample log's camera and light (strokes/lee-shade-below-eye.json); its
+// stroke's screen points are the drag below.
+edit::StrokeLog leeHeader() {
+  edit::StrokeLog log = edit::parseStrokeLog(
+      readText(testing::sourceDir() / "strokes" / "lee-shade-below-eye.json"), "lee");
+  log.strokes.clear();
+  return log;
+}
+
+constexpr const char* kDrag =
+    R"("points":[[0.36,0.36],[0.38,0.365],[0.40,0.37],[0.42,0.365],[0.44,0.36]])";
+constexpr const char* kDark = R"("stroke":{"brush":"dark","radius":0.012,"band":0.012})";
+
+struct Reply {
+  std::vector<json> texts;
+  std::vector<std::string> frames;  // binary messages
+};
+
+class PaintProtocolTest : public testing::GpuTest {
+ protected:
+  static void SetUpTestSuite() {
+    scene_ = new scene::Scene(scene::load(testing::asset("LeePerrySmith/LeePerrySmith.glb")));
+  }
+  static void TearDownTestSuite() {
+    delete scene_;
+    scene_ = nullptr;
+  }
+
+  std::unique_ptr<Painter> open(const edit::StrokeLog& log = leeHeader()) {
+    PainterSettings settings;
+    settings.scenePath = "LeePerrySmith.glb";
+    settings.logPath = testing::tempDir() / "painted.json";
+    settings.exportPath = testing::tempDir() / "painted.glb";
+    settings.session.render.width = 192;  // 16:9, as the sample's screen points assume
+    settings.session.render.height = 108;
+    return std::make_unique<Painter>(context(), *scene_, log, settings);
+  }
+
+  static Reply send(Painter& painter, const std::string& message) {
+    Reply r;
+    for (const Outgoing& o : painter.handle(message)) {
+      if (o.binary)
+        r.frames.push_back(o.data);
+      else
+        r.texts.push_back(json::parse(o.data));
+    }
+    return r;
+  }
+  static std::string frameOf(Painter& painter, int frame = 0) {
+    const Reply r = send(painter, R"({"type":"render","frame":)" + std::to_string(frame) + "}");
+    EXPECT_EQ(r.frames.size(), 1u);
+    return r.frames.empty() ? "" : r.frames[0];
+  }
+  static json stateOf(Painter& painter) {
+    const Reply r = send(painter, R"({"type":"hello"})");
+    json state = r.texts.at(0);
+    EXPECT_EQ(state["type"], "state");
+    for (json& record : state["strokes"]) record.erase("ms");  // times vary
+    return state;
+  }
+
+  static scene::Scene* scene_;
+};
+
+scene::Scene* PaintProtocolTest::scene_ = nullptr;
+
+std::size_t differingPixels(const std::string& a, const std::string& b) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i + 3 < a.size() && i + 3 < b.size(); i += 4)
+    if (a.compare(i, 4, b, i, 4) != 0) ++n;
+  return n;
+}
+
+TEST_F(PaintProtocolTest, PaintedStrokeIsSavedAsTriangleSamplesAndReplaysToTheSameFrame) {
+  auto painter = open();
+  const std::string before = frameOf(*painter);
+  ASSERT_EQ(before.size(), 192u * 108u * 4u);
+  const Reply r = send(*painter, std::string(R"({"type":"paint","id":7,"frame":0,)") + kDrag + "," +
+                                     kDark + R"(,"render":{"frame":0}})");
+  ASSERT_EQ(r.texts.size(), 3u) << r.texts[0].dump();  // applied, state, frame
+  EXPECT_EQ(r.texts[0]["type"], "applied");
+  EXPECT_EQ(r.texts[0]["id"], 7);
+  const json& stroke = r.texts[0]["stroke"];
+  EXPECT_EQ(stroke["target"], "LeePerrySmith");
+  ASSERT_EQ(stroke["samples"].size(), 5u);
+  EXPECT_TRUE(stroke["samples"][0].contains("triangle"));
+  EXPECT_TRUE(stroke["samples"][0].contains("barycentric"));
+  EXPECT_GT(r.texts[0]["record"]["d_vertices"].get<int>(), 0);
+  EXPECT_EQ(r.texts[1]["type"], "state");
+  EXPECT_EQ(r.texts[1]["keyframes"], json::array({0}));
+  EXPECT_EQ(r.texts[2]["type"], "frame");
+  EXPECT_EQ(r.texts[2]["id"], 7);
+  ASSERT_EQ(r.frames.size(), 1u);
+  const std::string after = r.frames[0];
+  // A dark stroke below the eye: some pixels darker, most untouched.
+  const std::size_t changed = differingPixels(before, after);
+  EXPECT_GT(changed, 10u);
+  EXPECT_LT(changed, 192u * 108u / 10u);
+
+  // The saved log, opened by a fresh painter (as locshade-replay opens it),
+  // renders the same bytes.
+  const Reply saved = send(*painter, R"({"type":"save"})");
+  ASSERT_EQ(saved.texts.at(0)["type"], "saved") << saved.texts[0].dump();
+  const fs::path logPath = saved.texts[0]["path"].get<std::string>();
+  const edit::StrokeLog log = edit::loadStrokeLog(logPath);
+  ASSERT_EQ(log.strokes.size(), 1u);
+  EXPECT_TRUE(std::holds_alternative<edit::TriangleSample>(log.strokes[0].samples[0]));
+  EXPECT_TRUE(stateOf(*painter)["saved"].get<bool>());
+  auto replayed = open(log);
+  EXPECT_EQ(frameOf(*replayed), after);
+
+  // A second keyframe, painted on another frame from another view.
+  const Reply second =
+      send(*painter, std::string(R"({"type":"paint","frame":6,"camera":{"eye":[1,0.9,10.4],)") +
+                         R"("target":[0,0.6,0],"up":[0,1,0],"yfov":0.5236},)" + kDrag + "," +
+                         kDark + "}");
+  ASSERT_EQ(second.texts.at(0)["type"], "applied") << second.texts[0].dump();
+  EXPECT_EQ(second.texts[1]["keyframes"], json::array({0, 6}));
+  EXPECT_FALSE(second.texts[1]["saved"].get<bool>());
+}
+
+TEST_F(PaintProtocolTest, UndoAndRedoGiveTheFramesBeforeAndAfter) {
+  auto painter = open();
+  const std::string before = frameOf(*painter);
+  const Reply painted = send(*painter, std::string(R"({"type":"paint","frame":0,)") + kDrag + "," +
+                                           kDark + R"(,"render":{"frame":0}})");
+  ASSERT_EQ(painted.frames.size(), 1u) << painted.texts[0].dump();
+  const Reply undone = send(*painter, R"({"type":"undo","render":{"frame":0}})");
+  ASSERT_EQ(undone.frames.size(), 1u);
+  EXPECT_EQ(undone.texts[0]["type"], "state");
+  EXPECT_FALSE(undone.texts[0]["can_undo"].get<bool>());
+  EXPECT_TRUE(undone.texts[0]["can_redo"].get<bool>());
+  EXPECT_EQ(undone.frames[0], before);
+  const Reply redone = send(*painter, R"({"type":"redo","render":{"frame":0}})");
+  ASSERT_EQ(redone.frames.size(), 1u);
+  EXPECT_EQ(redone.frames[0], painted.frames[0]);
+}
+
+// Each bad message: one error reply naming what is wrong, the session and
+// its frame unchanged.
+TEST_F(PaintProtocolTest, BadMessagesGetOneErrorAndChangeNothing) {
+  auto painter = open();
+  ASSERT_EQ(send(*painter, std::string(R"({"type":"paint","frame":0,)") + kDrag + "," + kDark + "}")
+                .texts.at(0)["type"],
+            "applied");
+  const json state = stateOf(*painter);
+  const std::string frame = frameOf(*painter);
+  const std::string log = painter->session().logJson();
+  const std::pair<std::string, std::string> cases[] = {
+      {"{\"type\":", "invalid JSON"},
+      {"[1,2]", "must be a JSON object"},
+      {R"({"id":1})", "type: is required"},
+      {R"({"type":"paint-all"})", "unknown message type"},
+      {R"({"type":"hello","colour":1})", "hello.colour: unknown field"},
+      {R"({"type":"render","frame":0,"view":"x-ray"})", "render.view: must be"},
+      {R"({"type":"render","frame":9999})", "render.frame: must be in 0 .."},
+      {R"({"type":"render","frame":0,"camera":{"eye":[0,0,1],"target":[0,0,1],"up":[0,1,0],)"
+       R"("yfov":0.5}})",
+       "render.camera.target: must differ from eye"},
+      {R"({"type":"paint","frame":0,"points":[[0.4,NaN]],"stroke":{"brush":"dark","radius":1}})",
+       "invalid JSON"},
+      {R"({"type":"paint","frame":0,"points":[[0.4,"NaN"]],"stroke":{"brush":"dark","radius":1}})",
+       "paint.points[0][1]: must be a number"},
+      {std::string(R"({"type":"paint","frame":0,)") + kDrag +
+           R"(,"stroke":{"brush":"dark","radius":-1}})",
+       "strokes[1].radius"},
+      {std::string(R"({"type":"paint","frame":0,)") + kDrag +
+           R"(,"stroke":{"brush":"dark","radius":0.01,"samples":[]}})",
+       "paint.stroke.samples: is set by the server"},
+      {R"({"type":"paint","frame":0,"points":[[0.01,0.01],[0.02,0.01]],)"
+       R"("stroke":{"brush":"dark","radius":0.01}})",
+       "none of the 2 points lands on a surface"},
+      {std::string(R"({"type":"paint","frame":0,)") + kDrag +
+           R"(,"stroke":{"brush":"dark","light":3,"radius":0.01}})",
+       "strokes[1].light"},
+      {std::string(R"({"type":"paint","frame":0,)") + kDrag + "," + kDark +
+           R"(,"render":{"frame":0,"view":"x"}})",
+       "paint.render.view: must be"},
+      {R"({"type":"apply","stroke":{"frame":0,"brush":"dark","radius":0.01,)"
+       R"("samples":[{"vertex":99999999}]}})",
+       "strokes[1].samples[0]"},
+      {R"({"type":"set-camera","camera":null})", "set-camera.camera: must be a camera"},
+      {R"({"type":"pick","frame":0,"uv":[0.5,0.5],"radius":0})", "pick.radius: must be > 0"},
+      {std::string(R"({"type":"hello","x":)") + std::string(100, '[') + std::string(100, ']') + "}",
+       "nested deeper than 32"},
+      {R"({"type":"hello","id":-4})", "id: must be an integer"},
+  };
+  for (const auto& [message, expected] : cases) {
+    const Reply r = send(*painter, message);
+    ASSERT_EQ(r.texts.size(), 1u) << message;
+    EXPECT_TRUE(r.frames.empty()) << message;
+    EXPECT_EQ(r.texts[0]["type"], "error") << message;
+    const std::string text = r.texts[0]["message"].get<std::string>();
+    EXPECT_NE(text.find(expected), std::string::npos) << message << "\n  -> " << text;
+    EXPECT_EQ(painter->session().logJson(), log) << message;
+  }
+  EXPECT_EQ(stateOf(*painter), state);
+  EXPECT_EQ(frameOf(*painter), frame);
+  // Undo with nothing to undo, after undoing the one stroke.
+  send(*painter, R"({"type":"undo"})");
+  const Reply nothing = send(*painter, R"({"type":"undo","id":3})");
+  ASSERT_EQ(nothing.texts.size(), 1u);
+  EXPECT_EQ(nothing.texts[0]["message"], "undo: there is nothing to undo");
+  EXPECT_EQ(nothing.texts[0]["id"], 3);
+}
+
+TEST_F(PaintProtocolTest, SaveExportAndSetCamera) {
+  auto painter = open();
+  send(*painter, std::string(R"({"type":"paint","frame":0,)") + kDrag + "," + kDark + "}");
+  const Reply exported = send(*painter, R"({"type":"export"})");
+  ASSERT_EQ(exported.texts.at(0)["type"], "exported") << exported.texts[0].dump();
+  EXPECT_GT(exported.texts[0]["bytes"].get<std::size_t>(), 1000u);
+  EXPECT_EQ(readText(exported.texts[0]["path"].get<std::string>()).substr(0, 4), "glTF");
+
+  // The page's view becomes the log's camera; the stroke is applied again.
+  const Reply moved =
+      send(*painter, R"({"type":"set-camera","camera":{"eye":[2,1,10],"target":[0,0.6,0],)"
+                     R"("up":[0,1,0],"yfov":0.6},"render":{"frame":0}})");
+  ASSERT_EQ(moved.texts.at(0)["type"], "state") << moved.texts[0].dump();
+  EXPECT_EQ(moved.texts[0]["strokes"].size(), 1u);
+  EXPECT_EQ(moved.texts[1]["camera"]["eye"], json::array({2.0, 1.0, 10.0}));
+  const edit::StrokeLog log = painter->session().log();
+  ASSERT_TRUE(log.camera.has_value());
+  EXPECT_DOUBLE_EQ(log.camera->eye.x, 2.0);
+  EXPECT_NEAR(log.camera->yfovDeg, 0.6 * 180.0 / 3.14159265358979, 1e-9);
+  EXPECT_EQ(log.strokes.size(), 1u);
+
+  // Without --log and --export there is nowhere to write.
+  PainterSettings bare;
+  bare.scenePath = "LeePerrySmith.glb";
+  bare.session.render.width = 64;
+  bare.session.render.height = 36;
+  Painter nowhere(context(), *scene_, leeHeader(), bare);
+  EXPECT_NE(send(nowhere, R"({"type":"save"})")
+                .texts.at(0)["message"]
+                .get<std::string>()
+                .find("without --log"),
+            std::string::npos);
+  EXPECT_NE(send(nowhere, R"({"type":"export"})")
+                .texts.at(0)["message"]
+                .get<std::string>()
+                .find("without --export"),
+            std::string::npos);
+}
+
+TEST_F(PaintProtocolTest, PickGivesTheSurfaceAndABrushCircleAroundIt) {
+  auto painter = open();
+  const Reply hit = send(*painter, R"({"type":"pick","frame":0,"uv":[0.4,0.37],"radius":0.012})");
+  const json& p = hit.texts.at(0);
+  ASSERT_TRUE(p["hit"].get<bool>()) << p.dump();
+  EXPECT_EQ(p["target"], "LeePerrySmith");
+  const auto& bary = p["barycentric"];
+  EXPECT_NEAR(bary[0].get<double>() + bary[1].get<double>() + bary[2].get<double>(), 1.0, 1e-12);
+  ASSERT_EQ(p["outline"].size(), 32u);
+  // The circle surrounds the cursor: its uv centroid is near (0.4, 0.37) and
+  // its points are within a few radii of it on screen.
+  double cu = 0, cv = 0;
+  for (const json& q : p["outline"]) {
+    cu += q[0].get<double>() / 32.0;
+    cv += q[1].get<double>() / 32.0;
+  }
+  EXPECT_NEAR(cu, 0.4, 0.01);
+  EXPECT_NEAR(cv, 0.37, 0.01);
+  const Reply miss = send(*painter, R"({"type":"pick","frame":0,"uv":[0.01,0.01]})");
+  EXPECT_FALSE(miss.texts.at(0)["hit"].get<bool>());
+}
+
+TEST_F(PaintProtocolTest, BeforeAfterIsTheUneditedFrameBesideTheEditedOne) {
+  auto painter = open();
+  const std::string unedited = frameOf(*painter);
+  send(*painter, std::string(R"({"type":"paint","frame":0,)") + kDrag + "," + kDark + "}");
+  const std::string edited = frameOf(*painter);
+  const Reply r = send(*painter, R"({"type":"render","frame":0,"view":"before-after"})");
+  ASSERT_EQ(r.texts.at(0)["width"], 384);
+  const std::string& both = r.frames.at(0);
+  const std::size_t row = 192 * 4;
+  for (std::size_t y = 0; y < 108; ++y) {
+    ASSERT_EQ(both.compare(y * 2 * row, row, unedited, y * row, row), 0) << "row " << y;
+    ASSERT_EQ(both.compare(y * 2 * row + row, row, edited, y * row, row), 0) << "row " << y;
+  }
+}
+
+// --- the request guard ---
+
+Request get(std::string_view target, std::string_view host = "127.0.0.1:8123",
+            std::string_view origin = "") {
+  Request r;
+  r.method = "GET";
+  r.target = target;
+  r.host = host;
+  r.origin = origin;
+  return r;
+}
+
+TEST(PaintGuardTest, ServesTheTableToTheTokenAndRefusesTheRest) {
+  const std::string token(32, 'a');
+  const Guard guard(token, {"127.0.0.1", "localhost", "::1"}, 8123);
+  const std::string base = "/" + token + "/";
+  EXPECT_EQ(guard.check(get(base)).file->path, "");
+  EXPECT_EQ(guard.check(get(base + "paint.js?v=1")).file->path, "paint.js");
+  EXPECT_EQ(guard.check(get(base + "paint.css", "localhost:8123", "http://localhost:8123")).status,
+            200);
+  EXPECT_EQ(guard.check(get(base, "[::1]:8123")).status, 200);
+  // Request holds views: keep the targets alive while it is used.
+  const std::string wsPath = base + "ws", jsPath = base + "paint.js";
+  Request ws = get(wsPath, "127.0.0.1:8123", "http://127.0.0.1:8123");
+  ws.upgrade = true;
+  EXPECT_TRUE(guard.check(ws).webSocket);
+
+  EXPECT_EQ(guard.check(get("/")).status, 403);                               // no token
+  EXPECT_EQ(guard.check(get("/" + std::string(32, 'b') + "/")).status, 403);  // wrong token
+  EXPECT_EQ(guard.check(get("/" + token)).status, 403);                       // no slash after
+  EXPECT_EQ(guard.check(get(base, "evil.example:8123")).status, 403);         // rebinding
+  EXPECT_EQ(guard.check(get(base, "127.0.0.1:9999")).status, 403);
+  EXPECT_EQ(guard.check(get(base, "")).status, 403);
+  EXPECT_EQ(guard.check(get(base, "127.0.0.1:8123", "http://evil.example")).status, 403);
+  EXPECT_EQ(guard.check(get(base, "127.0.0.1:8123", "https://127.0.0.1:8123")).status, 403);
+  EXPECT_EQ(guard.check(get(base + "../etc/passwd")).status, 404);
+  EXPECT_EQ(guard.check(get(base + "%2e%2e/paint.js")).status, 404);
+  EXPECT_EQ(guard.check(get(base + "web/paint/paint.js")).status, 404);
+  EXPECT_EQ(guard.check(get(base + "ws")).status, 426);  // not an upgrade
+  Request post = get(base);
+  post.method = "POST";
+  EXPECT_EQ(guard.check(post).status, 405);
+  Request body = get(base);
+  body.bodyBytes = 10;
+  EXPECT_EQ(guard.check(body).status, 413);
+  Request wsElsewhere = get(jsPath);
+  wsElsewhere.upgrade = true;
+  EXPECT_EQ(guard.check(wsElsewhere).status, 404);
+}
+
+TEST(PaintGuardTest, TokensAreRandomHex) {
+  const std::string a = randomToken(), b = randomToken();
+  EXPECT_EQ(a.size(), 32u);
+  EXPECT_NE(a, b);
+  EXPECT_EQ(a.find_first_not_of("0123456789abcdef"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace locshade::paint
