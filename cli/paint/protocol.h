@@ -1,5 +1,5 @@
 #pragma once
-// The painter's protocol (docs/paint-protocol.md): one JSON text message in,
+// The painter's protocol (README.md, "The painter's protocol"): one JSON text message in,
 // its replies out, as session calls. It owns no editing logic: strokes go to
 // session::Session::apply exactly as a log's would (the painter's saved log
 // replays bit for bit), frames come from Session::render. No sockets here:

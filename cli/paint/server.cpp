@@ -262,8 +262,14 @@ void Server::Impl::serve(tcp::socket socket) {
 }
 
 void Server::Impl::serveWebSocket(tcp::socket socket, http::request<http::string_body> request) {
-  websocket::stream<tcp::socket> ws(std::move(socket));
   beast::error_code ec;
+  // Replies are written as a few large messages: without TCP_NODELAY, Nagle's
+  // algorithm holds each message's last segment until the page's delayed
+  // ACK (~40 ms on Linux), which doubled a stroke's latency.
+  socket.set_option(tcp::no_delay(true), ec);
+  websocket::stream<tcp::socket> ws(std::move(socket));
+  // A frame is one WebSocket frame, not 4 KiB pieces.
+  ws.auto_fragment(false);
   // Past this, Beast fails the connection with close code 1009 (too big).
   ws.read_message_max(kMaxMessageBytes);
   ws.set_option(websocket::stream_base::decorator(

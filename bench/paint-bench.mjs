@@ -1,0 +1,171 @@
+// locshade-paint's interactive speed, driving the real server from headless
+// Chromium (a page of the server's own origin, its own WebSocket), medians:
+//  - first frame: from spawning the server to the page's first frame drawn;
+//  - a LeePerrySmith stroke the size of the sample logs' (dark, radius 0.012
+//    of the diagonal, 13 points across the cheek) from sending `paint` to the
+//    new frame received and drawn, split into the server's stroke (record
+//    ms.total), its render (frame ms.render) and the rest (picks, JSON,
+//    transfer, drawing); each stroke is undone before the next;
+//  - scrubbing CesiumMan: frames rendered, received and drawn per second,
+//    one request in flight (as the page's slider does).
+// Targets (issue 11): stroke <= 100 ms, scrub >= 15 frames/s, first frame <= 2 s,
+// all at 960x540. Prints medians only; no target is asserted (shared machines).
+// Usage: node bench/paint-bench.mjs [--paint build/cli/locshade-paint] [--reps 15]
+//        [--size 960x540] [--validation off]
+import { spawn } from 'node:child_process';
+import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { createRequire } from 'node:module';
+
+const ROOT = fileURLToPath(new URL('..', import.meta.url));
+// playwright-core is installed for the browser tests (tests/web, npm ci).
+const { chromium } = createRequire(join(ROOT, 'tests/web/package.json'))('playwright-core');
+
+const args = { paint: join(ROOT, 'build/cli/locshade-paint'), reps: '15', size: '960x540', validation: 'off' };
+for (let i = 2; i < process.argv.length; i += 2) {
+  const key = process.argv[i].replace(/^--/, '');
+  if (!(key in args) || process.argv[i + 1] === undefined) {
+    console.error('usage: node bench/paint-bench.mjs [--paint BIN] [--reps N] [--size WxH] [--validation off|core]');
+    process.exit(2);
+  }
+  args[key] = process.argv[i + 1];
+}
+const reps = Number(args.reps);
+const [W, H] = args.size.split('x').map(Number);
+
+const median = (xs) => {
+  const s = [...xs].sort((a, b) => a - b);
+  return s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2;
+};
+
+function startPaint(scene, spawned) {
+  return new Promise((resolve, reject) => {
+    const child = spawn(args.paint, [join(ROOT, scene), '--size', args.size, '--validation', args.validation], { stdio: ['ignore', 'pipe', 'inherit'] });
+    spawned(child);
+    let out = '';
+    child.stdout.on('data', (d) => {
+      out += d;
+      const m = out.match(/open (http:\/\/\S+) in a browser/);
+      if (m) resolve({ child, url: m[1] });
+    });
+    child.on('exit', (code) => reject(new Error(`locshade-paint exited (${code})`)));
+  });
+}
+
+// Opens the painter's page and waits for its first frame; returns ms since spawn.
+async function firstFrame(browser, scene) {
+  const page = await browser.newPage({ viewport: { width: 1700, height: 1000 } });
+  let child = null;
+  const t0 = Date.now();
+  const server = await startPaint(scene, (c) => { child = c; });
+  await page.goto(server.url);
+  await page.waitForFunction(() => window.locshadePaint && window.locshadePaint.framesShown > 0, null, { timeout: 60000, polling: 5 });
+  const ms = Date.now() - t0;
+  return { ms, page, child };
+}
+
+// In the page: a socket of its own, requests one at a time, frames drawn.
+const PAGE_CLIENT = `
+window.benchClient = async () => {
+  const socket = new WebSocket(new URL('ws', location.href).href.replace(/^http/, 'ws'));
+  socket.binaryType = 'arraybuffer';
+  await new Promise((r) => { socket.onopen = r; });
+  const canvas = document.createElement('canvas');
+  const ctx = canvas.getContext('2d');
+  let waiting = null;
+  let replies = [];
+  socket.onmessage = (e) => {
+    if (typeof e.data === 'string') { replies.push(JSON.parse(e.data)); return; }
+    const meta = replies.filter((m) => m.type === 'frame').pop();
+    canvas.width = meta.width; canvas.height = meta.height;
+    ctx.putImageData(new ImageData(new Uint8ClampedArray(e.data), meta.width, meta.height), 0, 0);
+    const done = waiting; waiting = null; const got = replies; replies = [];
+    done(got);
+  };
+  // Sends a request that ends with a frame; resolves with its text replies.
+  const withFrame = (message) => new Promise((resolve) => { waiting = resolve; socket.send(JSON.stringify(message)); });
+  // Sends a request that ends with one text reply of type \`until\`.
+  const untilType = (message, until) => new Promise((resolve) => {
+    const previous = socket.onmessage;
+    socket.onmessage = (e) => { const m = JSON.parse(e.data); if (m.type === until || m.type === 'error') { socket.onmessage = previous; resolve(m); } };
+    socket.send(JSON.stringify(message));
+  });
+  return { withFrame, untilType };
+};`;
+
+async function strokes(page) {
+  await page.evaluate(PAGE_CLIENT);  // through DevTools: the page's CSP allows no inline script
+  return page.evaluate(async ({ reps, W, H }) => {
+    const client = await window.benchClient();
+    const diagonal = window.locshadePaint.state.diagonal;
+    // The cheek drag of tests/web/paint-test.mjs, 13 points.
+    const points = [];
+    for (let i = 0; i <= 12; i += 1) points.push([(425 + (33 * i) / 12) / W, (228 + (4 * i) / 12) / H]);
+    const paint = { type: 'paint', frame: 0, camera: null, points, stroke: { brush: 'dark', radius: 0.012 * diagonal }, render: { frame: 0 } };
+    const rows = [];
+    for (let r = 0; r < reps + 1; r += 1) {
+      const t = performance.now();
+      const replies = await client.withFrame(paint);
+      const total = performance.now() - t;
+      const applied = replies.find((m) => m.type === 'applied');
+      const frame = replies.find((m) => m.type === 'frame');
+      if (!applied) return { error: JSON.stringify(replies[0]) };
+      if (r > 0) rows.push({ total, stroke: applied.record.ms.total, render: frame.ms.render, d: applied.record.d_vertices });
+      await client.untilType({ type: 'undo' }, 'state');
+    }
+    return { rows };
+  }, { reps, W, H });
+}
+
+async function scrub(page) {
+  await page.evaluate(PAGE_CLIENT);  // through DevTools: the page's CSP allows no inline script
+  return page.evaluate(async ({ reps }) => {
+    const client = await window.benchClient();
+    const frames = window.locshadePaint.state.frame_count;
+    const runs = [];
+    const renders = [];
+    for (let r = 0; r < Math.max(3, Math.ceil(reps / 5)); r += 1) {
+      const t = performance.now();
+      for (let f = 0; f < frames; f += 1) {
+        const replies = await client.withFrame({ type: 'render', frame: f });
+        renders.push(replies.find((m) => m.type === 'frame').ms.render);
+      }
+      runs.push((frames * 1000) / (performance.now() - t));
+    }
+    return { frames, runs, renders };
+  }, { reps });
+}
+
+const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: ['--headless', '--no-sandbox', '--disable-gpu'] });
+try {
+  console.log(`paint-bench: Chromium ${browser.version()}, ${args.size}, validation ${args.validation}, ${reps} reps`);
+  const firsts = [];
+  let lee = null;
+  for (let i = 0; i < 3; i += 1) {
+    const run = await firstFrame(browser, 'assets/LeePerrySmith/LeePerrySmith.glb');
+    firsts.push(run.ms);
+    if (i < 2) {
+      run.child.kill();
+      await run.page.close();
+    } else {
+      lee = run;
+    }
+  }
+  console.log(`first frame (LeePerrySmith): median ${median(firsts)} ms of [${firsts.join(', ')}] (target <= 2000)`);
+  const s = await strokes(lee.page);
+  if (s.error) throw new Error(`a stroke was refused: ${s.error}`);
+  const col = (k) => median(s.rows.map((r) => r[k]));
+  console.log(`stroke (LeePerrySmith, |D| ${s.rows[0].d}): message to frame drawn median ${col('total').toFixed(1)} ms (target <= 100): ` +
+    `stroke ${col('stroke').toFixed(1)} ms, render ${col('render').toFixed(1)} ms, rest (picks, JSON, transfer, draw) ${(col('total') - col('stroke') - col('render')).toFixed(1)} ms`);
+  lee.child.kill();
+  await lee.page.close();
+
+  const cesium = await firstFrame(browser, 'assets/CesiumMan/CesiumMan.gltf');
+  console.log(`first frame (CesiumMan): ${cesium.ms} ms`);
+  const c = await scrub(cesium.page);
+  console.log(`scrub (CesiumMan, ${c.frames} frames): median ${median(c.runs).toFixed(1)} frames/s of [${c.runs.map((x) => x.toFixed(1)).join(', ')}] (target >= 15); ` +
+    `server render median ${median(c.renders).toFixed(1)} ms per frame`);
+  cesium.child.kill();
+} finally {
+  await browser.close();
+}
