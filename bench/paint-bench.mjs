@@ -1,5 +1,9 @@
 // locshade-paint's interactive speed, driving the real server from headless
-// Chromium (a page of the server's own origin, its own WebSocket), medians:
+// Chromium (a page of the server's own origin, its own WebSocket), medians.
+// Chromium is driven over a bare DevTools-protocol connection (Runtime only),
+// not Playwright: Playwright turns on the Network domain, which copies every
+// WebSocket frame to the driver as base64 and cut the scrub rate from ~65 to
+// ~15 frames/s, a cost no user's browser pays.
 //  - first frame: from spawning the server to the page's first frame drawn;
 //  - a LeePerrySmith stroke the size of the sample logs' (dark, radius 0.012
 //    of the diagonal, 13 points across the cheek) from sending `paint` to the
@@ -13,13 +17,16 @@
 // Usage: node bench/paint-bench.mjs [--paint build/cli/locshade-paint] [--reps 15]
 //        [--size 960x540] [--validation off]
 import { spawn } from 'node:child_process';
+import { mkdtempSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { createRequire } from 'node:module';
 
 const ROOT = fileURLToPath(new URL('..', import.meta.url));
-// playwright-core is installed for the browser tests (tests/web, npm ci).
-const { chromium } = createRequire(join(ROOT, 'tests/web/package.json'))('playwright-core');
+// The `ws` client bundled in playwright-core (installed, pinned, for the
+// browser tests: tests/web, npm ci); Node 20 has no WebSocket without a flag.
+const WebSocketClient = createRequire(join(ROOT, 'tests/web/package.json'))('playwright-core/lib/utilsBundle').ws;
 
 const args = { paint: join(ROOT, 'build/cli/locshade-paint'), reps: '15', size: '960x540', validation: 'off' };
 for (let i = 2; i < process.argv.length; i += 2) {
@@ -52,14 +59,71 @@ function startPaint(scene, spawned) {
   });
 }
 
+// Headless Chromium with a DevTools socket; one CDP connection to it.
+async function launchChromium() {
+  const profile = mkdtempSync(join(tmpdir(), 'paint-bench-'));
+  const child = spawn('/usr/bin/chromium', ['--headless', '--no-sandbox', '--disable-gpu', '--no-first-run', '--remote-debugging-port=0', `--user-data-dir=${profile}`, 'about:blank'], { stdio: ['ignore', 'ignore', 'pipe'] });
+  const url = await new Promise((resolve, reject) => {
+    let err = '';
+    child.stderr.on('data', (d) => {
+      err += d;
+      const m = err.match(/DevTools listening on (ws:\/\/\S+)/);
+      if (m) resolve(m[1]);
+    });
+    child.on('exit', (code) => reject(new Error(`chromium exited (${code}): ${err}`)));
+  });
+  const socket = new WebSocketClient(url, { perMessageDeflate: false, maxPayload: 256 << 20 });
+  await new Promise((resolve, reject) => { socket.on('open', resolve); socket.on('error', reject); });
+  let nextId = 1;
+  const waiting = new Map();
+  socket.on('message', (data) => {
+    const m = JSON.parse(data.toString());
+    if (m.id && waiting.has(m.id)) {
+      waiting.get(m.id)(m);
+      waiting.delete(m.id);
+    }
+  });
+  const send = (method, params = {}, sessionId = undefined) => new Promise((resolve, reject) => {
+    const id = nextId++;
+    waiting.set(id, (m) => (m.error ? reject(new Error(`${method}: ${m.error.message}`)) : resolve(m.result)));
+    socket.send(JSON.stringify({ id, method, params, sessionId }));
+  });
+  const version = (await send('Browser.getVersion')).product;
+  return {
+    version,
+    async open(pageUrl) {
+      const { targetId } = await send('Target.createTarget', { url: pageUrl });
+      const { sessionId } = await send('Target.attachToTarget', { targetId, flatten: true });
+      return {
+        async evaluate(expression) {
+          const r = await send('Runtime.evaluate', { expression, awaitPromise: true, returnByValue: true }, sessionId);
+          if (r.exceptionDetails) throw new Error(`in the page: ${r.exceptionDetails.exception?.description ?? r.exceptionDetails.text}`);
+          return r.result.value;
+        },
+        close: () => send('Target.closeTarget', { targetId }),
+      };
+    },
+    async close() {
+      socket.close();
+      child.kill();
+      await new Promise((resolve) => (child.exitCode !== null ? resolve() : child.on('exit', resolve)));
+      rmSync(profile, { recursive: true, force: true, maxRetries: 5 });
+    },
+  };
+}
+
 // Opens the painter's page and waits for its first frame; returns ms since spawn.
 async function firstFrame(browser, scene) {
-  const page = await browser.newPage({ viewport: { width: 1700, height: 1000 } });
   let child = null;
   const t0 = Date.now();
   const server = await startPaint(scene, (c) => { child = c; });
-  await page.goto(server.url);
-  await page.waitForFunction(() => window.locshadePaint && window.locshadePaint.framesShown > 0, null, { timeout: 60000, polling: 5 });
+  const page = await browser.open(server.url);
+  for (;;) {
+    const shown = await page.evaluate('Boolean(window.locshadePaint && window.locshadePaint.framesShown > 0)').catch(() => false);
+    if (shown) break;
+    if (Date.now() - t0 > 60000) throw new Error('no first frame in 60 s');
+    await new Promise((r) => setTimeout(r, 5));
+  }
   const ms = Date.now() - t0;
   return { ms, page, child };
 }
@@ -93,9 +157,12 @@ window.benchClient = async () => {
   return { withFrame, untilType };
 };`;
 
+// Runs fn(arg) in the page through DevTools (the page's CSP allows no inline script).
+const inPage = (page, fn, arg) => page.evaluate(`(${fn})(${JSON.stringify(arg)})`);
+
 async function strokes(page) {
-  await page.evaluate(PAGE_CLIENT);  // through DevTools: the page's CSP allows no inline script
-  return page.evaluate(async ({ reps, W, H }) => {
+  await page.evaluate(PAGE_CLIENT);
+  return inPage(page, async ({ reps, W, H }) => {
     const client = await window.benchClient();
     const diagonal = window.locshadePaint.state.diagonal;
     // The cheek drag of tests/web/paint-test.mjs, 13 points.
@@ -118,8 +185,8 @@ async function strokes(page) {
 }
 
 async function scrub(page) {
-  await page.evaluate(PAGE_CLIENT);  // through DevTools: the page's CSP allows no inline script
-  return page.evaluate(async ({ reps }) => {
+  await page.evaluate(PAGE_CLIENT);
+  return inPage(page, async ({ reps }) => {
     const client = await window.benchClient();
     const frames = window.locshadePaint.state.frame_count;
     const runs = [];
@@ -136,9 +203,9 @@ async function scrub(page) {
   }, { reps });
 }
 
-const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: ['--headless', '--no-sandbox', '--disable-gpu'] });
+const browser = await launchChromium();
 try {
-  console.log(`paint-bench: Chromium ${browser.version()}, ${args.size}, validation ${args.validation}, ${reps} reps`);
+  console.log(`paint-bench: ${browser.version}, ${args.size}, validation ${args.validation}, ${reps} reps`);
   const firsts = [];
   let lee = null;
   for (let i = 0; i < 3; i += 1) {
@@ -169,3 +236,4 @@ try {
 } finally {
   await browser.close();
 }
+process.exit(0);  // the servers were killed; nothing else should keep Node alive

@@ -270,9 +270,9 @@ void Server::Impl::serveWebSocket(tcp::socket socket, http::request<http::string
   websocket::stream<tcp::socket> ws(std::move(socket));
   // A frame is one WebSocket frame, not 4 KiB pieces.
   ws.auto_fragment(false);
-  // No permessage-deflate: tried at level 1 (Beast's deflate, 2 MB frame in
-  // ~9 ms here), it did not shorten Chromium's receipt of a frame, which is
-  // what costs (README, "Interactive speed").
+  // No permessage-deflate: at level 1 Beast takes ~9 ms to deflate a 2 MB
+  // frame here, more than the raw frame takes to reach the page on loopback
+  // (README, "Interactive speed").
   // Past this, Beast fails the connection with close code 1009 (too big).
   ws.read_message_max(kMaxMessageBytes);
   ws.set_option(websocket::stream_base::decorator(
