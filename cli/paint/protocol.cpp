@@ -115,34 +115,17 @@ ordered_json cameraJson(const render::CameraState& c) {
           {"yfov", c.yfov}};
 }
 
-// The CLI's --view names (replay::View), as the protocol spells them.
-enum class View { Toon, Offset, Contours, BeforeAfter };
+using replay::View;
 
+// The CLI's --view modes (replay::View, named by replay::describeView), less
+// "classes" (a debugging view).
 View readView(const json* v, const std::string& path) {
   if (!v) return View::Toon;
-  if (v->is_string()) {
-    const std::string s = v->get<std::string>();
-    if (s == "toon") return View::Toon;
-    if (s == "offset") return View::Offset;
-    if (s == "contours") return View::Contours;
-    if (s == "before-after") return View::BeforeAfter;
-  }
+  if (v->is_string())
+    for (View view : {View::Toon, View::Offset, View::Contours, View::BeforeAfter})
+      if (v->get<std::string>() == replay::describeView(view)) return view;
   refuse(path,
          "must be \"toon\", \"offset\", \"contours\" or \"before-after\", got " + describe(*v));
-}
-
-const char* viewName(View v) {
-  switch (v) {
-    case View::Offset:
-      return "offset";
-    case View::Contours:
-      return "contours";
-    case View::BeforeAfter:
-      return "before-after";
-    case View::Toon:
-      break;
-  }
-  return "toon";
 }
 
 const json* member(const json& object, const char* key) {
@@ -498,6 +481,7 @@ void Painter::renderInto(const Request& r, const std::optional<RenderSpec>& spec
     case View::Contours:
       image = s.render(frame, render::ViewMode::Contours, cam);
       break;
+    case View::Classes:  // not offered (readView)
     case View::BeforeAfter:
       image = sideBySide(s.render(frame, render::ViewMode::Unedited, cam),
                          s.render(frame, render::ViewMode::Toon, cam));
@@ -507,7 +491,7 @@ void Painter::renderInto(const Request& r, const std::optional<RenderSpec>& spec
   ordered_json j = {
       {"type", "frame"},
       {"frame", frame},
-      {"view", viewName(view)},
+      {"view", replay::describeView(view)},
       {"width", image.width},
       {"height", image.height},
       {"camera",

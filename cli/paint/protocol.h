@@ -74,7 +74,7 @@ class Painter {
   struct Request;
   struct RenderSpec {
     int frame = 0;
-    int view = 0;  // protocol.cpp's View
+    int view = 0;  // a replay::View
     std::optional<render::CameraState> camera;
   };
   std::vector<Outgoing> dispatch(const Request& request);
