@@ -117,6 +117,12 @@ Server::Server(const ServerOptions& options, Handler handler, Log log)
   beast::error_code ec;
   const auto address = net::ip::make_address(options.host, ec);
   if (ec) throw Error("--host: " + options.host + " is not an IP address (" + ec.message() + ")");
+  // Host and Origin must name the server (DNS rebinding), so it needs the one
+  // address browsers will use for it; "any address" names none.
+  if (address.is_unspecified())
+    throw Error("--host: " + options.host +
+                " listens on every address, but browsers must name one in Host; give the "
+                "address other machines reach this one by (e.g. --host 192.168.1.20)");
   const tcp::endpoint endpoint(address, options.port);
   impl_->acceptor.open(endpoint.protocol(), ec);
   if (!ec) impl_->acceptor.set_option(net::socket_base::reuse_address(true), ec);
