@@ -99,7 +99,7 @@ async function protocolChecks(url, page) {
   ];
   for (const [what, request, status] of cases) {
     const r = await rawRequest(url, request);
-    check(r.status === status, `HTTP: ${what}: ${r.status}${r.text ? ` "${r.text.trim().slice(0, 70)}"` : ''} (want ${status})`);
+    check(r.status === status, `HTTP: ${what}: ${r.status}${r.text ? ` "${r.text.trim().replace(/\s+/g, ' ').slice(0, 70)}"` : ''} (want ${status})`);
   }
   // Bad messages on a WebSocket of the page's own origin.
   const replies = await page.evaluate(async () => {

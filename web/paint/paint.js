@@ -23,8 +23,6 @@ const MAX_POINTS = 50000;
 const BOUNDARY = new Set(['light', 'dark']);
 // Requests that change the session (or write a file): their success clears a shown error.
 const CHANGES = new Set(['paint', 'apply', 'undo', 'redo', 'set-camera', 'save', 'export']);
-// Requests answered (among others) by a `state`.
-const STATE_REPLIES = new Set(['hello', 'paint', 'apply', 'undo', 'redo', 'set-camera', 'save']);
 
 // Test hooks (tests drive the page with Playwright and read these; handy from the console too).
 // lastError mirrors #error: the last `error` message while it is shown, else null.
@@ -172,17 +170,8 @@ function onText(text) {
   }
   if (Number.isInteger(message.id)) settleBefore(message.id);
   const handler = HANDLERS[message.type];
-  if (handler) handler(message, message.type === 'state' ? stateRecord(message) : pending.get(message.id));
+  if (handler) handler(message, pending.get(message.id));
   else showError(`the server sent an unknown message type: ${message.type}`);
-}
-
-// A `state` may come without an id (the server may send it as the session's news after a
-// request's own reply); it then answers the oldest request in flight that a state answers,
-// since replies come in request order.
-function stateRecord(message) {
-  if (Number.isInteger(message.id)) return pending.get(message.id);
-  for (const record of pending.values()) if (STATE_REPLIES.has(record.type) && !record.gotState) return record;
-  return undefined;
 }
 
 function onState(message, record) {
@@ -192,7 +181,6 @@ function onState(message, record) {
   if (first) setUpControls();
   showSession();
   if (!record) return;
-  record.gotState = true;
   if (!record.expectsFrame) finish(record.id);
   if (CHANGES.has(record.type)) clearError();
 }
@@ -204,7 +192,8 @@ function onPixels(buffer) {
     showError('the server sent pixels without a frame message');
     return;
   }
-  const { width, height } = frameSize(message, buffer);
+  // The image's own size (before-after is twice the state's width).
+  const { width, height } = message;
   if (buffer.byteLength !== width * height * 4) {
     showError(`frame ${message.frame}: ${buffer.byteLength} bytes of pixels for ${message.width} × ${message.height}`);
     finish(message.id);
@@ -222,14 +211,6 @@ function onPixels(buffer) {
     if (errorRequest === record.type || CHANGES.has(record.type)) clearError();
   }
   drawOverlay();
-}
-
-// The frame's width and height are the image's (2 × the state's width for before-after).
-// Should a server give a before-after frame the state's width, the byte count says so.
-function frameSize(message, buffer) {
-  const { width, height } = message;
-  if (message.view === 'before-after' && buffer.byteLength === 2 * width * height * 4) return { width: 2 * width, height };
-  return { width, height };
 }
 
 function onPick(message, record) {
