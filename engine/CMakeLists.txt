@@ -1,7 +1,8 @@
 # One static library per room of the engine; dependencies point one way:
 # scene <- mesh <- edit; gpu (no glTF, no JSON); render uses gpu, edit, scene;
 # io uses scene and edit; session (strokes applied live, undone exactly) uses
-# render; replay (the batch runner, report, export) uses them all.
+# render; bake (MToon textures) uses session and io; replay (the batch
+# runner, report, export) uses them all.
 locshade_module(scene DEPS glm::glm TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json stb)
 locshade_module(mesh DEPS locshade_scene)
 locshade_module(edit DEPS locshade_mesh Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
@@ -19,7 +20,9 @@ locshade_module(render DEPS locshade_gpu locshade_edit Threads::Threads)
 locshade_module(io DEPS locshade_edit locshade_oiio nlohmann_json::nlohmann_json)
 # The editing session: keyframe store, resolver, brush table, undo (session/session.h).
 locshade_module(session DEPS locshade_render)
-locshade_module(replay DEPS locshade_session locshade_io)
+# The MToon bake: offsets baked into shading-shift textures in UV space (bake/mtoon.h).
+locshade_module(bake DEPS locshade_session locshade_io)
+locshade_module(replay DEPS locshade_session locshade_io locshade_bake)
 
 # The engine's public face: everything the CLI and the tests link.
 add_library(locshade_engine INTERFACE)

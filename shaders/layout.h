@@ -156,6 +156,28 @@ struct ColumnsPush {
   uvec4 counts;  // x: vertices, y: columns in, z: columns out
 };
 
+// The MToon bake (bake/uv_bake.h). bake_uv.vert / .frag draw a primitive
+// with TEXCOORD_0 as its position and write its offset
+// mix(a[i], b[i], params.x), i = vertex * counts.x + counts.y, as colour, and
+// as depth a monotonic map of it (0.5 + params.y * atan(o) / pi): params.y
+// = +1 keeps the smallest value where triangles overlap (depth test LESS),
+// -1 the largest. A texel no triangle covers keeps kBakeUncovered.
+LOCSHADE_CONST kBakeUncoveredBits = 0x7F61B1E6u;  // 3.0e38f
+struct BakeRasterPush {
+  vec4 params;   // x: t, y: +1 (keep the minimum) or -1 (the maximum)
+  uvec4 counts;  // x: floats per vertex, y: column
+};
+// bake_resolve.comp: per texel, out = (min + max) / 2 of the two raster
+// passes; stats: [0] smallest min, [1] largest max (order-preserving keys of
+// the floats), [2] texels whose max - min > params.x, [3] the first of them,
+// [4] covered texels.
+// bake_dilate.comp: an uncovered texel takes the mean of its covered
+// neighbours (8-connected), for counts.x x counts.y texels.
+struct BakeTexelPush {
+  vec4 params;   // x: the largest max - min that is not a conflict
+  uvec4 counts;  // x: width, y: height
+};
+
 #ifdef __cplusplus
 }  // namespace locshade::gpu::layout
 #endif

@@ -14,8 +14,9 @@ RenderTarget::RenderTarget(Context& context, std::uint32_t width, std::uint32_t 
                     VK_IMAGE_ASPECT_COLOR_BIT);
     depth_ = createImage(kDepthFormat, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
                          VK_IMAGE_ASPECT_DEPTH_BIT);
-    readback_ = Buffer(context, VkDeviceSize{width} * height * bytesPerPixel(),
-                       VK_BUFFER_USAGE_TRANSFER_DST_BIT, "readback");
+    readback_ =
+        Buffer(context, VkDeviceSize{width} * height * bytesPerPixel(),
+               VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "readback");
   } catch (...) {
     destroy(color_);
     destroy(depth_);

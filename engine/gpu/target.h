@@ -1,7 +1,9 @@
 #pragma once
 // An offscreen colour + depth target and the host buffer it is read back
 // into. Headless: no swapchain. Colour is 8-bit UNORM holding sRGB-encoded
-// values (PNG frames; the shader encodes) or 16-bit float linear (EXR).
+// values (PNG frames; the shader encodes), 16-bit float linear (EXR), or
+// 32-bit float R (the MToon bake, bake/uv_bake.h). The readback buffer is a
+// storage buffer too, so compute passes can read what was drawn.
 #include <vulkan/vulkan.h>
 
 #include <cstdint>

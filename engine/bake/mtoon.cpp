@@ -1,0 +1,189 @@
+#include "bake/mtoon.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <string>
+
+#include "error.h"
+#include "io/png_bytes.h"
+#include "shaders/layout.h"
+
+namespace locshade::bake {
+namespace {
+
+// MToon's toony factor for locshade's hard toon step: linearstep over
+// [-0.01, 0.01] around the band edge (1.0 would divide by zero in
+// linearstep(0, 0, x); the ramp is 0.02 of N.L wide, under a pixel at the
+// sizes characters are seen).
+constexpr double kToonToony = 0.99;
+// The continuous tone is clamp(L.N + o, 0, 1): a ramp 1 wide centred at 0.5,
+// which is linearstep(-1 + t, 1 - t, x) of width 2 - 2t = 1.
+constexpr double kContinuousToony = 0.5;
+constexpr double kContinuousCentre = 0.5;
+// UVs this far outside [0, 1] are still taken as inside (float export noise).
+constexpr double kUvSlack = 1e-6;
+
+double srgbEncode(double v) {
+  return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055;
+}
+double srgbDecode(double v) {
+  return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+}
+
+std::string primitiveName(const scene::Scene& scene, const scene::Instance& inst) {
+  const std::string& mesh = scene.meshes[static_cast<std::size_t>(inst.mesh)].name;
+  return "mesh " + std::to_string(inst.mesh) + (mesh.empty() ? "" : " '" + mesh + "'") +
+         " primitive " + std::to_string(inst.primitive);
+}
+
+std::string materialName(const scene::Scene& scene, int material) {
+  if (material < 0) return "the default material";
+  const std::string& name = scene.materials[static_cast<std::size_t>(material)].name;
+  return "material " + std::to_string(material) + (name.empty() ? "" : " '" + name + "'");
+}
+
+struct Group {
+  std::vector<std::size_t> instances;
+  bool edited = false;
+};
+
+}  // namespace
+
+std::uint8_t quantise(double offset, double base, double step, TextureEncoding encoding) {
+  double level = (offset - base) / step;  // 0..255 in linear units
+  if (encoding == TextureEncoding::Srgb)
+    level = 255.0 * srgbEncode(std::clamp(level / 255.0, 0.0, 1.0));
+  return static_cast<std::uint8_t>(std::clamp(std::lround(level), 0L, 255L));
+}
+
+double dequantise(std::uint8_t q, double base, double step, TextureEncoding encoding) {
+  const double r = encoding == TextureEncoding::Srgb ? srgbDecode(q / 255.0) : q / 255.0;
+  return base + r * 255.0 * step;
+}
+
+MToonBake bakeMToon(gpu::Context& context, const scene::Scene& scene, const session::Shot& shot,
+                    session::OffsetStore& store, const MToonOptions& options) {
+  const auto started = std::chrono::steady_clock::now();
+  MToonBake out;
+  out.frame = options.frame;
+  out.size = options.texture.size;
+  out.encoding = options.encoding;
+  const std::vector<render::OffsetBinding> bindings = store.blendFrame(options.frame);
+  const bool continuous = shot.shading.continuous;
+  const double centre = continuous ? kContinuousCentre : shot.shading.threshold;
+
+  // Slot 0 is light 0's diffuse offset (OffsetStore::blendFrame).
+  for (const edit::ColumnKey key : store.columns().keys()) {
+    if (key.light == 0 && key.channel == edit::Channel::Diffuse) continue;
+    const std::string what = key.channel == edit::Channel::Specular
+                                 ? "specular offsets of light " + std::to_string(key.light) +
+                                       " are not baked: MToon has no highlight band"
+                                 : "diffuse offsets of light " + std::to_string(key.light) +
+                                       " are not baked: MToon shifts every light by the same "
+                                       "texture, so the bake carries light 0's";
+    if (std::find(out.notes.begin(), out.notes.end(), "--bake mtoon: " + what) == out.notes.end())
+      out.notes.push_back("--bake mtoon: " + what);
+  }
+  const auto editedColumn = [&](std::size_t i) -> std::int32_t {
+    if (bindings.empty() || !bindings[i].buffer) return -1;
+    return bindings[i].slotColumn[0];
+  };
+
+  std::map<int, Group> groups;
+  for (std::size_t i = 0; i < scene.instances.size(); ++i) {
+    const scene::Primitive& prim = scene.primitive(scene.instances[i]);
+    if (prim.indices.empty()) continue;
+    Group& g = groups[prim.material];
+    g.instances.push_back(i);
+    g.edited = g.edited || editedColumn(i) >= 0;
+  }
+
+  for (const auto& [material, group] : groups) {
+    MaterialShift m;
+    m.material = material;
+    m.toony = continuous ? kContinuousToony : kToonToony;
+    m.shadeLevel = shot.shading.shadeLevel;
+    m.shift = -centre;
+    if (group.edited) {
+      std::vector<UvDraw> draws;
+      for (const std::size_t i : group.instances) {
+        const scene::Instance& inst = scene.instances[i];
+        const scene::Primitive& prim = scene.primitive(inst);
+        const std::string where = "--bake mtoon: " + primitiveName(scene, inst) + " (" +
+                                  materialName(scene, material) + ")";
+        if (prim.uvs.empty())
+          throw Error(where + " has no TEXCOORD_0, and its material is edited at frame " +
+                      std::to_string(options.frame) +
+                      ": MToon reads the shading shift at TEXCOORD_0; give the primitive UVs or "
+                      "its own material");
+        glm::vec2 lo = prim.uvs.front(), hi = prim.uvs.front();
+        for (const glm::vec2 uv : prim.uvs) {
+          lo = glm::min(lo, uv);
+          hi = glm::max(hi, uv);
+        }
+        if (lo.x < -kUvSlack || lo.y < -kUvSlack || hi.x > 1.0 + kUvSlack || hi.y > 1.0 + kUvSlack)
+          throw Error(where + ": TEXCOORD_0 spans u " + std::to_string(lo.x) + ".." +
+                      std::to_string(hi.x) + ", v " + std::to_string(lo.y) + ".." +
+                      std::to_string(hi.y) +
+                      ", outside [0, 1]: a repeating texture would give this part the offsets "
+                      "of another; the bake needs UVs inside one copy of the texture");
+        UvDraw d;
+        d.uvs = prim.uvs;
+        d.indices = prim.indices;
+        const std::int32_t column = editedColumn(i);
+        if (column >= 0) {
+          d.keyA = bindings[i].buffer;
+          d.keyB = bindings[i].next;
+          d.weight = bindings[i].weight;
+          d.columns = bindings[i].columns;
+          d.column = static_cast<std::uint32_t>(column);
+        }
+        draws.push_back(d);
+      }
+      const UvTexture tex = bakeUv(context, draws, options.texture);
+      if (tex.conflicts > 0) {
+        const std::uint32_t x = tex.firstConflict % tex.size, y = tex.firstConflict / tex.size;
+        throw Error("--bake mtoon: " + materialName(scene, material) + ": " +
+                    std::to_string(tex.conflicts) +
+                    " texel(s) where overlapping UVs carry offsets more than " +
+                    std::to_string(tex.conflictTolerance) + " apart (the first at u " +
+                    std::to_string((x + 0.5) / tex.size) + ", v " +
+                    std::to_string((y + 0.5) / tex.size) +
+                    "): one texture cannot hold both edits; give the overlapping parts their "
+                    "own UVs or materials");
+      }
+      m.covered = tex.covered;
+      m.lo = tex.lo;
+      m.hi = tex.hi;
+      const double lo = std::min<double>(tex.lo, 0.0), hi = std::max<double>(tex.hi, 0.0);
+      if (hi > lo) {
+        // 254 steps over the range leave one to spare, so that offset 0 can
+        // sit exactly on a level (unedited texels shift by exactly 0) and the
+        // 256 levels still span [lo, hi].
+        m.textured = true;
+        m.step = (hi - lo) / 254.0;
+        const double base = -std::ceil(-lo / m.step) * m.step;
+        m.shift = base - centre;
+        m.scale = 255.0 * m.step;
+        std::vector<std::uint8_t> texels(tex.texels.size());
+        double worst = 0.0;
+        for (std::size_t t = 0; t < texels.size(); ++t) {
+          const double o = isUncovered(tex.texels[t]) ? 0.0 : tex.texels[t];
+          texels[t] = quantise(o, base, m.step, options.encoding);
+          worst =
+              std::max(worst, std::abs(dequantise(texels[t], base, m.step, options.encoding) - o));
+        }
+        m.maxQuantisationError = worst;
+        m.png = io::greyPng(tex.size, tex.size, texels);
+      }
+    }
+    out.materials.push_back(std::move(m));
+  }
+  out.ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
+  return out;
+}
+
+}  // namespace locshade::bake

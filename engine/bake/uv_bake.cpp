@@ -1,0 +1,174 @@
+#include "bake/uv_bake.h"
+
+#include <algorithm>
+#include <bit>
+#include <limits>
+
+#include "error.h"
+#include "gpu/pipeline.h"
+#include "gpu/target.h"
+#include "shaders/bake_dilate_comp.h"
+#include "shaders/bake_resolve_comp.h"
+#include "shaders/bake_uv_frag.h"
+#include "shaders/bake_uv_vert.h"
+#include "shaders/layout.h"
+
+namespace locshade::bake {
+namespace {
+
+namespace layout = gpu::layout;
+
+constexpr VkFormat kTexelFormat = VK_FORMAT_R32_SFLOAT;
+constexpr VkBufferUsageFlags kVertexUsage = VK_BUFFER_USAGE_VERTEX_BUFFER_BIT |
+                                            VK_BUFFER_USAGE_INDEX_BUFFER_BIT |
+                                            VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+
+// The float whose order-preserving key (bake_resolve.comp, orderKey) is k.
+float fromOrderKey(std::uint32_t k) {
+  const std::uint32_t u = (k & 0x80000000u) ? k & 0x7FFFFFFFu : ~k;
+  return std::bit_cast<float>(u);
+}
+
+gpu::Buffer upload(gpu::Context& context, const void* data, std::size_t bytes, const char* name) {
+  gpu::Buffer buffer(context, std::max<VkDeviceSize>(bytes, 16), kVertexUsage, name);
+  if (bytes) buffer.write(data, bytes);
+  return buffer;
+}
+
+// Host writes of the stats buffer before the submit are visible to it
+// (vkQueueSubmit's implicit host-write ordering); compute writes are made
+// visible to the next compute pass and to the host.
+void computeBarrier(VkCommandBuffer cb) {
+  VkMemoryBarrier barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+  barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
+  barrier.dstAccessMask =
+      VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_HOST_READ_BIT;
+  vkCmdPipelineBarrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                       VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_HOST_BIT, 0, 1,
+                       &barrier, 0, nullptr, 0, nullptr);
+}
+
+}  // namespace
+
+float uncoveredTexel() {
+  return std::bit_cast<float>(layout::kBakeUncoveredBits);
+}
+
+bool isUncovered(float texel) {
+  return std::bit_cast<std::uint32_t>(texel) == layout::kBakeUncoveredBits;
+}
+
+UvTexture bakeUv(gpu::Context& context, std::span<const UvDraw> draws,
+                 const UvBakeOptions& options) {
+  const std::uint32_t size = options.size;
+  if (size == 0 || size > 8192)
+    throw Error("--bake-size: 1..8192 texels per side, got " + std::to_string(size));
+  const std::size_t texels = std::size_t{size} * size;
+
+  // Per draw: its UVs and indices on the device, and a key buffer (a zero
+  // float for a draw without offsets).
+  const float zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+  gpu::Buffer zeros = upload(context, zero, sizeof zero, "bake zero");
+  std::vector<gpu::Buffer> uvBuffers, indexBuffers;
+  for (const UvDraw& d : draws) {
+    uvBuffers.push_back(upload(context, d.uvs.data(), d.uvs.size_bytes(), "bake uvs"));
+    indexBuffers.push_back(
+        upload(context, d.indices.data(), d.indices.size_bytes(), "bake indices"));
+  }
+
+  gpu::PipelineLayout rasterLayout(context, 2, sizeof(layout::BakeRasterPush),
+                                   VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT);
+  gpu::GraphicsPipelineDesc desc;
+  desc.vertexSpirv = locshade_spv_bake_uv_vert;
+  desc.fragmentSpirv = locshade_spv_bake_uv_frag;
+  desc.bindings = {{0, sizeof(glm::vec2), VK_VERTEX_INPUT_RATE_VERTEX}};
+  desc.attributes = {{0, 0, VK_FORMAT_R32G32_SFLOAT, 0}};
+  desc.colorFormat = kTexelFormat;
+  desc.name = "bake_uv";
+  gpu::GraphicsPipeline raster(context, rasterLayout, desc);
+  gpu::RenderTarget low(context, size, size, kTexelFormat);
+  gpu::RenderTarget high(context, size, size, kTexelFormat);
+
+  const auto& resolve = context.computePipeline(locshade_spv_bake_resolve_comp, 4,
+                                                sizeof(layout::BakeTexelPush), "bake_resolve");
+  const auto& dilate = context.computePipeline(locshade_spv_bake_dilate_comp, 2,
+                                               sizeof(layout::BakeTexelPush), "bake_dilate");
+  gpu::Buffer ping(context, texels * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                   "bake ping");
+  gpu::Buffer pong(context, texels * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                   "bake pong");
+  gpu::Buffer stats(context, 32, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "bake stats");
+  const auto resetStats = [&] {
+    const std::uint32_t init[8] = {0xFFFFFFFFu, 0u, 0u, 0xFFFFFFFFu, 0u, 0u, 0u, 0u};
+    stats.write(init, sizeof init);
+  };
+  const auto resolveInto = [&](VkCommandBuffer cb, double tolerance) {
+    layout::BakeTexelPush push{};
+    push.params.x = static_cast<float>(tolerance);
+    push.counts = {size, size, 0, 0};
+    resolve.dispatch(cb, {&low.readback(), &high.readback(), &ping, &stats}, &push,
+                     gpu::groupsFor(texels, layout::kGroupSize));
+    computeBarrier(cb);
+  };
+
+  VkClearColorValue clear{};
+  clear.float32[0] = uncoveredTexel();
+  resetStats();
+  context.submit([&](VkCommandBuffer cb) {
+    for (const auto& [target, sign] : {std::pair{&low, 1.0f}, std::pair{&high, -1.0f}}) {
+      target->begin(cb, clear);
+      vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, raster.handle());
+      for (std::size_t i = 0; i < draws.size(); ++i) {
+        const UvDraw& d = draws[i];
+        if (d.indices.empty()) continue;
+        layout::BakeRasterPush push{};
+        push.params = {d.keyA ? d.weight : 0.0f, sign, 0.0f, 0.0f};
+        push.counts = {d.keyA ? d.columns : 0u, d.keyA ? d.column : 0u, 0u, 0u};
+        const gpu::Buffer* a = d.keyA ? d.keyA : &zeros;
+        const gpu::Buffer* b = d.keyB ? d.keyB : a;
+        rasterLayout.bind(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, {a, b}, &push, sizeof push);
+        const VkBuffer vertex = uvBuffers[i].handle();
+        const VkDeviceSize offset = 0;
+        vkCmdBindVertexBuffers(cb, 0, 1, &vertex, &offset);
+        vkCmdBindIndexBuffer(cb, indexBuffers[i].handle(), 0, VK_INDEX_TYPE_UINT32);
+        vkCmdDrawIndexed(cb, static_cast<std::uint32_t>(d.indices.size()), 1, 0, 0, 0);
+      }
+      target->endAndCopy(cb);
+    }
+    computeBarrier(cb);
+    resolveInto(cb, std::numeric_limits<float>::infinity());
+  });
+
+  UvTexture out;
+  out.size = size;
+  const auto s = stats.as<std::uint32_t>();
+  if (s[0] != 0xFFFFFFFFu) {
+    out.lo = fromOrderKey(s[0]);
+    out.hi = fromOrderKey(s[1]);
+  }
+  out.conflictTolerance =
+      options.conflictFraction * (std::max(out.hi, 0.0f) - std::min(out.lo, 0.0f));
+
+  // Second submit: conflicts against the range's tolerance, then dilation.
+  resetStats();
+  const gpu::Buffer* result = &ping;
+  context.submit([&](VkCommandBuffer cb) {
+    resolveInto(cb, out.conflictTolerance);
+    layout::BakeTexelPush push{};
+    push.counts = {size, size, 0, 0};
+    for (std::uint32_t pass = 0; pass < options.dilation; ++pass) {
+      const gpu::Buffer* into = result == &ping ? &pong : &ping;
+      dilate.dispatch(cb, {result, into}, &push, gpu::groupsFor(texels, layout::kGroupSize));
+      computeBarrier(cb);
+      result = into;
+    }
+  });
+  out.covered = s[4];
+  out.conflicts = s[2];
+  out.firstConflict = s[3];
+  const auto values = result->as<float>();
+  out.texels.assign(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(texels));
+  return out;
+}
+
+}  // namespace locshade::bake
