@@ -30,6 +30,8 @@ const char* kExamples = R"(Examples (from a clone of the repository):
     locshade-replay strokes/lee-remove-dark.json assets/LeePerrySmith/LeePerrySmith.glb --view before-after -o compare
   Export the edits for other tools (the web player, Blender, three.js):
     locshade-replay strokes/cesiumman-animated.json assets/CesiumMan/CesiumMan.gltf --frames keys -o export --export export/edited.glb
+  Bake frame 12's edits into VRM MToon materials (shading-shift textures) for VRM players:
+    locshade-replay strokes/cesiumman-animated.json assets/CesiumMan/CesiumMan.gltf --frames 12 -o mtoon --export mtoon/cesiumman-mtoon.glb --bake mtoon --bake-frame 12
   Find where to paint: what lies under the image's centre at frame 0 (see 'locshade-replay pick --help'):
     locshade-replay pick assets/static/spot.glb --frame 0 --screen 0.5,0.5
 
@@ -109,8 +111,10 @@ int runReplayCommand(int argc, char** argv) {
   app.footer(kExamples);
   ReplayOptions options;
   std::string strokes, scene, frames = "all", size = "1280x720", format = "png", view = "toon",
-                              background = "#333333", up = "auto", device, exportPath;
+                              background = "#333333", up = "auto", device, exportPath, bake,
+                              bakeEncoding = "linear";
   bool profile = false, quiet = false;
+  bake::MToonOptions mtoon;
   app.add_option("STROKES", strokes, "stroke log (JSON, docs/stroke-log.md)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -148,6 +152,27 @@ int runReplayCommand(int argc, char** argv) {
                "print the per-stroke timing table (the paper's Table 1 columns), also with -q");
   app.add_option("--export", exportPath,
                  "write the edited scene: .glb (one file) or .gltf (JSON with a .bin beside it)");
+  CLI::Option* bakeOption =
+      app.add_option("--bake", bake,
+                     "with --export: bake the edits of --bake-frame into the materials for another "
+                     "shader. mtoon: VRM 1.0 MToon (VRMC_materials_mtoon), light 0's diffuse "
+                     "offsets as each material's shadingShiftTexture (README, \"Bake to MToon\")");
+  app.add_option("--bake-frame", mtoon.frame, "the frame whose blended offsets are baked")
+      ->default_val(0)
+      ->needs(bakeOption);
+  app.add_option("--bake-size", mtoon.texture.size,
+                 "shading-shift texture size in texels per side (1..8192)")
+      ->default_val(1024)
+      ->needs(bakeOption);
+  app.add_option("--bake-dilation", mtoon.texture.dilation,
+                 "texels the texture grows past each UV island's edge (seams, filtering)")
+      ->default_val(4)
+      ->needs(bakeOption);
+  app.add_option("--bake-encoding", bakeEncoding,
+                 "linear (the MToon specification) or srgb (for readers that decode the "
+                 "texture as sRGB, as three-vrm 3.5 does)")
+      ->default_str("linear")
+      ->needs(bakeOption);
   app.add_option("--device", device,
                  "Vulkan device name substring (default: a GPU if present, else lavapipe)");
   app.add_flag("--cpu-reference", options.editor.cpuReference,
@@ -183,6 +208,13 @@ int runReplayCommand(int argc, char** argv) {
     if (axis != "auto") options.up = axis == "z" ? render::UpAxis::Z : render::UpAxis::Y;
     options.device = device;
     if (!exportPath.empty()) options.exportPath = exportPath;
+    if (!bake.empty()) {
+      chooseFrom("--bake", bake, {"mtoon"});
+      mtoon.encoding = chooseFrom("--bake-encoding", bakeEncoding, {"linear", "srgb"}) == "srgb"
+                           ? bake::TextureEncoding::Srgb
+                           : bake::TextureEncoding::Linear;
+      options.mtoon = mtoon;
+    }
     if (!quiet)
       options.onDevice = [](const gpu::DeviceInfo& d) {
         std::printf("device: %s\n", d.describe().c_str());

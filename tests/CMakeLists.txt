@@ -18,7 +18,7 @@ foreach(src ${test_sources})
   if(module STREQUAL "paint")
     # The painter's protocol and request guard (cli/paint), on the GPU.
     target_link_libraries(${name} PRIVATE locshade_paint locshade_testing)
-  elseif(module MATCHES "^(render|replay|session|gpu|cli)$")
+  elseif(module MATCHES "^(render|replay|session|gpu|cli|bake)$")
     target_link_libraries(${name} PRIVATE locshade_engine locshade_testing)
     # CLI tests run the real binary.
     add_dependencies(${name} locshade-replay)
@@ -32,7 +32,7 @@ foreach(src ${test_sources})
   # accesses that lavapipe forgives.
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "LOCSHADE_VALIDATION=core")
-  if(module MATCHES "^(render|replay|session|gpu|paint)$")
+  if(module MATCHES "^(render|replay|session|gpu|paint|bake)$")
     foreach(mode sync gpuav)
       add_test(NAME ${name}.${mode} COMMAND ${name})
       set_tests_properties(${name}.${mode} PROPERTIES ENVIRONMENT "LOCSHADE_VALIDATION=${mode}")

@@ -121,6 +121,19 @@ TEST(Cli, UsageErrorsArePrefixedAndSuggest) {
   r = replay(src("strokes/cesiumman-animated.json"), dir);
   EXPECT_EQ(r.code, 2);
   EXPECT_CONTAINS(r.err, "locshade-replay: error: SCENE is required");
+  r = replay(sample + " --bake mtoon -o bake", dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_CONTAINS(r.err, "--bake mtoon: needs --export PATH.glb");
+  r = replay(sample + " --bake-frame 3 -o bake", dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_CONTAINS(r.err, "--bake-frame requires --bake");
+  r = replay(sample + " --bake mtoon --export bake.glb --bake-encoding srg -o bake", dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_CONTAINS(r.err, "got 'srg' (did you mean srgb?)");
+  r = replay(sample + " --bake mtoon --export bake.glb --bake-size 9000 -o bake", dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_CONTAINS(r.err, "--bake-size: 1..8192 texels per side, got 9000");
+  EXPECT_FALSE(fs::exists(dir / "bake"));
 }
 
 // ---- a scene where the log belongs -----------------------------------------------

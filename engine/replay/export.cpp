@@ -5,10 +5,10 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <cctype>
-#include <cstdio>
 #include <array>
+#include <cctype>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <optional>
@@ -21,6 +21,7 @@
 #include "io/atomic_file.h"
 #include "io/glb.h"
 #include "replay/export_metadata.h"
+#include "replay/export_mtoon.h"
 #include "replay/gltf_source.h"
 #include "replay/report.h"
 
@@ -228,7 +229,6 @@ void addEdits(GltfSource& src, BinBuilder& bin, const scene::Scene& scene,
   }
 }
 
-
 // A relative URI for a file name: RFC 3986 unreserved characters as they
 // are, everything else percent-encoded (glTF URIs are URIs).
 std::string uriOf(const std::string& name) {
@@ -264,7 +264,7 @@ bool isGltfJsonPath(const fs::path& path) {
 }
 
 void writeEditedScene(const fs::path& path, const scene::Scene& scene, const session::Shot& shot,
-                      const session::OffsetStore& store) {
+                      const session::OffsetStore& store, const bake::MToonBake* mtoon) {
   GltfSource src = detail::readGltfSource(scene.source);
   detail::requireSameMeshes(src, scene);
   const std::vector<InstanceOffsets> offsets = gatherOffsets(scene, store);
@@ -275,6 +275,7 @@ void writeEditedScene(const fs::path& path, const scene::Scene& scene, const ses
     embedImages(src, bin);
     stripOldOffsets(src.json);
     addEdits(src, bin, scene, offsets, store.columns().size());
+    if (mtoon) addMToonMaterials(src.json, bin, *mtoon);
     const bool withBin = hadBuffers || !bin.bytes.empty();
     src.json.erase("buffers");
     const bool glb = !isGltfJsonPath(path);
@@ -284,7 +285,9 @@ void writeEditedScene(const fs::path& path, const scene::Scene& scene, const ses
       if (!glb) buffer["uri"] = uriOf(binPath.filename().string());
       src.json["buffers"] = json::array({std::move(buffer)});
     }
-    attachMetadata(src.json, exportMetadata(shot, store, defaultSceneIndex(src.json)));
+    json metadata = exportMetadata(shot, store, defaultSceneIndex(src.json));
+    if (mtoon) metadata["mtoon"] = mtoonJson(*mtoon);
+    attachMetadata(src.json, std::move(metadata));
     createParent(path);
     if (glb) {
       io::writeFileAtomically(
@@ -292,9 +295,9 @@ void writeEditedScene(const fs::path& path, const scene::Scene& scene, const ses
     } else {
       // The buffer first, so a reader that finds the .gltf finds its .bin whole.
       if (withBin)
-        io::writeFileAtomically(binPath, std::string_view(reinterpret_cast<const char*>(
-                                                              bin.bytes.data()),
-                                                          bin.bytes.size()));
+        io::writeFileAtomically(
+            binPath,
+            std::string_view(reinterpret_cast<const char*>(bin.bytes.data()), bin.bytes.size()));
       io::writeFileAtomically(path, src.json.dump(1) + "\n");
     }
   } catch (const json::exception& e) {

@@ -42,6 +42,13 @@ void checkOptions(const ReplayOptions& o) {
           "a .bin beside it), got '" +
           o.exportPath->string() + "'");
   }
+  if (o.mtoon && !o.exportPath)
+    throw Error("--bake mtoon: needs --export PATH.glb (the bake writes the exported scene)");
+  if (o.mtoon && o.mtoon->frame < 0)
+    throw Error("--bake-frame: expected a frame >= 0, got " + std::to_string(o.mtoon->frame));
+  if (o.mtoon && (o.mtoon->texture.size == 0 || o.mtoon->texture.size > 8192))
+    throw Error("--bake-size: 1..8192 texels per side, got " +
+                std::to_string(o.mtoon->texture.size));
   if (o.format == ImageFormat::Png && o.view == View::BeforeAfter && o.width > 8192)
     throw Error("--size: before-after doubles the width; at most 8192 wide");
 }
@@ -155,6 +162,10 @@ void warnAboutFrames(const session::Shot& shot, const edit::StrokeLog& log,
                " is past " + lastText + "; the pose of frame " + std::to_string(last) +
                " is held, and the stroke edits it");
   }
+  if (options.mtoon && options.mtoon->frame > last)
+    warn(options, result,
+         "--bake-frame: " + std::to_string(options.mtoon->frame) + " is past " + lastText +
+             "; the bake blends the keyframes at that frame as the frames would");
   if (options.frames.kind == FrameSelection::Kind::Range && options.frames.last > last)
     warn(options, result,
          "--frames: " + std::to_string(options.frames.last) + " is past " + lastText +
@@ -301,13 +312,20 @@ ReplayResult runReplay(const ReplayOptions& options) {
   result.strokesMs = msSince(strokesStart);
   result.keyframes = session.editor().keyframes();
 
+  // The bake before any frame: a material it refuses leaves nothing written.
+  if (options.mtoon) {
+    result.mtoon =
+        bake::bakeMToon(context, scene, shot, session.editor().offsets(), *options.mtoon);
+    for (const std::string& note : result.mtoon->notes) result.notes.push_back(note);
+  }
   const std::vector<int> frames = selectFrames(options.frames, shot.frameCount, result.keyframes);
   if (options.writeFrames) prepareOutputFolder(options, frames, result);
   renderFrames(session, options, frames, start, result);
   result.validationMessages = context.validationMessages();
 
   if (options.exportPath) {
-    writeEditedScene(*options.exportPath, scene, shot, session.editor().offsets());
+    writeEditedScene(*options.exportPath, scene, shot, session.editor().offsets(),
+                     result.mtoon ? &*result.mtoon : nullptr);
     result.outputs.push_back(*options.exportPath);
   }
   result.totalMs = msSince(start);

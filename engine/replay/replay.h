@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "bake/mtoon.h"
 #include "gpu/context.h"
 #include "render/renderer.h"
 #include "render/view.h"
@@ -44,8 +45,11 @@ struct ReplayOptions {
   ImageFormat format = ImageFormat::Png;
   View view = View::Toon;
   std::optional<std::filesystem::path> exportPath;  // edited .glb
-  std::string device;                               // device name substring, empty: by capability
-  session::EditorSettings editor;                   // --cpu-reference, --skip-noop-strokes
+  // --bake mtoon: the export's materials also get VRMC_materials_mtoon with
+  // the offsets of mtoon->frame baked (bake/mtoon.h); needs exportPath.
+  std::optional<bake::MToonOptions> mtoon;
+  std::string device;              // device name substring, empty: by capability
+  session::EditorSettings editor;  // --cpu-reference, --skip-noop-strokes
   // Where no surface is drawn, sRGB and alpha (--background): opaque by
   // default, so that light meshes show against any viewer's page; alpha 0 is
   // the transparent background of earlier versions.
@@ -98,6 +102,7 @@ struct ReplayResult {
   std::string cameraSource, lightSource;  // "log", "scene" or "default"
   std::string upAxis;                     // of the default camera: "y" or "z"
   std::vector<ViewRange> views;
+  std::optional<bake::MToonBake> mtoon;  // --bake mtoon: what was baked
   // Messages of the Vulkan validation layer (only with options.validation).
   std::vector<std::string> validationMessages;
   double loadMs = 0.0, strokesMs = 0.0, framesMs = 0.0, totalMs = 0.0;

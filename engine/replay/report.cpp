@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "replay/export_mtoon.h"
 #include "replay/version.h"
 
 namespace locshade::replay {
@@ -210,6 +211,8 @@ std::string reportJson(const ReplayResult& r, const ReplayOptions& o) {
                    {"format", o.format == ImageFormat::Exr ? "exr" : "png"},
                    {"background", describeBackground(o.background)},
                    {"export", o.exportPath ? json(o.exportPath->string()) : json(nullptr)},
+                   {"bake", o.mtoon ? json("mtoon") : json(nullptr)},
+                   {"bake_frame", o.mtoon ? json(o.mtoon->frame) : json(nullptr)},
                    {"up", o.up ? json(*o.up == render::UpAxis::Z ? "z" : "y") : json("auto")},
                    {"strict", o.strict},
                    {"overwrite", o.overwrite},
@@ -219,6 +222,7 @@ std::string reportJson(const ReplayResult& r, const ReplayOptions& o) {
                  {"frame_count", r.frameCount},
                  {"keyframes", r.keyframes},
                  {"views", views},
+                 {"mtoon", r.mtoon ? mtoonReportJson(*r.mtoon) : json(nullptr)},
                  {"warnings", r.warnings},
                  {"notes", r.notes},
                  {"files", paths(r.outputs)},

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bake/mtoon.h"
 #include "replay/replay.h"
 #include "session/offset_store.h"
 #include "session/shot.h"
@@ -36,7 +37,9 @@ nlohmann::json strokeJson(const session::StrokeRecord& record);
 // "Edited scene export"), written atomically: one .glb, or, when `path`
 // ends in .gltf (any case), the JSON with its buffer in a .bin of the same
 // name beside it (images embedded in that buffer either way).
+// With `mtoon`, the baked materials too (replay/export_mtoon.h).
 void writeEditedScene(const std::filesystem::path& path, const scene::Scene& scene,
-                      const session::Shot& shot, const session::OffsetStore& offsets);
+                      const session::Shot& shot, const session::OffsetStore& offsets,
+                      const bake::MToonBake* mtoon = nullptr);
 
 }  // namespace locshade::replay
