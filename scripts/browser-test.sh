@@ -39,3 +39,4 @@ node tests/web/browser-test.mjs --replay build/cli/locshade-replay --out build/b
 # The painter: locshade-paint's page and protocol (tests/web/paint-test.mjs).
 node tests/web/paint-test.mjs --paint build/cli/locshade-paint --replay build/cli/locshade-replay \
   --out build/paint-test "${images[@]}"
+node tests/web/mtoon-test.mjs --replay build/cli/locshade-replay --out build/mtoon-test "${images[@]}"

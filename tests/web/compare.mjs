@@ -75,32 +75,35 @@ function coveredBox(a, b, width, height, pad) {
 // unit up to `tolerance`, red beyond), cropped to what is covered and scaled
 // by 1/`scale` (box filter), over grey.
 export function sideBySide(player, engine, width, height, tolerance, scale = 2) {
-  const box = coveredBox(player, engine, width, height, 16);
+  const difference = new Uint8Array(player.length);
+  for (let i = 0; i < player.length / 4; ++i) {
+    let d = 0;
+    for (let k = 0; k < 4; ++k) d = Math.max(d, Math.abs(player[i * 4 + k] - engine[i * 4 + k]));
+    const rgb = d > tolerance ? [255, 40, 40] : [Math.min(255, 64 * d), Math.min(255, 64 * d), Math.min(255, 64 * d)];
+    difference.set([...rgb, Math.max(player[i * 4 + 3], engine[i * 4 + 3]) > 0 ? 255 : 0], i * 4);
+  }
+  return panels([player, engine, difference], width, height, scale);
+}
+
+// Images (RGBA8, width x height) side by side, cropped to what the first two
+// cover and scaled by 1/`scale` (box filter), over grey.
+export function panels(images, width, height, scale = 2) {
+  const box = coveredBox(images[0], images[1], width, height, 16);
   const w = Math.floor(box.w / scale), h = Math.floor(box.h / scale);
   const gap = 4;
-  const out = new Uint8Array((3 * w + 2 * gap) * h * 4);
-  const stride = 3 * w + 2 * gap;
+  const stride = images.length * w + (images.length - 1) * gap;
+  const out = new Uint8Array(stride * h * 4);
   const grey = 96;
-  const panels = [
-    (i, c) => player[i * 4 + c],
-    (i, c) => engine[i * 4 + c],
-    (i, c) => {
-      if (c === 3) return Math.max(player[i * 4 + 3], engine[i * 4 + 3]) > 0 ? 255 : 0;
-      let d = 0;
-      for (let k = 0; k < 4; ++k) d = Math.max(d, Math.abs(player[i * 4 + k] - engine[i * 4 + k]));
-      return d > tolerance ? [255, 40, 40][c] : Math.min(255, 64 * d);
-    },
-  ];
   out.fill(40);
-  panels.forEach((value, p) => {
+  images.forEach((image, p) => {
     for (let y = 0; y < h; ++y) {
       for (let x = 0; x < w; ++x) {
         const sum = [0, 0, 0];
         for (let sy = 0; sy < scale; ++sy) {
           for (let sx = 0; sx < scale; ++sx) {
             const i = (box.y + y * scale + sy) * width + box.x + x * scale + sx;
-            const alpha = value(i, 3) / 255;
-            for (let c = 0; c < 3; ++c) sum[c] += alpha * value(i, c) + (1 - alpha) * grey;
+            const alpha = image[i * 4 + 3] / 255;
+            for (let c = 0; c < 3; ++c) sum[c] += alpha * image[i * 4 + c] + (1 - alpha) * grey;
           }
         }
         const at = (y * stride + p * (w + gap) + x) * 4;
