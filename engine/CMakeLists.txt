@@ -17,7 +17,16 @@ target_link_libraries(locshade_edit PUBLIC ${LOCSHADE_OPENBLAS})
 set_source_files_properties(edit/rbf_sum.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 locshade_module(gpu DEPS Vulkan::Vulkan glm::glm locshade_shaders)
 locshade_module(render DEPS locshade_gpu locshade_edit Threads::Threads)
-locshade_module(io DEPS locshade_edit locshade_oiio nlohmann_json::nlohmann_json)
+# io writes PNG frames with libpng and EXR frames through OpenImageIO in a
+# module loaded on the first one (exr/exr_module.cpp): linked, OpenImageIO
+# brings 238 shared libraries (~90 MB resident) into every process.
+find_package(PNG REQUIRED)
+add_library(locshade_exr MODULE exr/exr_module.cpp)
+target_link_libraries(locshade_exr PRIVATE locshade_options locshade_oiio)
+set_target_properties(locshade_exr PROPERTIES CXX_VISIBILITY_PRESET hidden)
+locshade_module(io DEPS locshade_edit PNG::PNG ${CMAKE_DL_LIBS} nlohmann_json::nlohmann_json)
+target_compile_definitions(locshade_io PRIVATE LOCSHADE_EXR_MODULE="$<TARGET_FILE:locshade_exr>")
+add_dependencies(locshade_io locshade_exr)
 # The editing session: keyframe store, resolver, brush table, undo (session/session.h).
 locshade_module(session DEPS locshade_render)
 # The MToon bake: offsets baked into shading-shift textures in UV space (bake/mtoon.h).

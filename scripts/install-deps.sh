@@ -8,7 +8,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git clang-format
   libvulkan-dev vulkan-validationlayers mesa-vulkan-drivers glslang-tools
   libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev libeigen3-dev
-  libcli11-dev libopenimageio-dev openimageio-tools libgtest-dev libopenblas-dev
+  libcli11-dev libopenimageio-dev openimageio-tools libpng-dev libgtest-dev libopenblas-dev
   libboost-dev chromium python3-venv
 )
 # Node.js and npm drive the browser test (and gltf-validator): Debian's,
