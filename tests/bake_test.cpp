@@ -53,11 +53,6 @@ fs::path freshDir() {
   return dir;
 }
 
-std::vector<unsigned char> readBytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 // The JSON and BIN chunks of a .glb.
 struct Glb {
   json gltf;
@@ -65,7 +60,7 @@ struct Glb {
 };
 
 Glb readGlb(const fs::path& path) {
-  const auto bytes = readBytes(path);
+  const std::string bytes = testing::readFile(path);
   Glb out;
   if (bytes.size() < 20) return out;
   std::uint32_t jsonLength = 0;

@@ -31,11 +31,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string readText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 struct CliRun {
   int code = -1;
   std::string out, err;
@@ -49,8 +44,8 @@ CliRun replay(const std::string& args, const fs::path& cwd) {
   const int status = std::system(command.c_str());
   CliRun r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = readText(out);
-  r.err = readText(err);
+  r.out = testing::readFile(out);
+  r.err = testing::readFile(err);
   return r;
 }
 
@@ -204,7 +199,7 @@ TEST(Cli, FramesPastTheEndWarnAndStrictRefuses) {
                   "shot's last frame 48 (the animation has 49 frames at 24 fps)");
   EXPECT_CONTAINS(r.err,
                   "locshade-replay: warning: --frames: 300 is past the shot's last frame 48");
-  const json report = json::parse(readText(dir / "out" / "report.json"));
+  const json report = json::parse(testing::readFile(dir / "out" / "report.json"));
   ASSERT_EQ(report.at("warnings").size(), 2u);
   EXPECT_CONTAINS(report["warnings"][0].get<std::string>(), "is held");
   r = replay("late.json " + scene + " --frames 300 --size 64x36 -o strict --strict", dir);
@@ -224,7 +219,7 @@ TEST(Cli, RerunIntoAnotherRunsFolderIsRefusedOrOverwritten) {
   // another chunk of the same shot into the same folder: the first chunk's frames stay
   CliRun r = replay(sample + " --frames 10-12 --size 64x36 -o out -q", dir);
   ASSERT_EQ(r.code, 0) << r.err;
-  json report = json::parse(readText(dir / "out" / "report.json"));
+  json report = json::parse(testing::readFile(dir / "out" / "report.json"));
   EXPECT_EQ(report.at("other_frames_kept").size(), 10u);
   // another shot (other size): refused, naming --overwrite, nothing touched
   r = replay(sample + " --frames 0-2 --size 32x18 -o out", dir);
@@ -235,7 +230,7 @@ TEST(Cli, RerunIntoAnotherRunsFolderIsRefusedOrOverwritten) {
   r = replay(sample + " --frames 0-2 --size 32x18 -o out --overwrite -q", dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_FALSE(fs::exists(dir / "out" / "frame.0012.png"));
-  report = json::parse(readText(dir / "out" / "report.json"));
+  report = json::parse(testing::readFile(dir / "out" / "report.json"));
   EXPECT_EQ(report.at("other_frames_removed").size(), 10u);
   std::size_t frames = 0;
   for (const auto& e : fs::directory_iterator(dir / "out"))
@@ -252,7 +247,8 @@ TEST(Cli, ExportAsGltfWritesJsonAndBinWithTheSameOffsets) {
   ASSERT_EQ(replay(sample + " --frames keys --size 64x36 -o a -q --export a.glb", dir).code, 0);
   ASSERT_EQ(replay(sample + " --frames keys --size 64x36 -o b -q --export 'b c.gltf'", dir).code,
             0);
-  EXPECT_EQ(json::parse(readText(dir / "b c.gltf")).at("buffers")[0].at("uri"), "b%20c.bin");
+  EXPECT_EQ(json::parse(testing::readFile(dir / "b c.gltf")).at("buffers")[0].at("uri"),
+            "b%20c.bin");
   EXPECT_TRUE(fs::exists(dir / "b c.bin"));
   const auto fromGlb = replay::readEditedOffsets(scene::load(dir / "a.glb"));
   const auto fromGltf = replay::readEditedOffsets(scene::load(dir / "b c.gltf"));
@@ -342,7 +338,7 @@ TEST(Cli, ReportSaysWhatWasUsed) {
                  " --frames 0-4 --size 64x36 -o out --export out/e.glb",
              dir);
   ASSERT_EQ(r.code, 0) << r.err;
-  const json report = json::parse(readText(dir / "out" / "report.json"));
+  const json report = json::parse(testing::readFile(dir / "out" / "report.json"));
   EXPECT_TRUE(isVersionTriple(report.at("device").at("vulkan").get<std::string>()))
       << report["device"];
   const json& s = report.at("settings");
@@ -423,14 +419,14 @@ TEST(Cli, FirstPicturesAreOpaqueFramedFromTheFrontAndQuietKeepsTheProfile) {
   CliRun r = replay("empty.json tall.gltf --size 64x36 -o z", dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(r.out.starts_with("device: ")) << r.out;  // the device line comes first
-  json camera = json::parse(readText(dir / "z" / "report.json"))["views"][0]["camera"];
+  json camera = json::parse(testing::readFile(dir / "z" / "report.json"))["views"][0]["camera"];
   EXPECT_EQ(camera.at("up_axis"), "z");
   EXPECT_EQ(camera.at("up"), json::array({0.0, 0.0, 1.0}));
   EXPECT_LT(camera["eye"][1].get<double>(), -1.0);  // in front (-Y), not above
   EXPECT_NEAR(camera["eye"][2].get<double>(), 0.0, 1e-12);
   // --up y gives the spec's default (looking along -Z from above the box)
   r = replay("empty.json tall.gltf --size 64x36 -o y --up y -q", dir);
-  camera = json::parse(readText(dir / "y" / "report.json"))["views"][0]["camera"];
+  camera = json::parse(testing::readFile(dir / "y" / "report.json"))["views"][0]["camera"];
   EXPECT_GT(camera["eye"][2].get<double>(), 1.5);
   // an opaque #333333 background by default, transparent on request
   for (const auto& [folder, extra, alpha] :
@@ -458,7 +454,7 @@ TEST(Cli, FirstPicturesAreOpaqueFramedFromTheFrontAndQuietKeepsTheProfile) {
 // ---- the README's "Write your own log" walk-through, pasted as it is --------------
 
 TEST(Cli, ReadmeWalkthroughRunsAsWritten) {
-  const std::string readme = readText(testing::sourceDir() / "README.md");
+  const std::string readme = testing::readFile(testing::sourceDir() / "README.md");
   const std::size_t start = readme.find("\n## Write your own log\n");
   ASSERT_NE(start, std::string::npos) << "README.md has no \"Write your own log\" section";
   const std::size_t end = readme.find("\n## ", start + 5);
@@ -479,12 +475,12 @@ TEST(Cli, ReadmeWalkthroughRunsAsWritten) {
   write(clone / "walkthrough.sh", script);
   const std::string command = "cd '" + clone.string() + "' && bash walkthrough.sh >out.txt 2>&1";
   const int status = std::system(command.c_str());
-  const std::string out = readText(clone / "out.txt");
+  const std::string out = testing::readFile(clone / "out.txt");
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << script << "\n---\n" << out;
   EXPECT_TRUE(fs::exists(clone / "my-spot-before" / "frame.0000.png"));
   EXPECT_TRUE(fs::exists(clone / "my-spot-after" / "frame.0000.png"));
   // the samples pasted in the log are the ones pick printed
-  const json log = json::parse(readText(clone / "my-spot.json"));
+  const json log = json::parse(testing::readFile(clone / "my-spot.json"));
   const json& samples = log.at("strokes")[0].at("samples");
   std::vector<json> printed;
   std::istringstream lines(out);

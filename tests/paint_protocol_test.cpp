@@ -23,16 +23,11 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string readText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 // The sample log's camera and light (strokes/lee-shade-below-eye.json); its
 // stroke's screen points are the drag below.
 edit::StrokeLog leeHeader() {
   edit::StrokeLog log = edit::parseStrokeLog(
-      readText(testing::sourceDir() / "strokes" / "lee-shade-below-eye.json"), "lee");
+      testing::readFile(testing::sourceDir() / "strokes" / "lee-shade-below-eye.json"), "lee");
   log.strokes.clear();
   return log;
 }
@@ -240,7 +235,7 @@ TEST_F(PaintProtocolTest, SaveExportAndSetCamera) {
   const Reply exported = send(*painter, R"({"type":"export"})");
   ASSERT_EQ(exported.texts.at(0)["type"], "exported") << exported.texts[0].dump();
   EXPECT_GT(exported.texts[0]["bytes"].get<std::size_t>(), 1000u);
-  EXPECT_EQ(readText(exported.texts[0]["path"].get<std::string>()).substr(0, 4), "glTF");
+  EXPECT_EQ(testing::readFile(exported.texts[0]["path"].get<std::string>()).substr(0, 4), "glTF");
 
   // The page's view becomes the log's camera; the stroke is applied again.
   const Reply moved =

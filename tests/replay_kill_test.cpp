@@ -37,11 +37,6 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-std::string readBytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 bool isTemporary(const std::string& name) {
   return name.starts_with(".tmp-");
 }
@@ -147,10 +142,10 @@ std::pair<std::size_t, std::size_t> checkNothingPartial(
         continue;
       }
       EXPECT_TRUE(decodesFully(e.path())) << when;
-      EXPECT_TRUE(readBytes(e.path()) == ref->second)
+      EXPECT_TRUE(testing::readFile(e.path()) == ref->second)
           << when << ": " << name << " differs from the reference run's";
     } else if (name == "report.json") {
-      const auto report = nlohmann::json::parse(readBytes(e.path()), nullptr, false);
+      const auto report = nlohmann::json::parse(testing::readFile(e.path()), nullptr, false);
       EXPECT_FALSE(report.is_discarded()) << when << ": report.json is not complete JSON";
       EXPECT_TRUE(report.contains("frames")) << when;
     } else {
@@ -173,12 +168,12 @@ TEST(ReplayKillTest, KilledRunsLeaveNoPartialFileAndRerunCompletes) {
   const double refMs = std::chrono::duration<double, std::milli>(Clock::now() - refStart).count();
   ASSERT_TRUE(WIFEXITED(refStatus) && WEXITSTATUS(refStatus) == 0)
       << describeStatus(refStatus) << "\n"
-      << readBytes(root / "reference.log");
+      << testing::readFile(root / "reference.log");
   std::map<std::string, std::string> reference;
   for (const fs::directory_entry& e : fs::directory_iterator(refDir)) {
     const std::string name = e.path().filename().string();
     EXPECT_FALSE(isTemporary(name)) << name;
-    if (isFrame(name)) reference[name] = readBytes(e.path());
+    if (isFrame(name)) reference[name] = testing::readFile(e.path());
   }
   ASSERT_GE(reference.size(), 40u);
 
@@ -219,7 +214,7 @@ TEST(ReplayKillTest, KilledRunsLeaveNoPartialFileAndRerunCompletes) {
     else
       EXPECT_TRUE(killed || (WIFEXITED(status) && WEXITSTATUS(status) == 0))
           << k.name << ": " << describeStatus(status) << "\n"
-          << readBytes(root / "killed.log");
+          << testing::readFile(root / "killed.log");
     const auto [frames, temporaries] = checkNothingPartial(out, reference, "killed " + k.name);
     if (killed && frames > 0 && frames < reference.size()) ++killedMidFrames;
     std::cout << "[ killed  ] " << k.name << ": " << describeStatus(status) << ", " << frames
@@ -247,8 +242,9 @@ TEST(ReplayKillTest, KilledRunsLeaveNoPartialFileAndRerunCompletes) {
   // The rerun completes, leaves only the temporaries it must keep, and gives
   // the reference frames byte for byte.
   const int status = reap(startReplay(out, root / "rerun.log"));
-  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << describeStatus(status) << "\n"
-                                                             << readBytes(root / "rerun.log");
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
+      << describeStatus(status) << "\n"
+      << testing::readFile(root / "rerun.log");
   std::vector<std::string> temporaries;
   for (const fs::directory_entry& e : fs::directory_iterator(out)) {
     const std::string name = e.path().filename().string();

@@ -17,11 +17,6 @@
 namespace locshade::replay {
 namespace {
 
-std::string readBytes(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 ReplayOptions sampleOptions(const std::string& log, const std::string& asset,
                             const std::filesystem::path& out) {
   ReplayOptions o;
@@ -98,7 +93,7 @@ TEST(ReplayTest, TwoReplaysAreByteIdentical) {
   ASSERT_EQ(ra.frames.size(), 7u);
   for (const FrameRecord& f : ra.frames) {
     const std::string name = frameFileName(f.frame, ImageFormat::Png);
-    EXPECT_EQ(readBytes(a / name), readBytes(b / name)) << name;
+    EXPECT_EQ(testing::readFile(a / name), testing::readFile(b / name)) << name;
   }
   for (std::size_t i = 0; i < ra.strokes.size(); ++i) {
     EXPECT_EQ(ra.strokes[i].residual, rb.strokes[i].residual);
@@ -121,7 +116,7 @@ TEST(ReplayTest, ChunksEqualOneRun) {
   for (int f = 20; f <= 27; ++f) {
     const std::string name = frameFileName(f, ImageFormat::Png);
     ASSERT_TRUE(std::filesystem::exists(chunks / name)) << name;
-    EXPECT_EQ(readBytes(whole / name), readBytes(chunks / name)) << name;
+    EXPECT_EQ(testing::readFile(whole / name), testing::readFile(chunks / name)) << name;
   }
 }
 
@@ -134,8 +129,8 @@ TEST(ReplayTest, HeldFramesAreReusedNotRerendered) {
   const ReplayResult r = replayClean(o);
   ASSERT_EQ(r.frames.size(), 7u);
   for (const FrameRecord& f : r.frames) EXPECT_EQ(f.reused, f.frame > 48) << "frame " << f.frame;
-  EXPECT_EQ(readBytes(out / frameFileName(48, ImageFormat::Png)),
-            readBytes(out / frameFileName(52, ImageFormat::Png)));
+  EXPECT_EQ(testing::readFile(out / frameFileName(48, ImageFormat::Png)),
+            testing::readFile(out / frameFileName(52, ImageFormat::Png)));
 }
 
 // An invalid log is refused before anything is written.

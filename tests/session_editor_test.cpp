@@ -55,11 +55,6 @@ struct Rig {
   }
 };
 
-std::string readFile(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 // spot (a unit-scale closed mesh) with a default camera and light.
 std::string spotLog(const std::string& strokes, bool refine = true) {
   return std::string(R"({"locshade":1,"units":"diagonal","refine":)") +
@@ -270,7 +265,7 @@ TEST_F(EditorTest, SampleStrokesHonourThePaintedRegion) {
       {"lee-light-region.json", "LeePerrySmith/LeePerrySmith.glb"},
       {"cesiumman-animated.json", "CesiumMan/CesiumMan.gltf"}};
   for (const auto& [logName, asset] : samples) {
-    const std::string json = readFile(testing::sourceDir() / "strokes" / logName);
+    const std::string json = testing::readFile(testing::sourceDir() / "strokes" / logName);
     Rig refined(context(), json, asset);
     for (std::size_t i = 0; i < refined.log.strokes.size(); ++i) {
       const StrokeRecord r = refined.apply(i);
@@ -298,7 +293,8 @@ TEST_F(EditorTest, SampleStrokesHonourThePaintedRegion) {
 // the first fit only near them; the global passes (the variant) re-solve and
 // change all of D. lee-remove-dark: the first fit leaves vertices of D wrong.
 TEST_F(EditorTest, LocalRefinementCorrectsOnlyNearTheWrongVertices) {
-  const std::string json = readFile(testing::sourceDir() / "strokes" / "lee-remove-dark.json");
+  const std::string json =
+      testing::readFile(testing::sourceDir() / "strokes" / "lee-remove-dark.json");
   const std::string asset = "LeePerrySmith/LeePerrySmith.glb";
   std::string paperJson = json;
   paperJson.insert(paperJson.find('{') + 1, "\"refine\":false,");
@@ -350,7 +346,8 @@ TEST_F(EditorTest, LocalRefinementCorrectsOnlyNearTheWrongVertices) {
 // of it is written and the global passes run from the first fit: the result
 // is bit for bit that of Refinement::Global.
 TEST_F(EditorTest, LocalRefinementFallsBackToGlobalPassesExactly) {
-  const std::string json = readFile(testing::sourceDir() / "strokes" / "lee-remove-dark.json");
+  const std::string json =
+      testing::readFile(testing::sourceDir() / "strokes" / "lee-remove-dark.json");
   const std::string asset = "LeePerrySmith/LeePerrySmith.glb";
   EditorSettings oneRound;
   oneRound.solve.maxLocalRounds = 1;  // lee-remove-dark needs 2

@@ -28,11 +28,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string readText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 SessionSettings smallFrames() {
   SessionSettings s;
   s.render.width = 128;  // 16:9, as the samples' screen coordinates assume
@@ -95,7 +90,7 @@ struct Shot {
 
 Shot sampleShot(const std::string& log, const std::string& asset) {
   const fs::path path = testing::sourceDir() / "strokes" / log;
-  return {log, asset, edit::parseStrokeLog(readText(path), log)};
+  return {log, asset, edit::parseStrokeLog(testing::readFile(path), log)};
 }
 
 // LeePerrySmith under two lights: every brush, both channels, three

@@ -8,6 +8,7 @@
 
 #include "error.h"
 #include "io/png_bytes.h"
+#include "scene/srgb.h"
 #include "shaders/layout.h"
 
 namespace locshade::bake {
@@ -24,13 +25,6 @@ constexpr double kContinuousToony = 0.5;
 constexpr double kContinuousCentre = 0.5;
 // UVs this far outside [0, 1] are still taken as inside (float export noise).
 constexpr double kUvSlack = 1e-6;
-
-double srgbEncode(double v) {
-  return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055;
-}
-double srgbDecode(double v) {
-  return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
-}
 
 std::string primitiveName(const scene::Scene& scene, const scene::Instance& inst) {
   const std::string& mesh = scene.meshes[static_cast<std::size_t>(inst.mesh)].name;
@@ -54,12 +48,12 @@ struct Group {
 std::uint8_t quantise(double offset, double base, double step, TextureEncoding encoding) {
   double level = (offset - base) / step;  // 0..255 in linear units
   if (encoding == TextureEncoding::Srgb)
-    level = 255.0 * srgbEncode(std::clamp(level / 255.0, 0.0, 1.0));
+    level = 255.0 * scene::linearToSrgb(std::clamp(level / 255.0, 0.0, 1.0));
   return static_cast<std::uint8_t>(std::clamp(std::lround(level), 0L, 255L));
 }
 
 double dequantise(std::uint8_t q, double base, double step, TextureEncoding encoding) {
-  const double r = encoding == TextureEncoding::Srgb ? srgbDecode(q / 255.0) : q / 255.0;
+  const double r = encoding == TextureEncoding::Srgb ? scene::srgbToLinear(q / 255.0) : q / 255.0;
   return base + r * 255.0 * step;
 }
 

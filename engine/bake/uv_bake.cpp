@@ -50,6 +50,12 @@ void computeBarrier(VkCommandBuffer cb) {
 
 }  // namespace
 
+void checkBakeSize(std::uint32_t size) {
+  if (size == 0 || size > kMaxBakeSize)
+    throw Error("--bake-size: 1.." + std::to_string(kMaxBakeSize) + " texels per side, got " +
+                std::to_string(size));
+}
+
 float uncoveredTexel() {
   return std::bit_cast<float>(layout::kBakeUncoveredBits);
 }
@@ -61,8 +67,7 @@ bool isUncovered(float texel) {
 UvTexture bakeUv(gpu::Context& context, std::span<const UvDraw> draws,
                  const UvBakeOptions& options) {
   const std::uint32_t size = options.size;
-  if (size == 0 || size > 8192)
-    throw Error("--bake-size: 1..8192 texels per side, got " + std::to_string(size));
+  checkBakeSize(size);
   const std::size_t texels = std::size_t{size} * size;
 
   // Per draw: its UVs and indices on the device, and a key buffer (a zero

@@ -31,6 +31,13 @@ struct UvDraw {
   std::uint32_t column = 0;
 };
 
+// Texels per side of a bake: 8192 is the Vulkan Roadmap 2022 minimum of
+// maxImageDimension2D (core 1.3 requires 4096; lavapipe has 16384), and
+// 256 MB of R32F per target, several of which the bake holds at once.
+inline constexpr std::uint32_t kMaxBakeSize = 8192;
+// Throws locshade::Error (InvalidInput) naming --bake-size unless 1..kMaxBakeSize.
+void checkBakeSize(std::uint32_t size);
+
 struct UvBakeOptions {
   std::uint32_t size = 1024;   // texels per side
   std::uint32_t dilation = 4;  // passes of one texel each

@@ -12,12 +12,12 @@
 #include <cstring>
 #include <string>
 #include <vector>
+#include "scene/srgb.h"
 
 namespace {
 
 float srgbToLinear(std::uint8_t v) {
-  const float c = static_cast<float>(v) / 255.0f;
-  return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+  return locshade::scene::srgbToLinear(static_cast<float>(v) / 255.0f);
 }
 
 void copyMessage(const std::string& text, char* error, std::size_t errorSize) {

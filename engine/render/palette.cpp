@@ -4,13 +4,14 @@
 #include <cmath>
 
 #include "render/renderer.h"
+#include "scene/srgb.h"
 
 namespace locshade::render {
 namespace {
 
-// toon.frag's encode: mix(12.92 c, 1.055 c^(1/2.4) - 0.055, step(0.0031308, c)).
+// toon.frag's encode.
 double encodeSrgb(double c) {
-  return c >= 0.0031308 ? 1.055 * std::pow(c, 1.0 / 2.4) - 0.055 : 12.92 * c;
+  return scene::linearToSrgb(c);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "render/check_outputs.h"
 #include "render/palette.h"
 #include "render/toon_pipeline.h"
+#include "scene/srgb.h"
 #include "shaders/deform_comp.h"
 #include "shaders/layout.h"
 #include "shaders/terms_comp.h"
@@ -335,9 +336,7 @@ VkClearColorValue Renderer::clearColor() const {
   const glm::vec4 c = settings_.background;
   // The 8-bit target stores sRGB-encoded values (toon.frag encodes), the
   // float target linear ones (IEC 61966-2-1 decoding).
-  const auto linear = [](float v) {
-    return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
-  };
+  const auto linear = [](float v) { return scene::srgbToLinear(v); };
   if (!settings_.floatColor) return {{c.r, c.g, c.b, c.a}};
   return {{linear(c.r), linear(c.g), linear(c.b), c.a}};
 }

@@ -46,9 +46,7 @@ void checkOptions(const ReplayOptions& o) {
     throw Error("--bake mtoon: needs --export PATH.glb (the bake writes the exported scene)");
   if (o.mtoon && o.mtoon->frame < 0)
     throw Error("--bake-frame: expected a frame >= 0, got " + std::to_string(o.mtoon->frame));
-  if (o.mtoon && (o.mtoon->texture.size == 0 || o.mtoon->texture.size > 8192))
-    throw Error("--bake-size: 1..8192 texels per side, got " +
-                std::to_string(o.mtoon->texture.size));
+  if (o.mtoon) bake::checkBakeSize(o.mtoon->texture.size);
   if (o.format == ImageFormat::Png && o.view == View::BeforeAfter && o.width > 8192)
     throw Error("--size: before-after doubles the width; at most 8192 wide");
 }

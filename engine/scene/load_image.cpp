@@ -10,6 +10,7 @@
 
 #include "scene/load.h"
 #include "scene/load_accessor.h"
+#include "scene/srgb.h"
 
 namespace locshade::scene::detail {
 
@@ -155,7 +156,7 @@ const std::array<float, 256>& srgbToLinear() {
     std::array<float, 256> t{};
     for (std::size_t i = 0; i < t.size(); ++i) {
       const double c = static_cast<double>(i) / 255.0;
-      t[i] = static_cast<float>(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
+      t[i] = static_cast<float>(scene::srgbToLinear(c));
     }
     return t;
   }();

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <fstream>
+#include <iterator>
+
 namespace locshade::testing {
 
 std::filesystem::path sourceDir() {
@@ -11,6 +14,11 @@ std::filesystem::path sourceDir() {
 
 std::filesystem::path asset(const std::string& relative) {
   return sourceDir() / "assets" / relative;
+}
+
+std::string readFile(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 std::filesystem::path tempDir() {

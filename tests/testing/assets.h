@@ -9,6 +9,8 @@ namespace locshade::testing {
 std::filesystem::path sourceDir();
 // A bundled asset, e.g. asset("CesiumMan/CesiumMan.gltf") -> <src>/assets/CesiumMan/...
 std::filesystem::path asset(const std::string& relative);
+// The whole file, as bytes (empty when it cannot be read).
+std::string readFile(const std::filesystem::path& path);
 // A fresh, empty temporary directory unique to the running test.
 std::filesystem::path tempDir();
 

@@ -14,6 +14,7 @@ import { mkdirSync, mkdtempSync, readFileSync, readdirSync, rmSync, writeFileSyn
 import { basename, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
+import { CHROMIUM_FLAGS, CHROMIUM_PATH } from './chromium.mjs';
 import { classAgreement, differenceHistogram, percentile, sideBySide, withinTolerance } from './compare.mjs';
 import { decodePng, encodePng } from './png.mjs';
 import { resolvePath, startServer } from './server.mjs';
@@ -60,7 +61,6 @@ const SAMPLES = [
   { log: 'tests/web/logs/simple-skin-computed-normals.json', scene: 'assets/SimpleSkin/SimpleSkin.gltf', frames: '0-96:24', list: [0, 24, 48, 72, 96] },
 ];
 
-const CHROMIUM_FLAGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync'];
 
 function parseArgs(argv) {
   const args = {};
@@ -243,7 +243,7 @@ async function main() {
   const setupFailures = checkServer(routes);
   const server = await startServer(routes);
   const profile = mkdtempSync(join(args.out, 'chromium-profile-'));
-  const context = await chromium.launchPersistentContext(profile, { executablePath: '/usr/bin/chromium', headless: true, args: CHROMIUM_FLAGS, viewport: { width: 1280, height: 800 } });
+  const context = await chromium.launchPersistentContext(profile, { executablePath: CHROMIUM_PATH, headless: true, args: CHROMIUM_FLAGS, viewport: { width: 1280, height: 800 } });
   const results = [];
   const pageErrors = [];
   try {

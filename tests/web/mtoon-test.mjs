@@ -17,6 +17,7 @@ import { mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'nod
 import { join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
+import { CHROMIUM_FLAGS, CHROMIUM_PATH } from './chromium.mjs';
 import { panels } from './compare.mjs';
 import { decodePng, encodePng } from './png.mjs';
 import { startServer } from './server.mjs';
@@ -36,7 +37,6 @@ const HEIGHT = 720;
 const CLASS_AGREEMENT = 0.98;
 // Measured: 0.0016 at most (CesiumMan frame 12: 97.188 % against 97.354 %).
 const BAKE_LOSS = 0.005;
-const CHROMIUM_FLAGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync'];
 
 // Frames between keyframes (CesiumMan 12 of keys 0 and 24) check the blend;
 // lee-remove-dark's edit lands where LeePerrySmith's UVs overlap, so its bake
@@ -114,21 +114,27 @@ async function capture(page, frame, mode) {
   return new Uint8Array(Buffer.from(base64, 'base64'));
 }
 
+// The engine's classes and toon frames of `sample` at `frame` (whatever the
+// bake's encoding), under DIR/engine-<label>-{classes,toon}/.
+function engineFrames(args, sample, frame, dir, label) {
+  const at = (view) => join(dir, `engine-${label}-${view}`);
+  replayOrThrow(args.replay, sample, frame, at('classes'), ['--view', 'classes']);
+  replayOrThrow(args.replay, sample, frame, at('toon'), []);
+  return { classes: enginePixels(at('classes'), frame), toon: enginePixels(at('toon'), frame) };
+}
+
 // Bakes `sample` at `frame`, renders it with three-vrm and compares its
 // classes with the engine's; writes the side-by-side image.
-async function bakeAndCompare(page, server, args, sample, frame, encoding, linearShift, dir, label) {
+async function bakeAndCompare(page, server, args, sample, frame, encoding, linearShift, dir, label, engine) {
   const file = `${sample.name}/${label}-${pad(frame)}.glb`;
   replayOrThrow(args.replay, sample, frame, join(dir, `bake-${label}`), ['--export', join(args.out, file), '--bake', 'mtoon', '--bake-frame', String(frame), '--bake-encoding', encoding]);
-  replayOrThrow(args.replay, sample, frame, join(dir, `engine-classes-${label}`), ['--view', 'classes']);
-  replayOrThrow(args.replay, sample, frame, join(dir, `engine-toon-${label}`), []);
   await page.goto(`${server.url}/mtoon/index.html`);
   await page.waitForFunction(() => window.mtoonReady === true);
   const info = await page.evaluate(([url, linear]) => window.mtoon.load(url, { linearShift: linear }), [`/exports/${file}`, linearShift]);
   if (info.mtoonMaterials === 0) throw new Error(`${file}: three-vrm made no MToon material`);
-  const result = agreement(await capture(page, frame, 'classes'), enginePixels(join(dir, `engine-classes-${label}`), frame));
+  const result = agreement(await capture(page, frame, 'classes'), engine.classes);
   const colour = await capture(page, frame, 'colour');
-  const toon = enginePixels(join(dir, `engine-toon-${label}`), frame);
-  const side = encodePng(panels([toon, colour, result.image], WIDTH, HEIGHT, 2), 3);
+  const side = encodePng(panels([engine.toon, colour, result.image], WIDTH, HEIGHT, 2), 3);
   writeFileSync(join(dir, `side-by-side-${label}.${pad(frame)}.png`), side);
   if (args.images && sample.readme === frame && label === 'mtoon-linear') writeFileSync(join(args.images, `mtoon-${sample.name}.png`), side);
   return { result, info };
@@ -154,14 +160,14 @@ async function main() {
   const routes = { '/web/': join(ROOT, 'web'), '/mtoon/': join(ROOT, 'tests/web/mtoon'), '/exports/': args.out };
   const server = await startServer(routes);
   const profile = mkdtempSync(join(args.out, 'chromium-profile-'));
-  const context = await chromium.launchPersistentContext(profile, { executablePath: '/usr/bin/chromium', headless: true, args: CHROMIUM_FLAGS, viewport: { width: 1280, height: 800 } });
+  const context = await chromium.launchPersistentContext(profile, { executablePath: CHROMIUM_PATH, headless: true, args: CHROMIUM_FLAGS, viewport: { width: 1280, height: 800 } });
   const pageErrors = [];
   try {
     const page = context.pages()[0] ?? (await context.newPage());
     page.on('pageerror', (e) => pageErrors.push(String(e)));
     page.on('console', (m) => m.type() === 'error' && pageErrors.push(m.text()));
-    const vrm = JSON.parse(readFileSync(join(ROOT, 'tests/web/node_modules/playwright-core/package.json'))).version;
-    console.log(`mtoon-test: Chromium ${context.browser()?.version() ?? ''}, playwright-core ${vrm}, three-vrm 3.5.5`);
+    const playwright = JSON.parse(readFileSync(join(ROOT, 'tests/web/node_modules/playwright-core/package.json'))).version;
+    console.log(`mtoon-test: Chromium ${context.browser()?.version() ?? ''}, playwright-core ${playwright}, three-vrm 3.5.5`);
     for (const sample of SAMPLES) {
       const dir = join(args.out, sample.name);
       rmSync(dir, { recursive: true, force: true });
@@ -169,9 +175,10 @@ async function main() {
       const unedited = { ...sample, log: join(dir, 'unedited.json') };
       writeFileSync(unedited.log, JSON.stringify({ ...JSON.parse(readFileSync(join(ROOT, sample.log), 'utf8')), strokes: [] }));
       for (const frame of sample.frames) {
-        const baseline = await bakeAndCompare(page, server, args, unedited, frame, 'linear', true, dir, 'unedited');
+        const baseline = await bakeAndCompare(page, server, args, unedited, frame, 'linear', true, dir, 'unedited', engineFrames(args, unedited, frame, dir, 'unedited'));
+        const engine = engineFrames(args, sample, frame, dir, 'edited');
         for (const { encoding, linearShift, label, informative } of ENCODINGS) {
-          const { result, info } = await bakeAndCompare(page, server, args, sample, frame, encoding, linearShift, dir, label);
+          const { result, info } = await bakeAndCompare(page, server, args, sample, frame, encoding, linearShift, dir, label, engine);
           const loss = baseline.result.agree - result.agree;
           results.push({ sample: sample.name, frame, encoding: label, informative: Boolean(informative), covered: result.union, agree: result.agree, baseline: baseline.result.agree, shiftTextures: info.shiftTextures, colorSpace: info.shiftColorSpace });
           console.log(`  ${sample.name} frame ${frame} (${label}${informative ? ', not asserted' : ''}): lit/shade agree on ${(100 * result.agree).toFixed(3)} % of ${result.union} covered pixels (unedited ${(100 * baseline.result.agree).toFixed(3)} %); ${info.mtoonMaterials} MToon material(s), ${info.shiftTextures} shading-shift texture(s) read as '${info.shiftColorSpace.join("', '")}'`);

@@ -16,12 +16,12 @@ import http from 'node:http';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
+import { CHROMIUM_FLAGS, CHROMIUM_PATH } from './chromium.mjs';
 import { decodePng } from './png.mjs';
 
 const ROOT = fileURLToPath(new URL('../..', import.meta.url));
 const SCENE = join(ROOT, 'assets/LeePerrySmith/LeePerrySmith.glb');
 const [W, H] = [960, 540];
-const CHROMIUM_FLAGS = ['--headless', '--no-sandbox', '--disable-gpu', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync'];
 
 function parseArgs(argv) {
   const args = {};
@@ -184,7 +184,7 @@ async function main() {
   mkdirSync(args.out, { recursive: true });
   const logPath = join(args.out, 'painted.json');
   const { child, url, stderr } = await startPaint(args.paint, [SCENE, '--log', logPath, '--export', join(args.out, 'painted.glb'), '--size', `${W}x${H}`, '--validation', 'core']);
-  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: CHROMIUM_FLAGS });
+  const browser = await chromium.launch({ executablePath: CHROMIUM_PATH, args: CHROMIUM_FLAGS });
   try {
     const playwrightVersion = JSON.parse(readFileSync(join(ROOT, 'tests/web/node_modules/playwright-core/package.json'))).version;
     console.log(`paint-test: Chromium ${browser.version()}, playwright-core ${playwrightVersion}`);

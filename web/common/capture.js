@@ -19,15 +19,20 @@ export function capturePixels(renderer, shot, frame, view, width, height) {
     shot.render(renderer, view, target);
     const rows = new Uint8Array(width * height * 4);
     renderer.readRenderTargetPixels(target, 0, 0, width, height, rows);
-    // WebGL's rows run bottom to top.
-    const out = new Uint8Array(rows.length);
-    const stride = width * 4;
-    for (let y = 0; y < height; ++y) out.set(rows.subarray((height - 1 - y) * stride, (height - y) * stride), y * stride);
-    return out;
+    return topRowFirst(rows, width, height);
   } finally {
     target.depthTexture.dispose();
     target.dispose();
   }
+}
+
+// RGBA8 rows as WebGL reads them (bottom to top) in the engine's order, top
+// row first.
+export function topRowFirst(rows, width, height) {
+  const out = new Uint8Array(rows.length);
+  const stride = width * 4;
+  for (let y = 0; y < height; ++y) out.set(rows.subarray((height - 1 - y) * stride, (height - y) * stride), y * stride);
+  return out;
 }
 
 // Bytes as base64, in chunks (String.fromCharCode takes a bounded argument list).

@@ -15,7 +15,7 @@ import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 import { MToonMaterialLoaderPlugin } from '@pixiv/three-vrm';
 import { frameView, readMetadata } from '/web/common/metadata.js';
 import { lookAt, perspective } from '/web/common/view.js';
-import { toBase64 } from '/web/common/capture.js';
+import { toBase64, topRowFirst } from '/web/common/capture.js';
 
 const renderer = new THREE.WebGLRenderer({ canvas: document.getElementById('view'), antialias: false, alpha: true });
 let loaded = null;
@@ -145,10 +145,7 @@ function capture(frame, width, height, mode) {
       const gl = renderer.getContext();
       gl.readPixels(0, 0, width, height, gl.RGBA, gl.UNSIGNED_BYTE, rows);
     }
-    const out = new Uint8Array(rows.length);
-    const stride = width * 4;
-    for (let y = 0; y < height; ++y) out.set(rows.subarray((height - 1 - y) * stride, (height - y) * stride), y * stride);
-    return toBase64(out);
+    return toBase64(topRowFirst(rows, width, height));
   } finally {
     renderer.setRenderTarget(null);
     target?.dispose();
