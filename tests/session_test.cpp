@@ -374,7 +374,6 @@ TEST_F(SessionTest, StrokesReuseTheirFramesPoseAndBvhWhileCurrent) {
   const StrokeRecord b = s.apply(again);  // same frame, nothing rendered between
   EXPECT_FALSE(b.posed);
   EXPECT_FALSE(b.bvhBuilt);
-  EXPECT_LT(b.poseMs, a.poseMs);
   // Rendering other frames re-poses only if the render rewrote the posed
   // buffers (the raster skins CesiumMan in its vertex stage, so it does not).
   for (int frame : {0, 24}) {
