@@ -691,3 +691,68 @@ TEST(StrokeLog, describeSpellsEnumsAsTheFormatDoes) {
 
 }  // namespace
 }  // namespace locshade::edit
+
+namespace locshade::edit {
+namespace {
+
+// Keys beyond time (docs/stroke-log.md): "key", "expression" and the
+// top-level "expressions" tracks parse, write back equal, and are strict.
+TEST(StrokeLog, lightAndExpressionKeysParseAndWriteBack) {
+  const StrokeLog log = parse(
+      R"({"locshade": 1, "expressions": [{"expression": "Angry", "keys": [{"frame": 0, "weight": 0},
+          {"frame": 12, "weight": 1}]}, {"expression": 2, "keys": [{"frame": 3, "weight": 0.5}]}],
+        "strokes": [{"frame": 0, "brush": "light", "radius": 0.1, "key": "light", "samples": [[0, 0, 0]]},
+          {"frame": 4, "brush": "dark", "radius": 0.1, "key": "expression", "expression": "Angry",
+           "samples": [[0, 0, 0]]},
+          {"frame": 4, "brush": "dark", "radius": 0.1, "key": "time", "samples": [[0, 0, 0]]}]})");
+  ASSERT_EQ(log.strokes.size(), 3u);
+  EXPECT_EQ(log.strokes[0].key, KeyKind::Light);
+  EXPECT_FALSE(log.strokes[0].expression);
+  EXPECT_EQ(log.strokes[1].key, KeyKind::Expression);
+  EXPECT_EQ(*log.strokes[1].expression, ExpressionRef(std::string("Angry")));
+  EXPECT_EQ(log.strokes[2].key, KeyKind::Time);
+  ASSERT_EQ(log.expressions.size(), 2u);
+  EXPECT_EQ(log.expressions[1].expression, ExpressionRef(2));
+  EXPECT_DOUBLE_EQ(weightAt(log.expressions[0], 6.0), 0.5);
+  EXPECT_DOUBLE_EQ(weightAt(log.expressions[0], 40.0), 1.0);
+  EXPECT_DOUBLE_EQ(weightAt(log.expressions[1], 0.0), 0.5);
+  const std::string written = writeStrokeLog(log);
+  EXPECT_EQ(parse(written), log);
+  // a log without them writes none of the new fields
+  const std::string plain = writeStrokeLog(parse(oneStroke("light", "")));
+  EXPECT_EQ(plain.find("\"key\""), std::string::npos);
+  EXPECT_EQ(plain.find("expressions"), std::string::npos);
+}
+
+TEST(StrokeLog, keysBeyondTimeAreStrict) {
+  EXPECT_ERROR(oneStroke("light", R"("key": "lights")"),
+               R"(strokes[0].key: must be one of "time", "light", "expression", got "lights")");
+  EXPECT_ERROR(oneStroke("light", R"("key": "expression")"),
+               "strokes[0].expression: required field is missing");
+  EXPECT_ERROR(oneStroke("light", R"("key": "light", "expression": "Angry")"),
+               R"(strokes[0].expression: applies only to a stroke with "key": "expression")");
+  EXPECT_ERROR(oneStroke("light", R"("expression": 1)"), "strokes[0].expression: applies only");
+  EXPECT_ERROR(oneStroke("light", R"("key": "expression", "expression": -1)"),
+               "strokes[0].expression: must be >= 0, got -1");
+  EXPECT_ERROR(oneStroke("light", R"("key": "expression", "expression": "")"),
+               "strokes[0].expression: must be a non-empty string");
+  EXPECT_ERROR(
+      R"({"locshade": 1, "expressions": [{"expression": "A", "keys": []}], "strokes": []})",
+      "expressions[0].keys: must be a non-empty array of keys");
+  EXPECT_ERROR(R"({"locshade": 1, "expressions": [{"expression": "A"}], "strokes": []})",
+               "expressions[0].keys: required field is missing");
+  EXPECT_ERROR(R"({"locshade": 1, "expressions": [{"expression": "A", "keys": [{"frame": 0,
+                 "wieght": 1}]}], "strokes": []})",
+               "expressions[0].keys[0]");
+  EXPECT_ERROR(R"({"locshade": 1, "expressions": [{"expression": "A", "keys": [{"frame": 2,
+                 "weight": 1}, {"frame": 1, "weight": 0}]}], "strokes": []})",
+               "expressions[0].keys[1].frame: must be greater than the previous key's frame 2");
+  EXPECT_ERROR(
+      R"({"locshade": 1, "expressions": [{"expression": "A", "keys": [{"frame": 0,
+                 "weight": 1}]}, {"expression": "A", "keys": [{"frame": 0, "weight": 0}]}],
+                 "strokes": []})",
+      R"(expressions[1].expression: morph target "A" already has a track (expressions[0]))");
+}
+
+}  // namespace
+}  // namespace locshade::edit

@@ -650,11 +650,38 @@ void readBrushFields(const Json& value, const std::string& path, Stroke& stroke)
   }
 }
 
+ExpressionRef readExpressionRef(const Json& value, const std::string& path) {
+  if (value.is_string()) return nonEmptyString(value, path);
+  if (value.is_number()) return intIn(value, path, 0, INT_MAX);
+  fail(path,
+       "must be a morph target name (string) or index (integer), got " + describeValue(value));
+}
+
+// "key" and "expression" (docs/stroke-log.md, "Keys beyond time").
+void readKey(const Json& value, const std::string& path, Stroke& stroke) {
+  if (const Json* v = field(value, "key"))
+    stroke.key = enumeration<KeyKind>(
+        *v, child(path, "key"),
+        {{"time", KeyKind::Time}, {"light", KeyKind::Light}, {"expression", KeyKind::Expression}});
+  const Json* expression = field(value, "expression");
+  if (stroke.key == KeyKind::Expression) {
+    if (!expression)
+      fail(child(path, "expression"),
+           "required field is missing (an expression key names the morph target, by name or "
+           "index)");
+    stroke.expression = readExpressionRef(*expression, child(path, "expression"));
+  } else if (expression) {
+    fail(child(path, "expression"),
+         "applies only to a stroke with \"key\": \"expression\" (this stroke's key is \"" +
+             describe(stroke.key) + "\")");
+  }
+}
+
 Stroke readStroke(const Json& value, const std::string& path) {
   requireObject(value, path, "a stroke");
   rejectUnknown(value, path,
                 {"frame", "brush", "channel", "light", "target", "radius", "band", "magnitude",
-                 "strength", "iterations", "refine", "samples"},
+                 "strength", "iterations", "refine", "key", "expression", "samples"},
                 "a stroke");
   Stroke stroke;
   stroke.brush = enumeration<Brush>(required(value, path, "brush"), child(path, "brush"),
@@ -674,8 +701,47 @@ Stroke readStroke(const Json& value, const std::string& path) {
     stroke.target = nonEmptyString(*v, child(path, "target"));
   stroke.radius = positive(required(value, path, "radius"), child(path, "radius"));
   readBrushFields(value, path, stroke);
+  readKey(value, path, stroke);
   stroke.samples = readSamples(required(value, path, "samples"), child(path, "samples"));
   return stroke;
+}
+
+// ---- Expression weight tracks ----
+
+ExpressionTrack readExpressionTrack(const Json& value, const std::string& path) {
+  requireObject(value, path, "an expression track");
+  rejectUnknown(value, path, {"expression", "keys"}, "an expression track");
+  ExpressionTrack track;
+  track.expression =
+      readExpressionRef(required(value, path, "expression"), child(path, "expression"));
+  if (!field(value, "keys")) fail(child(path, "keys"), "required field is missing");
+  const Json& keys = keyArray(value, path);
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const std::string keyPath = item(child(path, "keys"), i);
+    requireObject(keys[i], keyPath, "a weight key");
+    rejectUnknown(keys[i], keyPath, {"frame", "weight"}, "a weight key");
+    WeightKey key;
+    key.frame = keyFrame(keys[i], keyPath, track.keys.empty() ? nullptr : &track.keys.back().frame);
+    key.weight = number(required(keys[i], keyPath, "weight"), child(keyPath, "weight"));
+    track.keys.push_back(key);
+  }
+  return track;
+}
+
+std::vector<ExpressionTrack> readExpressionTracks(const Json& value, const std::string& path) {
+  if (!value.is_array())
+    fail(path, "must be an array of expression tracks, got " + describeValue(value));
+  std::vector<ExpressionTrack> tracks;
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    ExpressionTrack track = readExpressionTrack(value[i], item(path, i));
+    for (std::size_t j = 0; j < tracks.size(); ++j)
+      if (tracks[j].expression == track.expression)
+        fail(child(item(path, i), "expression"), "morph target " + describe(track.expression) +
+                                                     " already has a track (" + item(path, j) +
+                                                     ")");
+    tracks.push_back(std::move(track));
+  }
+  return tracks;
 }
 
 // ---- Top level ----
@@ -743,10 +809,10 @@ StrokeLog readLog(const Json& root) {
          "expected a stroke log, found a glTF scene (it has \"asset\" and no \"locshade\" "
          "field)");
   readVersion(root);
-  rejectUnknown(
-      root, "",
-      {"locshade", "fps", "animation", "units", "shading", "lights", "camera", "refine", "strokes"},
-      "a stroke log");
+  rejectUnknown(root, "",
+                {"locshade", "fps", "animation", "units", "shading", "lights", "camera", "refine",
+                 "expressions", "strokes"},
+                "a stroke log");
   StrokeLog log;
   if (const Json* v = field(root, "fps")) log.fps = positive(*v, "fps");
   if (const Json* v = field(root, "animation")) log.animation = readAnimation(*v);
@@ -757,6 +823,8 @@ StrokeLog readLog(const Json& root) {
   if (const Json* v = field(root, "lights")) log.lights = readLights(*v, "lights");
   if (const Json* v = field(root, "camera")) log.camera = readCamera(*v, "camera");
   if (const Json* v = field(root, "refine")) log.refine = boolean(*v, "refine");
+  if (const Json* v = field(root, "expressions"))
+    log.expressions = readExpressionTracks(*v, "expressions");
   const Json& strokes = required(root, "", "strokes");
   if (!strokes.is_array())
     fail("strokes", "must be an array of strokes, got " + describeValue(strokes));
@@ -801,6 +869,32 @@ std::string describe(Units units) {
 std::string describe(Tone tone) {
   return tone == Tone::Toon ? "toon" : "continuous";
 }
+std::string describe(KeyKind key) {
+  switch (key) {
+    case KeyKind::Time:
+      return "time";
+    case KeyKind::Light:
+      return "light";
+    case KeyKind::Expression:
+      return "expression";
+  }
+  return "?";
+}
+
+std::string describe(const ExpressionRef& expression) {
+  if (const int* index = std::get_if<int>(&expression)) return std::to_string(*index);
+  return "\"" + std::get<std::string>(expression) + "\"";
+}
+
+double weightAt(const ExpressionTrack& track, double frame) {
+  std::vector<const WeightKey*> keys;
+  for (const WeightKey& key : track.keys) keys.push_back(&key);
+  const auto [i, t] = bracket(keys, frame);
+  const double a = keys[i]->weight;
+  if (t == 0.0) return a;
+  return a + (keys[i + 1]->weight - a) * t;
+}
+
 std::string describe(Channel channel) {
   return channel == Channel::Diffuse ? "diffuse" : "specular";
 }

@@ -70,12 +70,18 @@ enum class Units { World, Diagonal };  // lengths in scene units, or fractions o
 enum class Tone { Toon, Continuous };
 enum class Brush { Light, Dark, Intensity, Smooth };
 enum class Channel { Diffuse, Specular };  // L·N or Blinn's H·N
+// What a stroke's edit is keyed to (issue 15, docs/stroke-log.md "Keys beyond
+// time"): the clock (the paper's keyframes), the direction of the stroke's
+// light at its frame, or a morph target of the painted mesh (a delta added
+// with that target's weight).
+enum class KeyKind { Time, Light, Expression };
 
 // The JSON spelling of each enumerator ("light", "specular", ...), for messages.
 std::string describe(Units units);
 std::string describe(Tone tone);
 std::string describe(Brush brush);
 std::string describe(Channel channel);
+std::string describe(KeyKind key);
 // The light and dark brushes move a light/shade boundary (and take band, refine).
 inline bool isBoundary(Brush brush) {
   return brush == Brush::Light || brush == Brush::Dark;
@@ -91,6 +97,25 @@ struct Shading {
 
 // A glTF animation chosen by name or by index (>= 0).
 using AnimationRef = std::variant<std::string, int>;
+// A morph target chosen by name (the mesh's extras.targetNames) or index (>= 0).
+using ExpressionRef = std::variant<std::string, int>;
+std::string describe(const ExpressionRef& expression);  // "\"Angry\"" or "2"
+
+// A log-level morph weight track: the weight of every morph target that
+// `expression` names (on every mesh that has one), overriding the animation's
+// and the mesh's weights, interpolated linearly between keys and held outside.
+struct WeightKey {
+  int frame = 0;        // >= 0, strictly increasing
+  double weight = 0.0;  // finite
+  bool operator==(const WeightKey&) const = default;
+};
+struct ExpressionTrack {
+  ExpressionRef expression;
+  std::vector<WeightKey> keys;  // at least one
+  bool operator==(const ExpressionTrack&) const = default;
+};
+// The track's weight at `frame`.
+double weightAt(const ExpressionTrack& track, double frame);
 
 struct LightKey {
   int frame = 0;     // >= 0, strictly increasing within a light
@@ -172,7 +197,9 @@ struct Stroke {
   double strength = 0.5;            // smoothing only: in (0, 1]
   int iterations = 1;               // smoothing only: 1 .. kMaxSmoothIterations
   std::optional<bool> refine;       // boundary only: overrides StrokeLog::refine
-  std::vector<Sample> samples;      // 1 .. kMaxSamplesPerStroke, in painting order
+  KeyKind key = KeyKind::Time;
+  std::optional<ExpressionRef> expression;  // set exactly when key is Expression
+  std::vector<Sample> samples;              // 1 .. kMaxSamplesPerStroke, in painting order
   bool operator==(const Stroke&) const = default;
 };
 
@@ -185,6 +212,8 @@ struct StrokeLog {
   std::optional<std::vector<LightSpec>> lights;  // none: the scene's lights, else a default
   std::optional<CameraSpec> camera;              // none: glTF camera 0, else framed
   bool refine = true;
+  // Morph weight overrides (distinct expressions); empty: the animation's.
+  std::vector<ExpressionTrack> expressions;
   std::vector<Stroke> strokes;  // in log order, may be empty
   bool operator==(const StrokeLog&) const = default;
 };

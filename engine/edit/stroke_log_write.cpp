@@ -57,6 +57,11 @@ Json sampleJson(const Sample& sample) {
   return {{"screen", Json::array({s.uv.x, s.uv.y})}};
 }
 
+Json expressionJson(const ExpressionRef& expression) {
+  if (const int* index = std::get_if<int>(&expression)) return *index;
+  return std::get<std::string>(expression);
+}
+
 Json strokeJson(const Stroke& stroke) {
   Json out = {{"frame", stroke.frame},
               {"brush", describe(stroke.brush)},
@@ -73,6 +78,8 @@ Json strokeJson(const Stroke& stroke) {
     out["strength"] = stroke.strength;
     out["iterations"] = stroke.iterations;
   }
+  if (stroke.key != KeyKind::Time) out["key"] = describe(stroke.key);
+  if (stroke.expression) out["expression"] = expressionJson(*stroke.expression);
   Json samples = Json::array();
   for (const Sample& sample : stroke.samples) samples.push_back(sampleJson(sample));
   out["samples"] = std::move(samples);
@@ -101,6 +108,16 @@ std::string writeStrokeLog(const StrokeLog& log) {
   }
   if (log.camera) root["camera"] = cameraJson(*log.camera);
   root["refine"] = log.refine;
+  if (!log.expressions.empty()) {
+    Json tracks = Json::array();
+    for (const ExpressionTrack& track : log.expressions) {
+      Json keys = Json::array();
+      for (const WeightKey& key : track.keys)
+        keys.push_back({{"frame", key.frame}, {"weight", key.weight}});
+      tracks.push_back({{"expression", expressionJson(track.expression)}, {"keys", keys}});
+    }
+    root["expressions"] = std::move(tracks);
+  }
   Json strokes = Json::array();
   for (const Stroke& stroke : log.strokes) strokes.push_back(strokeJson(stroke));
   root["strokes"] = std::move(strokes);

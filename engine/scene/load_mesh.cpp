@@ -239,6 +239,19 @@ void loadDefaultWeights(const LoadContext& ctx, const tinygltf::Mesh& source,
   for (std::size_t i = 0; i < source.weights.size(); ++i) {
     mesh.defaultWeights[i] = static_cast<float>(source.weights[i]);
   }
+  // extras.targetNames (the convention three.js, Blender and FBX2glTF write):
+  // kept only when it is an array of one string per target, else ignored, as
+  // those readers do; it names the targets for expression keys.
+  const tinygltf::Value& names = source.extras.Get("targetNames");
+  if (names.IsArray() && names.ArrayLen() == targets) {
+    std::vector<std::string> read;
+    for (std::size_t i = 0; i < targets; ++i) {
+      const tinygltf::Value& name = names.Get(static_cast<int>(i));
+      if (!name.IsString()) return;
+      read.push_back(name.Get<std::string>());
+    }
+    mesh.targetNames = std::move(read);
+  }
 }
 
 }  // namespace

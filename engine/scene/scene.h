@@ -51,6 +51,8 @@ struct Mesh {
   std::string name;
   std::vector<Primitive> primitives;
   std::vector<float> defaultWeights;  // one per morph target (0 when unspecified)
+  // extras.targetNames: one per morph target, or empty when the file has none.
+  std::vector<std::string> targetNames;
 };
 
 struct Material {
@@ -60,8 +62,8 @@ struct Material {
 
 struct Skin {
   std::string name;
-  std::vector<int> joints;              // node indices
-  std::vector<glm::mat4> inverseBind;   // one per joint (identity when absent)
+  std::vector<int> joints;             // node indices
+  std::vector<glm::mat4> inverseBind;  // one per joint (identity when absent)
 };
 
 struct Light {
@@ -70,9 +72,9 @@ struct Light {
   Type type = Type::Directional;
   glm::vec3 color{1.0f};  // linear RGB
   float intensity = 1.0f;
-  float range = 0.0f;                   // 0: infinite
-  float innerConeAngle = 0.0f;          // spot only, radians
-  float outerConeAngle = 0.7853981634f; // spot only, radians (glTF default pi/4)
+  float range = 0.0f;                    // 0: infinite
+  float innerConeAngle = 0.0f;           // spot only, radians
+  float outerConeAngle = 0.7853981634f;  // spot only, radians (glTF default pi/4)
 };
 
 struct Camera {
@@ -95,7 +97,7 @@ struct Node {
   int mesh = -1;
   int skin = -1;
   int camera = -1;
-  int light = -1;  // KHR_lights_punctual light index
+  int light = -1;              // KHR_lights_punctual light index
   std::vector<float> weights;  // morph weights overriding the mesh's, empty if none
 };
 
@@ -148,7 +150,8 @@ struct Scene {
   std::vector<Instance> instances;
 
   const Primitive& primitive(const Instance& i) const {
-    return meshes[static_cast<std::size_t>(i.mesh)].primitives[static_cast<std::size_t>(i.primitive)];
+    return meshes[static_cast<std::size_t>(i.mesh)]
+        .primitives[static_cast<std::size_t>(i.primitive)];
   }
 };
 
