@@ -152,6 +152,14 @@ struct BlendPush {
 // more or less, out[v * counts.z + c] = c < counts.y ? in[v * counts.y + c] : 0
 // for counts.x vertices (a (light, channel) pair's first stroke adds the last
 // column; undoing it removes it).
+// layers.comp push constants (session::OffsetStore, light and expression
+// keys): per float i of a [vertex][columns] buffer, with c = i % columns,
+// mode 0: out = w[c]·a; 1: out += w[c]·a; 2: out += a − b.
+struct LayersPush {
+  vec4 weights[2];  // w[c] for columns 0-3 and 4-7
+  uvec4 counts;     // x: floats, y: columns, z: mode
+};
+
 struct ColumnsPush {
   uvec4 counts;  // x: vertices, y: columns in, z: columns out
 };

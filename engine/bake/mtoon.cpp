@@ -1,5 +1,7 @@
 #include "bake/mtoon.h"
 
+#include "session/editor.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -64,7 +66,9 @@ MToonBake bakeMToon(gpu::Context& context, const scene::Scene& scene, const sess
   out.frame = options.frame;
   out.size = options.texture.size;
   out.encoding = options.encoding;
-  const std::vector<render::OffsetBinding> bindings = store.blendFrame(options.frame);
+  // all three layers (time, light and expression keys) at the bake frame
+  const std::vector<render::OffsetBinding> bindings = store.blendFrame(
+      options.frame, session::frameLayersAt(shot, options.frame, shot.poseAt(options.frame)));
   const bool continuous = shot.shading.continuous;
   const double centre = continuous ? kContinuousCentre : shot.shading.threshold;
 

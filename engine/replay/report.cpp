@@ -13,38 +13,43 @@ namespace locshade::replay {
 using nlohmann::json;
 
 json strokeJson(const StrokeRecord& s) {
-  return {{"index", s.index},
-          {"frame", s.frame},
-          {"brush", edit::describe(s.brush)},
-          {"channel", edit::describe(s.channel)},
-          {"light", s.light},
-          {"instance", s.instance},
-          {"c_vertices", s.cVertices},
-          {"d_vertices", s.dVertices},
-          {"constraint_points", s.constraintPoints},
-          {"constraints", s.constraints},
-          {"solver", s.solver},
-          {"refine_passes", s.refinePasses},
-          {"refinement", s.refinement},
-          {"residual", s.residual},
-          {"condition", s.condition},
-          // Region fidelity applies to the boundary brushes only.
-          {"frac_C_ok", edit::isBoundary(s.brush) ? json(s.fracCOk) : json(nullptr)},
-          {"region_error", edit::isBoundary(s.brush) ? json(s.regionError) : json(nullptr)},
-          {"skipped", s.skipped},
-          {"pose_reused", !s.posed},
-          {"bvh_reused", !s.bvhBuilt},
-          {"undo_bytes", s.undoBytes},
-          {"note", s.note},
-          {"ms",
-           {{"pose", s.poseMs},
-            {"footprint", s.footprintMs},
-            {"constraints", s.constraintsMs},
-            {"solve", s.solveMs},
-            {"evaluation", s.evalMs},
-            {"smoothing", s.smoothMs},
-            {"transfer", s.transferMs},
-            {"total", s.totalMs}}}};
+  json out = {{"index", s.index},
+              {"frame", s.frame},
+              {"brush", edit::describe(s.brush)},
+              {"channel", edit::describe(s.channel)},
+              {"light", s.light},
+              {"instance", s.instance},
+              {"c_vertices", s.cVertices},
+              {"d_vertices", s.dVertices},
+              {"constraint_points", s.constraintPoints},
+              {"constraints", s.constraints},
+              {"solver", s.solver},
+              {"refine_passes", s.refinePasses},
+              {"refinement", s.refinement},
+              {"residual", s.residual},
+              {"condition", s.condition},
+              // Region fidelity applies to the boundary brushes only.
+              {"frac_C_ok", edit::isBoundary(s.brush) ? json(s.fracCOk) : json(nullptr)},
+              {"region_error", edit::isBoundary(s.brush) ? json(s.regionError) : json(nullptr)},
+              {"skipped", s.skipped},
+              {"pose_reused", !s.posed},
+              {"bvh_reused", !s.bvhBuilt},
+              {"undo_bytes", s.undoBytes},
+              {"note", s.note},
+              {"ms",
+               {{"pose", s.poseMs},
+                {"footprint", s.footprintMs},
+                {"constraints", s.constraintsMs},
+                {"solve", s.solveMs},
+                {"evaluation", s.evalMs},
+                {"smoothing", s.smoothMs},
+                {"transfer", s.transferMs},
+                {"total", s.totalMs}}}};
+  out["key"] = edit::describe(s.key);
+  if (s.key == edit::KeyKind::Light)
+    out["light_direction"] = {s.lightDirection.x, s.lightDirection.y, s.lightDirection.z};
+  if (s.key == edit::KeyKind::Expression) out["morph_target"] = s.morphTarget;
+  return out;
 }
 
 namespace {

@@ -1,6 +1,7 @@
 #include "session/editor.h"
 
 #include <chrono>
+#include <utility>
 
 #include "edit/footprint.h"
 #include "error.h"
@@ -28,6 +29,8 @@ std::size_t StrokeChange::bytes() const {
                   (before.capacity() + after.capacity()) * sizeof(float);
   if (removedKeyframe)
     for (const auto& [i, buffer] : removedKeyframe->buffers) n += buffer.size();
+  if (removedLightKey)
+    for (const auto& [i, buffer] : removedLightKey->buffers) n += buffer.size();
   return n;
 }
 
@@ -46,11 +49,40 @@ void Editor::check(const edit::Stroke& stroke, std::size_t index) const {
   resolver_.check(stroke, index);
 }
 
+const gpu::Buffer& Editor::keyBuffer(const StrokeChange& change) const {
+  switch (change.key) {
+    case edit::KeyKind::Light:
+      return store_.lightKey(change.instance,
+                             *store_.findLightKey(change.column.light, change.lightDirection));
+    case edit::KeyKind::Expression:
+      return store_.delta(*store_.findDelta({change.instance, change.target}));
+    case edit::KeyKind::Time:
+      break;
+  }
+  return store_.keys(change.instance, *store_.timeline().find(change.frame));
+}
+
+gpu::Buffer& Editor::keyBuffer(const StrokeChange& change) {
+  return const_cast<gpu::Buffer&>(std::as_const(*this).keyBuffer(change));
+}
+
+FrameLayers frameLayersAt(const Shot& shot, int frame, const scene::Pose& pose) {
+  FrameLayers layers;
+  const render::FrameState state = shot.frameState(frame, pose);
+  for (const render::LightState& light : state.lights)
+    layers.lightDirections.push_back(light.type == render::LightState::Type::Directional
+                                         ? std::optional(light.direction)
+                                         : std::nullopt);
+  const scene::Scene& scene = *shot.scene;
+  for (const scene::Instance& inst : scene.instances)
+    layers.morphWeights.push_back(pose.weights[static_cast<std::size_t>(inst.node)]);
+  return layers;
+}
+
 std::vector<float> Editor::readValues(const StrokeChange& change) const {
-  const std::size_t k = *store_.timeline().find(change.frame);
   const std::uint32_t column = *store_.columns().find(change.column);
   const std::size_t columns = store_.columns().size();
-  const auto data = store_.keys(change.instance, k).as<const float>();
+  const auto data = keyBuffer(change).as<const float>();
   std::vector<float> values;
   values.reserve(change.vertices.size());
   for (std::uint32_t v : change.vertices) values.push_back(data[std::size_t{v} * columns + column]);
@@ -58,10 +90,9 @@ std::vector<float> Editor::readValues(const StrokeChange& change) const {
 }
 
 void Editor::writeValues(const StrokeChange& change, const std::vector<float>& values) {
-  const std::size_t k = *store_.timeline().find(change.frame);
   const std::uint32_t column = *store_.columns().find(change.column);
   const std::size_t columns = store_.columns().size();
-  const auto data = store_.keys(change.instance, k).as<float>();
+  const auto data = keyBuffer(change).as<float>();
   for (std::size_t i = 0; i < change.vertices.size(); ++i)
     data[std::size_t{change.vertices[i]} * columns + column] = values[i];
 }
@@ -75,14 +106,39 @@ StrokeRecord Editor::apply(const edit::Stroke& stroke, std::size_t index, Stroke
   rec.channel = stroke.channel;
   rec.light = stroke.light;
 
+  rec.key = stroke.key;
+
   // ---- checks: nothing below changes the store until "commit" ----
   check(stroke, index);
-  rec.posed = resolver_.pose(stroke.frame);
+  rec.posed = resolver_.pose(stroke.frame, stroke.expression);
   const ResolvedStroke resolved = resolver_.resolve(stroke, index);
   rec.bvhBuilt = resolver_.builtBvh();
   rec.poseMs = msSince(start);
   const std::size_t instance = resolved.instance;
   rec.instance = static_cast<int>(instance);
+  // A stroke on a layered store (or keyed to light or expression) starts from
+  // the frame's offsets of all three layers and adds its change to its key.
+  const bool layered = stroke.key != edit::KeyKind::Time || store_.layered();
+  FrameLayers layers;
+  if (layered) layers = layersAt(stroke.frame, shot_.poseAt(stroke.frame, stroke.expression));
+  if (stroke.key == edit::KeyKind::Light) {
+    const auto& d = layers.lightDirections[static_cast<std::size_t>(stroke.light)];
+    if (!d)
+      throw Error("strokes[" + std::to_string(index) + "].key: a light key follows the direction " +
+                  "of a directional light, and light " + std::to_string(stroke.light) +
+                  " is not directional");
+    rec.lightDirection = *d;
+  }
+  if (stroke.key == edit::KeyKind::Expression) {
+    rec.morphTarget = shot_.expressionTarget(instance, *stroke.expression);
+    if (rec.morphTarget < 0)
+      throw Error("strokes[" + std::to_string(index) + "].expression: the painted primitive (" +
+                  (resolver_.targetName(instance).empty()
+                       ? "instance " + std::to_string(instance)
+                       : "\"" + resolver_.targetName(instance) + "\"") +
+                  ") has no morph target " + edit::describe(*stroke.expression) +
+                  " (the scene's morph targets: " + shot_.expressionNames() + ")");
+  }
   const mesh::Topology& topo = resolver_.topology(instance);
   const edit::PositionField positions = resolver_.positions(instance);
   const bool boundary = edit::isBoundary(stroke.brush);
@@ -103,13 +159,26 @@ StrokeRecord Editor::apply(const edit::Stroke& stroke, std::size_t index, Stroke
   // The offsets the stroke starts from: its keyframe's (or the seed of a new
   // one), 0 where its column or instance has none yet.
   const edit::ColumnKey columnKey = edit::columnKeyOf(stroke);
+  const bool timeKey = stroke.key == edit::KeyKind::Time;
   std::optional<std::size_t> k = store_.timeline().find(stroke.frame);
   std::optional<std::uint32_t> column = store_.columns().find(columnKey);
   OffsetStore::PendingKeyframe pending;
-  if (!k) pending = store_.prepareKeyframe(stroke.frame);
+  if (timeKey && !k) pending = store_.prepareKeyframe(stroke.frame);
+  const bool newLightKey =
+      stroke.key == edit::KeyKind::Light && !store_.findLightKey(stroke.light, rec.lightDirection);
+  OffsetStore::PendingLightKey pendingLight;
+  if (newLightKey)
+    pendingLight = store_.prepareLightKey({stroke.light, rec.lightDirection, stroke.frame});
   edit::FloatField before;
+  gpu::Buffer base;  // layered: the frame's offsets before the stroke
   if (column && store_.edited(instance)) {
-    const gpu::Buffer* from = k ? &store_.keys(instance, *k) : pending.seedOf(instance);
+    const gpu::Buffer* from = nullptr;
+    if (layered) {
+      base = store_.compose(instance, stroke.frame, layers);
+      from = &base;
+    } else {
+      from = k ? &store_.keys(instance, *k) : pending.seedOf(instance);
+    }
     before = {from->as<const float>().data(), store_.columns().size(), *column};
   }
   const double threshold = stroke.channel == edit::Channel::Specular
@@ -136,9 +205,16 @@ StrokeRecord Editor::apply(const edit::Stroke& stroke, std::size_t index, Stroke
   change.instance = instance;
   change.frame = stroke.frame;
   change.column = columnKey;
-  if (!k) {
+  change.key = stroke.key;
+  change.lightDirection = rec.lightDirection;
+  change.target = rec.morphTarget;
+  if (timeKey && !k) {
     k = store_.insertKeyframe(std::move(pending));
     change.newKeyframe = true;
+  }
+  if (newLightKey) {
+    store_.insertLightKey(std::move(pendingLight));
+    change.newLightKey = true;
   }
   if (!column) {
     column = store_.addColumn(columnKey);
@@ -148,13 +224,25 @@ StrokeRecord Editor::apply(const edit::Stroke& stroke, std::size_t index, Stroke
     store_.addInstance(instance);
     change.newInstance = true;
   }
+  if (stroke.key == edit::KeyKind::Expression && !store_.findDelta({instance, rec.morphTarget})) {
+    store_.addDelta({instance, rec.morphTarget});
+    change.newDelta = true;
+  }
   change.vertices = strokeRegion(fp, topo, boundary);
   change.before = readValues(change);
   in.before = {};  // it may point at a seed buffer the store now owns and re-laid out
-  const OffsetTarget target{store_.keys(instance, *k),
-                            static_cast<std::uint32_t>(store_.columns().size()), *column};
+  const auto columns = static_cast<std::uint32_t>(store_.columns().size());
   try {
-    if (prepared) prepared->write(in, target, rec);
+    if (!layered) {
+      if (prepared) prepared->write(in, {store_.keys(instance, *k), columns, *column}, rec);
+    } else if (prepared) {
+      // The brush writes the new offsets into a copy of the frame's (in the
+      // store's layout now); the key gains what the brush changed.
+      const gpu::Buffer now = store_.compose(instance, stroke.frame, layers);
+      gpu::Buffer written = store_.compose(instance, stroke.frame, layers);
+      prepared->write(in, {written, columns, *column}, rec);
+      store_.addChange(keyBuffer(change), written, now, instance);
+    }
   } catch (...) {
     undo(change);  // a failure no check foresaw: put back what the stroke wrote
     throw;
@@ -169,8 +257,12 @@ StrokeRecord Editor::apply(const edit::Stroke& stroke, std::size_t index, Stroke
 
 void Editor::undo(StrokeChange& change) {
   writeValues(change, change.before);
+  if (change.newDelta) store_.removeDelta(*store_.findDelta({change.instance, change.target}));
   if (change.newInstance) store_.removeInstance(change.instance);
   if (change.newColumn) store_.removeLastColumn();
+  if (change.newLightKey)
+    change.removedLightKey =
+        store_.removeLightKey(*store_.findLightKey(change.column.light, change.lightDirection));
   if (change.newKeyframe)
     change.removedKeyframe = store_.removeKeyframe(*store_.timeline().find(change.frame));
 }
@@ -180,14 +272,21 @@ void Editor::redo(StrokeChange& change) {
     store_.insertKeyframe(std::move(*change.removedKeyframe));
     change.removedKeyframe.reset();
   }
+  if (change.newLightKey) {
+    store_.insertLightKey(std::move(*change.removedLightKey));
+    change.removedLightKey.reset();
+  }
   if (change.newColumn) store_.addColumn(change.column);
   if (change.newInstance) store_.addInstance(change.instance);
+  if (change.newDelta) store_.addDelta({change.instance, change.target});
   writeValues(change, change.after);
 }
 
 std::vector<render::OffsetBinding> Editor::offsetsAt(int frame, double* blendMs) {
   const auto start = Clock::now();
-  std::vector<render::OffsetBinding> bindings = store_.blendFrame(frame);
+  std::vector<render::OffsetBinding> bindings =
+      store_.layered() ? store_.blendFrame(frame, layersAt(frame, shot_.poseAt(frame)))
+                       : store_.blendFrame(frame);
   if (blendMs) *blendMs = msSince(start);
   return bindings;
 }

@@ -34,12 +34,24 @@ struct StrokeChange {
   std::size_t instance = 0;
   int frame = 0;
   edit::ColumnKey column;
+  // Which key buffer the stroke wrote: time keyframe `frame`, the light key
+  // (column.light, lightDirection), or the delta of morph target `target`.
+  edit::KeyKind key = edit::KeyKind::Time;
+  glm::dvec3 lightDirection{0.0};
+  int target = -1;
   bool newKeyframe = false, newColumn = false, newInstance = false;
+  bool newLightKey = false, newDelta = false;
   std::vector<std::uint32_t> vertices;  // the glTF vertices the stroke could write
   std::vector<float> before, after;     // their values in the column, before and after
   std::optional<OffsetStore::PendingKeyframe> removedKeyframe;  // while undone
+  std::optional<OffsetStore::PendingLightKey> removedLightKey;  // while undone
   std::size_t bytes() const;
 };
+
+// What the light and expression keys of `frame` blend by, posed as `pose`:
+// the direction of each directional light of the frame and every
+// instance's morph weights (OffsetStore::blendFrame).
+FrameLayers frameLayersAt(const Shot& shot, int frame, const scene::Pose& pose);
 
 class Editor {
  public:
@@ -77,8 +89,13 @@ class Editor {
   }
   edit::BlendKey blendKey(int frame) const { return store_.blendKey(frame); }
   // The keyframes the raster pass mixes for the frame, with the weight
-  // (OffsetStore::blendFrame); blendMs: its wall time.
+  // (OffsetStore::blendFrame); with light keys or expression deltas, the
+  // frame's offsets composed by a pass (the frame's light directions and
+  // morph weights from the shot). blendMs: its wall time.
   std::vector<render::OffsetBinding> offsetsAt(int frame, double* blendMs = nullptr);
+  FrameLayers layersAt(int frame, const scene::Pose& pose) const {
+    return frameLayersAt(shot_, frame, pose);
+  }
   const mesh::Topology& topology(std::size_t instance) const {
     return resolver_.topology(instance);
   }
@@ -87,6 +104,8 @@ class Editor {
   const std::vector<std::uint32_t>& lastRegion() const { return lastRegion_; }
 
  private:
+  gpu::Buffer& keyBuffer(const StrokeChange& change);
+  const gpu::Buffer& keyBuffer(const StrokeChange& change) const;
   void writeValues(const StrokeChange& change, const std::vector<float>& values);
   std::vector<float> readValues(const StrokeChange& change) const;
 

@@ -6,6 +6,7 @@
 // shrink by exactly one step at a time (a keyframe, a column, an instance),
 // which is what a stroke and its undo need. Instances no stroke touched hold
 // no buffers; a (light, channel) pair nothing edits has no column.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -18,8 +19,34 @@
 #include "gpu/context.h"
 #include "gpu/pipeline.h"
 #include "render/renderer.h"
+#include "shaders/layout.h"
 
 namespace locshade::session {
+
+// A light-direction key (issue 15): the direction of light `light` at the
+// frame of the stroke that made it (unit, as the shot resolves it). Keys of one
+// light blend by that light's direction (edit/light_keys.h).
+struct LightKeyId {
+  int light = 0;
+  glm::dvec3 direction{0.0, 0.0, -1.0};
+  int frame = 0;  // the frame of the stroke that made it (for the report)
+};
+
+// An expression delta: morph target `target` of instance `instance`, added
+// with that target's weight (o = o_neutral + Σ_j w_j·Δo_j).
+struct DeltaId {
+  std::size_t instance = 0;
+  int target = 0;
+  bool operator==(const DeltaId&) const = default;
+};
+
+// What a frame's light and expression keys blend by: the direction of each
+// light of the frame (nullopt: not directional, its light keys contribute
+// nothing), and per instance the morph weights in effect (empty: none).
+struct FrameLayers {
+  std::vector<std::optional<glm::dvec3>> lightDirections;
+  std::vector<std::vector<float>> morphWeights;
+};
 
 class OffsetStore {
  public:
@@ -80,10 +107,76 @@ class OffsetStore {
   // 1280x720.
   std::vector<render::OffsetBinding> blendFrame(int frame);
 
+  // ---- light keys and expression deltas (issue 15) ----
+  // A frame's offsets are the sum of three layers: the time keys' blend (as
+  // above), the light keys' blend by the frame's light directions, and the
+  // expression deltas times the frame's morph weights. Without light keys and
+  // deltas the last two are skipped (no pass, no binding), and blendFrame is
+  // the time keys' path bit for bit.
+  bool layered() const { return !lightKeys_.empty() || !deltas_.empty(); }
+  const std::vector<LightKeyId>& lightKeys() const { return lightKeys_; }
+  const std::vector<DeltaId>& deltas() const { return deltas_; }
+  // The key of `light` at exactly `direction`, if there is one.
+  std::optional<std::size_t> findLightKey(int light, glm::dvec3 direction) const;
+  std::optional<std::size_t> findDelta(DeltaId id) const;
+  // The buffers of light key k / delta d of an edited instance ([vertex][columns]).
+  gpu::Buffer& lightKey(std::size_t instance, std::size_t k);
+  const gpu::Buffer& lightKey(std::size_t instance, std::size_t k) const;
+  gpu::Buffer& delta(std::size_t d);
+  const gpu::Buffer& delta(std::size_t d) const;
+  std::vector<float> lightKeyOffsets(std::size_t instance, std::size_t k) const;
+  std::vector<float> deltaOffsets(std::size_t d) const;
+
+  // The weights of light key k for each column at the frame's directions:
+  // the key's blend weight in the columns of its light, 0 in the others.
+  std::array<float, gpu::layout::kOffsetSlots> lightKeyColumnWeights(
+      std::size_t k, const std::vector<std::vector<double>>& perLight) const;
+  // Per light, the weight of each of the store's keys (0 for other lights' keys).
+  std::vector<std::vector<double>> lightWeights(const FrameLayers& layers) const;
+
+  // A light key not yet in the store, seeded per edited instance with the
+  // blend of its light's keys at its direction (0 in other lights' columns).
+  struct PendingLightKey {
+    LightKeyId id;
+    std::vector<std::pair<std::size_t, gpu::Buffer>> buffers;  // (instance, seed)
+  };
+  PendingLightKey prepareLightKey(LightKeyId id);
+  std::size_t insertLightKey(PendingLightKey pending);  // appended; returns its index
+  PendingLightKey removeLightKey(std::size_t k);
+  // A zero delta for an edited instance; removing hands nothing back (a
+  // delta is 0 where it is made, so redo makes it again and rewrites).
+  std::size_t addDelta(DeltaId id);
+  void removeDelta(std::size_t d);
+
+  // The frame's offsets of `instance` (edited), all three layers, into `out`
+  // (floatsPerKeyframe floats), recorded into `cb`; fp32, one dispatch per
+  // contributing key. Returns false when nothing contributes (out untouched).
+  bool recordCompose(VkCommandBuffer cb, std::size_t instance, int frame, const FrameLayers& layers,
+                     gpu::Buffer& out) const;
+  // The same, submitted and waited for, into a new buffer (0 where nothing
+  // contributes); the editor's base for a layered stroke.
+  gpu::Buffer compose(std::size_t instance, int frame, const FrameLayers& layers);
+  // A stroke's change added to a key buffer: key += after − before, one pass.
+  void addChange(gpu::Buffer& key, const gpu::Buffer& after, const gpu::Buffer& before,
+                 std::size_t instance);
+  // The raster pass's bindings with all three layers (blendFrame(frame) when
+  // the store is not layered).
+  std::vector<render::OffsetBinding> blendFrame(int frame, const FrameLayers& layers);
+  // The fp64 twin of the frame's offsets of instance `i`, column c, vertex v.
+  double composeReference(std::size_t instance, int frame, const FrameLayers& layers,
+                          std::uint32_t vertex, std::uint32_t column) const;
+
  private:
   struct Instance {
-    std::vector<gpu::Buffer> keys;  // parallel to timeline_
+    std::vector<gpu::Buffer> keys;       // parallel to timeline_
+    std::vector<gpu::Buffer> lightKeys;  // parallel to lightKeys_
+    gpu::Buffer frame;                   // the layered frame's offsets (blendFrame)
   };
+  // Per slot (2·light + channel), the column that holds it, or -1.
+  std::array<std::int32_t, gpu::layout::kOffsetSlots> slotColumns() const;
+  void dispatchLayers(VkCommandBuffer cb, const gpu::Buffer& a, const gpu::Buffer& b,
+                      gpu::Buffer& out, std::size_t instance, std::uint32_t mode,
+                      const std::array<float, gpu::layout::kOffsetSlots>& weights) const;
   gpu::Buffer newKeyBuffer(std::size_t instance, std::size_t columns) const;
   void relayout(std::size_t columnsIn, std::size_t columnsOut);
 
@@ -92,8 +185,12 @@ class OffsetStore {
   edit::KeyframeTimeline timeline_;
   edit::ColumnSet columns_;
   std::vector<std::unique_ptr<Instance>> instances_;
-  const gpu::ComputePipeline& blend_;  // shared per context (Context::computePipeline)
+  std::vector<LightKeyId> lightKeys_;      // creation order
+  std::vector<DeltaId> deltas_;            // creation order
+  std::vector<gpu::Buffer> deltaBuffers_;  // parallel to deltas_
+  const gpu::ComputePipeline& blend_;      // shared per context (Context::computePipeline)
   const gpu::ComputePipeline& columnsPass_;
+  const gpu::ComputePipeline& layersPass_;
 };
 
 }  // namespace locshade::session

@@ -4,6 +4,8 @@
 #include <cstddef>
 #include <string>
 
+#include <glm/glm.hpp>
+
 #include "edit/stroke_log.h"
 
 namespace locshade::session {
@@ -15,6 +17,11 @@ struct StrokeRecord {
   edit::Channel channel = edit::Channel::Diffuse;
   int light = 0;
   int instance = 0;
+  // What the edit is keyed to (issue 15): time, the light's direction at the
+  // frame (lightDirection), or morph target morphTarget of the instance.
+  edit::KeyKind key = edit::KeyKind::Time;
+  glm::dvec3 lightDirection{0.0};
+  int morphTarget = -1;
   std::size_t cVertices = 0;         // welded vertices in C
   std::size_t dVertices = 0;         // welded vertices in D (the stroke region)
   std::size_t constraintPoints = 0;  // l: constraint points of the last solve (refinement's too)

@@ -114,12 +114,13 @@ void SurfaceResolver::check(const edit::Stroke& stroke, std::size_t index) const
   }
 }
 
-bool SurfaceResolver::pose(int frame) {
-  if (posedFrame_ == frame && renderer_.poseGeneration() == posedGeneration_) return false;
-  const scene::Pose pose = shot_.poseAt(frame);
+bool SurfaceResolver::pose(int frame, const std::optional<edit::ExpressionRef>& solo) {
+  const PoseKey key{frame, solo};
+  if (posed_ == key && renderer_.poseGeneration() == posedGeneration_) return false;
+  const scene::Pose pose = shot_.poseAt(frame, solo);
   const render::FrameState state = shot_.frameState(frame, pose);
   renderer_.computePasses(state);
-  posedFrame_ = frame;
+  posed_ = key;
   posedGeneration_ = renderer_.poseGeneration();
   posedLights_ = state.lights.size();
   ++posesRun_;
@@ -144,7 +145,7 @@ const gpu::Buffer& SurfaceResolver::positionBuffer(std::size_t instance) const {
 glm::dmat4 SurfaceResolver::positionModel(std::size_t instance) const {
   const render::InstanceBuffers& b = renderer_.gpuScene().instances()[instance];
   if (b.deforms()) return glm::dmat4(1.0);  // deformed positions are world space
-  const scene::Pose pose = shot_.poseAt(posedFrame_);
+  const scene::Pose pose = shot_.poseAt(posed_.frame, posed_.solo);
   return glm::dmat4(scene::instanceMatrix(scene_, pose, scene_.instances[instance]));
 }
 
@@ -157,11 +158,10 @@ edit::FloatField SurfaceResolver::term(std::size_t instance, edit::ColumnKey col
 
 const mesh::Bvh& SurfaceResolver::bvh(std::size_t instance) {
   auto it = std::find_if(bvhs_.begin(), bvhs_.end(),
-                         [&](const auto& entry) { return entry.first == posedFrame_; });
+                         [&](const auto& entry) { return entry.first == posed_; });
   if (it == bvhs_.end()) {
     if (bvhs_.size() == kBvhFrames) bvhs_.pop_front();
-    bvhs_.emplace_back(posedFrame_,
-                       std::vector<std::unique_ptr<mesh::Bvh>>(scene_.instances.size()));
+    bvhs_.emplace_back(posed_, std::vector<std::unique_ptr<mesh::Bvh>>(scene_.instances.size()));
     it = std::prev(bvhs_.end());
   }
   std::unique_ptr<mesh::Bvh>& slot = it->second[instance];
@@ -196,7 +196,7 @@ std::optional<SurfaceHit> SurfaceResolver::nearest(int only, bool ray, glm::dvec
 
 ResolvedStroke SurfaceResolver::resolve(const edit::Stroke& stroke, std::size_t index) {
   builtBvh_ = false;
-  pose(stroke.frame);
+  pose(stroke.frame, stroke.expression);
   int instance = stroke.target ? findTarget(*stroke.target) : -1;
   ResolvedStroke r;
   const auto addTriangleSeeds = [&](std::size_t i, std::uint32_t triangle) {
@@ -234,7 +234,7 @@ ResolvedStroke SurfaceResolver::resolve(const edit::Stroke& stroke, std::size_t 
       if (!hit) throw Error(where + ": no surface to snap the point to");
     } else {
       const auto& sc = std::get<edit::ScreenSample>(sample);
-      const scene::Pose pose = shot_.poseAt(stroke.frame);
+      const scene::Pose pose = shot_.poseAt(stroke.frame, stroke.expression);
       const auto [origin, direction] = screenRay(shot_.frameState(stroke.frame, pose).camera,
                                                  shot_.aspect, shot_.bounds0, sc.uv);
       hit = nearest(instance, true, origin, direction);

@@ -67,10 +67,10 @@ class SurfaceResolver {
   void check(const edit::Stroke& stroke, std::size_t index) const;
 
   // Poses `frame` on the GPU (deform and shading-term passes, the shot's
-  // camera and lights) unless it is still posed there. Returns true when it
-  // ran the passes.
-  bool pose(int frame);
-  int posedFrame() const { return posedFrame_; }
+  // camera and lights) unless it is still posed there; with `solo`, the
+  // expression alone (Shot::poseAt). Returns true when it ran the passes.
+  bool pose(int frame, const std::optional<edit::ExpressionRef>& solo = {});
+  int posedFrame() const { return posed_.frame; }
   // The posed frame's fields, read in place from the host-mapped buffers.
   edit::PositionField positions(std::size_t instance) const;
   edit::FloatField term(std::size_t instance, edit::ColumnKey column) const;
@@ -104,11 +104,17 @@ class SurfaceResolver {
   const scene::Scene& scene_;
   render::Renderer& renderer_;
   mutable std::map<std::pair<int, int>, std::unique_ptr<mesh::Topology>> topologies_;
-  int posedFrame_ = -1;
+  // What is posed: a frame, and the expression posed alone there, if any.
+  struct PoseKey {
+    int frame = -1;
+    std::optional<edit::ExpressionRef> solo;
+    bool operator==(const PoseKey&) const = default;
+  };
+  PoseKey posed_;
   std::uint64_t posedGeneration_ = 0;
   std::size_t posedLights_ = 0;
   // BVHs per posed frame (per instance, built on first use), oldest first.
-  std::deque<std::pair<int, std::vector<std::unique_ptr<mesh::Bvh>>>> bvhs_;
+  std::deque<std::pair<PoseKey, std::vector<std::unique_ptr<mesh::Bvh>>>> bvhs_;
   bool builtBvh_ = false;
   std::uint64_t posesRun_ = 0, bvhBuilds_ = 0;
 };

@@ -1,5 +1,6 @@
 #include "session/shot.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "error.h"
@@ -49,8 +50,54 @@ render::LightState fromSpec(const edit::LightSpec& spec, int frame) {
 
 }  // namespace
 
-scene::Pose Shot::poseAt(int frame) const {
-  return scene::evaluatePose(*scene, animation, scene::frameTime(frame, fps));
+scene::Pose Shot::poseAt(int frame, const std::optional<edit::ExpressionRef>& solo) const {
+  scene::Pose pose = scene::evaluatePose(*scene, animation, scene::frameTime(frame, fps));
+  if (log->expressions.empty() && !solo) return pose;
+  for (std::size_t n = 0; n < scene->nodes.size(); ++n) {
+    const int m = scene->nodes[n].mesh;
+    if (m < 0) continue;
+    const scene::Mesh& mesh = scene->meshes[static_cast<std::size_t>(m)];
+    std::vector<float>& weights = pose.weights[n];
+    for (std::size_t t = 0; t < weights.size(); ++t) {
+      if (solo) {
+        weights[t] = names(mesh, t, *solo) ? 1.0f : 0.0f;
+        continue;
+      }
+      for (const edit::ExpressionTrack& track : log->expressions)
+        if (names(mesh, t, track.expression))
+          weights[t] = static_cast<float>(edit::weightAt(track, frame));
+    }
+  }
+  return pose;
+}
+
+bool Shot::names(const scene::Mesh& mesh, std::size_t target, const edit::ExpressionRef& ref) {
+  if (const int* index = std::get_if<int>(&ref)) return static_cast<std::size_t>(*index) == target;
+  return target < mesh.targetNames.size() && mesh.targetNames[target] == std::get<std::string>(ref);
+}
+
+int Shot::expressionTarget(std::size_t instance, const edit::ExpressionRef& ref) const {
+  const scene::Mesh& mesh =
+      scene->meshes[static_cast<std::size_t>(scene->instances[instance].mesh)];
+  const std::size_t targets = scene->primitive(scene->instances[instance]).targets.size();
+  for (std::size_t t = 0; t < targets; ++t)
+    if (names(mesh, t, ref)) return static_cast<int>(t);
+  return -1;
+}
+
+std::string Shot::expressionNames() const {
+  std::vector<std::string> names;
+  for (const scene::Mesh& mesh : scene->meshes) {
+    const std::size_t targets = mesh.primitives.empty() ? 0 : mesh.primitives[0].targets.size();
+    for (std::size_t t = 0; t < targets; ++t) {
+      const std::string name = t < mesh.targetNames.size() ? "\"" + mesh.targetNames[t] + "\""
+                                                           : "target " + std::to_string(t);
+      if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+    }
+  }
+  std::string text;
+  for (const std::string& name : names) text += (text.empty() ? "" : ", ") + name;
+  return text.empty() ? "none" : text;
 }
 
 void Shot::checkLight(const edit::Stroke& stroke, std::size_t index) const {
@@ -108,6 +155,18 @@ Shot resolveShot(const edit::StrokeLog& log, const scene::Scene& scene, double a
   if (shot.animation >= 0) {
     const double duration = scene.animations[static_cast<std::size_t>(shot.animation)].duration;
     shot.frameCount = static_cast<int>(std::floor(duration * log.fps + 1e-9)) + 1;
+  } else {
+    // A static scene's shot lasts to the last key the log animates (lights,
+    // camera, expression weights): a turntable of a static head is a shot.
+    int last = 0;
+    if (log.lights)
+      for (const edit::LightSpec& light : *log.lights)
+        for (const edit::LightKey& key : light.keys) last = std::max(last, key.frame);
+    if (log.camera)
+      for (const edit::CameraKey& key : log.camera->keys) last = std::max(last, key.frame);
+    for (const edit::ExpressionTrack& track : log.expressions)
+      for (const edit::WeightKey& key : track.keys) last = std::max(last, key.frame);
+    shot.frameCount = last + 1;
   }
   shot.bounds0 = scene::sceneBounds(scene, shot.poseAt(0));
   shot.up = up ? *up : render::detectUpAxis(shot.bounds0);
@@ -123,6 +182,18 @@ Shot resolveShot(const edit::StrokeLog& log, const scene::Scene& scene, double a
                          std::to_string(gpu::layout::kMaxLights) + " are shaded");
   shot.lights = lights;
   for (std::size_t i = 0; i < log.strokes.size(); ++i) shot.checkLight(log.strokes[i], i);
+  for (std::size_t i = 0; i < log.expressions.size(); ++i) {
+    const edit::ExpressionRef& ref = log.expressions[i].expression;
+    bool found = false;
+    for (const scene::Mesh& mesh : scene.meshes) {
+      const std::size_t targets = mesh.primitives.empty() ? 0 : mesh.primitives[0].targets.size();
+      for (std::size_t t = 0; t < targets && !found; ++t) found = Shot::names(mesh, t, ref);
+    }
+    if (!found)
+      throw Error("expressions[" + std::to_string(i) + "].expression: no mesh has morph target " +
+                  edit::describe(ref) + " (the scene's morph targets: " + shot.expressionNames() +
+                  ")");
+  }
   return shot;
 }
 

@@ -19,7 +19,8 @@ struct Shot {
   int animation = -1;  // -1: the rest pose (no animation)
   double fps = 24.0;
   // Frames 0 .. frameCount-1 cover the animation: floor(duration * fps) + 1;
-  // a static scene has one frame.
+  // a static scene's shot lasts to the log's last light, camera or
+  // expression key (one frame without keys).
   int frameCount = 1;
   scene::Bounds bounds0;    // all instances at frame 0
   double lengthUnit = 1.0;  // scene units per log length unit (1, or the frame-0 diagonal)
@@ -31,10 +32,21 @@ struct Shot {
   int lights = 1;                  // lights the log or the scene defines (lightCount())
   std::vector<std::string> notes;  // e.g. lights dropped beyond the shader's limit
 
-  scene::Pose poseAt(int frame) const;
+  // The scene posed at `frame`, with the log's expression tracks overriding
+  // the morph weights they name. With `solo` (an expression key's stroke),
+  // every morph target `solo` names has weight 1 and every other target 0:
+  // the expression alone on the frame's skeleton.
+  scene::Pose poseAt(int frame, const std::optional<edit::ExpressionRef>& solo = {}) const;
   // Camera, lights and shading of `frame` (pose not set: the caller owns it).
   render::FrameState frameState(int frame, const scene::Pose& pose) const;
   int lightCount() const;
+  // Whether morph target `target` of `mesh` is the one `ref` names.
+  static bool names(const scene::Mesh& mesh, std::size_t target, const edit::ExpressionRef& ref);
+  // The morph target of instance `instance`'s mesh that `ref` names, or -1.
+  int expressionTarget(std::size_t instance, const edit::ExpressionRef& ref) const;
+  // The morph targets the scene has, for messages: "\"Angry\", \"Sad\"" or
+  // "none"; by name where the meshes name them.
+  std::string expressionNames() const;
   // Throws locshade::Error unless stroke `index`'s light is one the shot
   // shades ("strokes[2].light: 3 is out of range (the shot has 1 light(s))").
   void checkLight(const edit::Stroke& stroke, std::size_t index) const;
