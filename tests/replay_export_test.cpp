@@ -561,3 +561,56 @@ TEST_F(ReplayExport, OffsetsImportFromTheDefaultSceneWithoutRootExtras) {
 
 }  // namespace
 }  // namespace locshade::replay
+
+namespace locshade::replay {
+namespace {
+
+// Keys beyond time (issue 15): the export carries every light key and
+// expression delta as offset attributes after the keyframes, the light keys'
+// directions in extras.locshade.light_keys and each primitive's deltas in its
+// extras.locshade_deltas; they read back bit for bit.
+TEST_F(ReplayExport, LightKeysAndExpressionDeltasRoundTripBitForBit) {
+  const fs::path dir = freshDir();
+  const EditedShot lee(context(), locshade::testing::sourceDir() / "strokes/lee-light-orbit.json",
+                       locshade::testing::asset("LeePerrySmith/LeePerrySmith.glb"));
+  writeEditedScene(dir / "lee.glb", lee.scene, lee.shot, lee.editor->offsets());
+  const auto leeBack = readEditedOffsets(scene::load(dir / "lee.glb"));
+  ASSERT_TRUE(leeBack.has_value());
+  const session::OffsetStore& store = lee.editor->offsets();
+  ASSERT_EQ(leeBack->lightKeys.size(), 4u);
+  ASSERT_EQ(leeBack->offsets[0].size(), 4u);
+  const std::size_t n = lee.scene.primitive(lee.scene.instances[0]).vertexCount();
+  for (std::size_t k = 0; k < 4; ++k) {
+    EXPECT_EQ(leeBack->lightKeys[k].direction, store.lightKeys()[k].direction) << "key " << k;
+    EXPECT_EQ(leeBack->lightKeys[k].frame, store.lightKeys()[k].frame);
+    std::vector<float> want = store.lightKeyOffsets(0, k);
+    want.resize(n * store.columns().size());
+    EXPECT_TRUE(bitEqual(leeBack->offsets[0][k], want)) << "light key " << k;
+  }
+  const json gltf = glbJson(dir / "lee.glb");
+  EXPECT_EQ(gltf.at("extras").at("locshade").at("light_keys").size(), 4u);
+  EXPECT_TRUE(gltf.at("extras").at("locshade").contains("light_key_blend"));
+
+  const EditedShot robot(context(),
+                         locshade::testing::sourceDir() / "strokes/robot-angry-brow.json",
+                         locshade::testing::asset("RobotExpressive/RobotExpressive.glb"));
+  writeEditedScene(dir / "robot.glb", robot.scene, robot.shot, robot.editor->offsets());
+  const auto robotBack = readEditedOffsets(scene::load(dir / "robot.glb"));
+  ASSERT_TRUE(robotBack.has_value());
+  const session::OffsetStore& faces = robot.editor->offsets();
+  ASSERT_EQ(faces.deltas().size(), 1u);
+  const std::size_t i = faces.deltas()[0].instance;
+  EXPECT_EQ(robotBack->deltaTargets[i], std::vector<int>{faces.deltas()[0].target});
+  ASSERT_EQ(robotBack->offsets[i].size(), 1u);
+  std::vector<float> want = faces.deltaOffsets(0);
+  want.resize(robot.scene.primitive(robot.scene.instances[i]).vertexCount() *
+              faces.columns().size());
+  EXPECT_TRUE(bitEqual(robotBack->offsets[i][0], want));
+  for (std::size_t j = 0; j < robotBack->offsets.size(); ++j)
+    EXPECT_TRUE(j == i || robotBack->offsets[j].empty()) << "instance " << j;
+  const json r = glbJson(dir / "robot.glb");
+  EXPECT_EQ(r.at("extras").at("locshade").at("expressions").at(0).at("expression"), "Angry");
+}
+
+}  // namespace
+}  // namespace locshade::replay

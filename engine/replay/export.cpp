@@ -38,9 +38,15 @@ using nlohmann::json;
 constexpr int kArrayBuffer = 34962;  // bufferView.target of vertex attributes
 constexpr int kFloat = 5126;         // accessor.componentType FLOAT
 
-// Per keyframe, the instance's offsets laid out [vertex][column]; empty when
-// the instance is unedited.
-using InstanceOffsets = std::vector<std::vector<float>>;
+// Per key, the instance's offsets laid out [vertex][column]: the time
+// keyframes, then the light keys, then the instance's expression deltas (of
+// morph targets deltaTargets, in the store's order); no keys when the
+// instance is unedited.
+struct InstanceOffsets {
+  std::vector<std::vector<float>> keys;
+  std::vector<int> deltaTargets;
+  bool empty() const { return keys.empty(); }
+};
 
 // Every buffer (GLB BIN chunk, data: URI, contained external file), as the
 // loader read it, goes into the one new buffer; bufferViews are re-pointed.
@@ -104,6 +110,8 @@ void stripOldOffsets(json& gltf) {
       for (auto it = attributes.begin(); it != attributes.end();) {
         it = it.key().starts_with(detail::kOffsetPrefix) ? attributes.erase(it) : std::next(it);
       }
+      if (prim.contains("extras") && prim["extras"].is_object())
+        prim["extras"].erase(std::string(detail::kDeltasExtra));
     }
   }
 }
@@ -113,18 +121,26 @@ std::vector<InstanceOffsets> gatherOffsets(const scene::Scene& scene,
   const std::size_t columns = store.columns().size();
   std::vector<InstanceOffsets> all(scene.instances.size());
   for (std::size_t i = 0; i < scene.instances.size(); ++i) {
+    if (!store.edited(i)) continue;
     const std::size_t need = scene.primitive(scene.instances[i]).vertexCount() * columns;
-    for (std::size_t k = 0; k < store.keyframes().size(); ++k) {
-      std::vector<float> offsets = store.keyframeOffsets(i, k);
-      if (offsets.empty()) break;  // unedited instance
+    const auto add = [&](std::vector<float> offsets, const std::string& what) {
       if (offsets.size() < need) {
-        throw Error("--export: instance " + std::to_string(i) + " keyframe " + std::to_string(k) +
-                        " has " + std::to_string(offsets.size()) + " offsets, expected " +
+        throw Error("--export: instance " + std::to_string(i) + " " + what + " has " +
+                        std::to_string(offsets.size()) + " offsets, expected " +
                         std::to_string(need),
                     Error::Kind::Runtime);
       }
       offsets.resize(need);
-      all[i].push_back(std::move(offsets));
+      all[i].keys.push_back(std::move(offsets));
+    };
+    for (std::size_t k = 0; k < store.keyframes().size(); ++k)
+      add(store.keyframeOffsets(i, k), "keyframe " + std::to_string(k));
+    for (std::size_t k = 0; k < store.lightKeys().size(); ++k)
+      add(store.lightKeyOffsets(i, k), "light key " + std::to_string(k));
+    for (std::size_t d = 0; d < store.deltas().size(); ++d) {
+      if (store.deltas()[d].instance != i) continue;
+      add(store.deltaOffsets(d), "expression delta " + std::to_string(d));
+      all[i].deltaTargets.push_back(store.deltas()[d].target);
     }
   }
   return all;
@@ -136,10 +152,10 @@ using Variant = std::vector<const InstanceOffsets*>;
 
 bool sameOffsets(const InstanceOffsets* a, const InstanceOffsets* b) {
   if (!a || !b) return a == b;
-  if (a->size() != b->size()) return false;
-  for (std::size_t k = 0; k < a->size(); ++k) {
-    const auto& x = (*a)[k];
-    const auto& y = (*b)[k];
+  if (a->keys.size() != b->keys.size() || a->deltaTargets != b->deltaTargets) return false;
+  for (std::size_t k = 0; k < a->keys.size(); ++k) {
+    const auto& x = a->keys[k];
+    const auto& y = b->keys[k];
     if (x.size() != y.size() || std::memcmp(x.data(), y.data(), x.size() * sizeof(float)) != 0)
       return false;
   }
@@ -150,14 +166,24 @@ bool sameVariant(const Variant& a, const Variant& b) {
   return std::equal(a.begin(), a.end(), b.begin(), b.end(), sameOffsets);
 }
 
-// One float SCALAR attribute per (keyframe, column) on glTF primitive `prim`.
+// One float SCALAR attribute per (key, column) on glTF primitive `prim`; the
+// keys of its expression deltas listed in its extras.locshade_deltas.
 void addOffsetAttributes(json& gltf, BinBuilder& bin, json& prim, const InstanceOffsets& offsets,
                          std::size_t columns) {
-  for (std::size_t k = 0; k < offsets.size(); ++k) {
-    const std::size_t vertices = offsets[k].size() / columns;
+  if (!offsets.deltaTargets.empty()) {
+    if (prim.contains("extras") && !prim["extras"].is_object())
+      prim["extras"] = json{{"original", prim["extras"]}};
+    json deltas = json::array();
+    const std::size_t first = offsets.keys.size() - offsets.deltaTargets.size();
+    for (std::size_t m = 0; m < offsets.deltaTargets.size(); ++m)
+      deltas.push_back({{"target", offsets.deltaTargets[m]}, {"key", first + m}});
+    prim["extras"][std::string(detail::kDeltasExtra)] = std::move(deltas);
+  }
+  for (std::size_t k = 0; k < offsets.keys.size(); ++k) {
+    const std::size_t vertices = offsets.keys[k].size() / columns;
     for (std::size_t c = 0; c < columns; ++c) {
       std::vector<float> column(vertices);
-      for (std::size_t v = 0; v < vertices; ++v) column[v] = offsets[k][v * columns + c];
+      for (std::size_t v = 0; v < vertices; ++v) column[v] = offsets.keys[k][v * columns + c];
       const auto [lo, hi] = std::minmax_element(column.begin(), column.end());
       const std::size_t n = k * columns + c;
       json accessor = {{"bufferView", addBufferView(gltf, bin, asBytes(column), kArrayBuffer)},

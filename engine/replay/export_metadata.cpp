@@ -145,22 +145,66 @@ json exportMetadata(const session::Shot& shot, const session::OffsetStore& store
     columns.push_back({{"light", column.light}, {"channel", edit::describe(column.channel)}});
   }
   const std::vector<render::FrameState> states = frameStates(shot);
-  return {{"version", 1},
-          {"attribute_prefix", detail::kOffsetPrefix},
-          {"attribute_index", "keyframe * columns.length + column"},
-          {"fps", shot.fps},
-          {"animation", shot.animation >= 0 ? json(shot.animation) : json(nullptr)},
-          {"scene", defaultScene >= 0 ? json(defaultScene) : json(nullptr)},
-          {"frame_count", shot.frameCount},
-          {"keyframes", std::move(keyframes)},
-          {"interpolation", "linear between keyframes, held before the first and after the last"},
-          {"columns", std::move(columns)},
-          {"camera", cameraJson(shot, states)},
-          {"lights", lightsJson(shot, states)},
-          {"keys",
-           "camera and lights as shaded at each frame 0 .. frame_count-1; a run of equal values "
-           "keeps its first and last frame; linear between keys, held outside"},
-          {"shading", shadingJson(shot)}};
+  json out = {
+      {"version", 1},
+      {"attribute_prefix", detail::kOffsetPrefix},
+      {"attribute_index", "keyframe * columns.length + column"},
+      {"fps", shot.fps},
+      {"animation", shot.animation >= 0 ? json(shot.animation) : json(nullptr)},
+      {"scene", defaultScene >= 0 ? json(defaultScene) : json(nullptr)},
+      {"frame_count", shot.frameCount},
+      {"keyframes", std::move(keyframes)},
+      {"interpolation", "linear between keyframes, held before the first and after the last"},
+      {"columns", std::move(columns)},
+      {"camera", cameraJson(shot, states)},
+      {"lights", lightsJson(shot, states)},
+      {"keys",
+       "camera and lights as shaded at each frame 0 .. frame_count-1; a run of equal values "
+       "keeps its first and last frame; linear between keys, held outside"},
+      {"shading", shadingJson(shot)}};
+  if (store.layered()) {
+    // Keys beyond time (issue 15); absent when the log has none, so such an
+    // export is what it was before.
+    out["attribute_index"] =
+        "key * columns.length + column; keys: the keyframes, then light_keys, then the "
+        "primitive's expression deltas (its extras.locshade_deltas)";
+    json lightKeys = json::array();
+    for (std::size_t k = 0; k < store.lightKeys().size(); ++k) {
+      const session::LightKeyId& key = store.lightKeys()[k];
+      lightKeys.push_back({{"light", key.light},
+                           {"direction", vec3(key.direction)},
+                           {"frame", key.frame},
+                           {"key", store.keyframes().size() + k}});
+    }
+    out["light_keys"] = std::move(lightKeys);
+    out["light_key_blend"] =
+        "per light, over its light keys: w_k = |d - k|^-4 / sum_j |d - k_j|^-4, d the light's "
+        "direction at the frame (the lights' keys above), k the keys' unit directions; w = 1 "
+        "exactly for a key d equals; the weight applies to the columns of the key's light";
+    out["expression_deltas"] =
+        "per primitive, extras.locshade_deltas [{target, key}]: the offset gains weight(target) "
+        "x that key's offsets, weight(target) the node's morph weight at the frame";
+    out["layers"] = "offset = keyframe blend + light key blend + expression deltas";
+  }
+  if (!shot.log->expressions.empty()) {
+    // The log's morph weight tracks override the animation's weights of the
+    // targets they name (by the mesh's extras.targetNames, or index).
+    json tracks = json::array();
+    for (const edit::ExpressionTrack& track : shot.log->expressions) {
+      json keys = json::array();
+      for (const edit::WeightKey& key : track.keys)
+        keys.push_back({{"frame", key.frame}, {"weight", key.weight}});
+      const int* index = std::get_if<int>(&track.expression);
+      tracks.push_back(
+          {{"expression", index ? json(*index) : json(std::get<std::string>(track.expression))},
+           {"keys", std::move(keys)}});
+    }
+    out["expressions"] = std::move(tracks);
+    out["expressions_rule"] =
+        "each track sets the morph weight of every target it names, on every mesh (by "
+        "extras.targetNames, or index), over the animation's: linear between keys, held outside";
+  }
+  return out;
 }
 
 void attachMetadata(json& gltf, const json& locshade) {

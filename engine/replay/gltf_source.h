@@ -39,6 +39,9 @@ void requireSameMeshes(const GltfSource& source, const scene::Scene& scene);
 // The name of the offset attribute `n` (keyframe * columns + column):
 // "_LOCSHADE_OFFSET_<n>".
 inline constexpr const char* kOffsetPrefix = "_LOCSHADE_OFFSET_";
+// Per edited primitive with expression deltas: extras.locshade_deltas, the
+// offset key of each delta, [{"target": morph target, "key": key index}].
+inline constexpr const char* kDeltasExtra = "locshade_deltas";
 std::string offsetAttribute(std::size_t n);
 
 }  // namespace locshade::replay::detail

@@ -40,7 +40,39 @@ ImportedOffsets readHeader(const json& extras, const std::string& where) {
                                                               ? edit::Channel::Specular
                                                               : edit::Channel::Diffuse});
   }
+  if (const auto keys = extras.find("light_keys"); keys != extras.end()) {
+    for (const json& key : *keys) {
+      const json& d = key.at("direction");
+      out.lightKeys.push_back(
+          {key.at("light").get<int>(),
+           {d.at(0).get<double>(), d.at(1).get<double>(), d.at(2).get<double>()},
+           key.at("frame").get<int>()});
+    }
+  }
   return out;
+}
+
+// A primitive's extras.locshade_deltas: the morph target of each delta key
+// (which follow the keyframes and light keys, in order).
+std::vector<int> readDeltaTargets(const tinygltf::Primitive& prim, const std::string& where,
+                                  std::size_t firstKey) {
+  if (!prim.extras.IsObject() || !prim.extras.Has(detail::kDeltasExtra)) return {};
+  const tinygltf::Value& deltas = prim.extras.Get(detail::kDeltasExtra);
+  const std::string at = where + ".extras." + detail::kDeltasExtra;
+  if (!deltas.IsArray()) throw Error(at + ": must be an array");
+  std::vector<int> targets;
+  for (std::size_t m = 0; m < deltas.ArrayLen(); ++m) {
+    const tinygltf::Value& d = deltas.Get(static_cast<int>(m));
+    const std::string item = at + "[" + std::to_string(m) + "]";
+    if (!d.IsObject() || !d.Get("target").IsInt() || !d.Get("key").IsInt() ||
+        d.Get("target").GetNumberAsInt() < 0)
+      throw Error(item + ": must be {\"target\": index, \"key\": index}");
+    if (static_cast<std::size_t>(d.Get("key").GetNumberAsInt()) != firstKey + m)
+      throw Error(item + ".key: must be " + std::to_string(firstKey + m) +
+                  " (after the keyframes and light keys, in order)");
+    targets.push_back(d.Get("target").GetNumberAsInt());
+  }
+  return targets;
 }
 
 // The offsets of one primitive, or empty when it has no offset attribute.
@@ -117,9 +149,15 @@ std::optional<ImportedOffsets> readEditedOffsets(const scene::Scene& scene) {
     const std::size_t p = detail::gltfPrimitiveIndex(src.model, inst.mesh, inst.primitive);
     const std::string where = "meshes[" + std::to_string(inst.mesh) + "].primitives[" +
                               std::to_string(p) + "].attributes";
-    out.offsets.push_back(readPrimitive(
-        ctx, src.model.meshes[static_cast<std::size_t>(inst.mesh)].primitives[p], where,
-        scene.primitive(inst).vertexCount(), out.keyframes.size(), out.columns.size()));
+    const tinygltf::Primitive& prim =
+        src.model.meshes[static_cast<std::size_t>(inst.mesh)].primitives[p];
+    const std::size_t firstDelta = out.keyframes.size() + out.lightKeys.size();
+    std::vector<int> targets = readDeltaTargets(
+        prim, "meshes[" + std::to_string(inst.mesh) + "].primitives[" + std::to_string(p) + "]",
+        firstDelta);
+    out.offsets.push_back(readPrimitive(ctx, prim, where, scene.primitive(inst).vertexCount(),
+                                        firstDelta + targets.size(), out.columns.size()));
+    out.deltaTargets.push_back(std::move(targets));
   }
   return out;
 }

@@ -7,6 +7,7 @@
 
 #include "edit/keyframes.h"
 #include "scene/scene.h"
+#include "session/offset_store.h"
 
 namespace locshade::replay {
 
@@ -15,10 +16,15 @@ struct ImportedOffsets {
   int animation = -1;                    // -1: the rest pose
   std::vector<int> keyframes;            // ascending frames
   std::vector<edit::ColumnKey> columns;  // (light, channel), the store's column order
-  // Per instance of the scene, per keyframe: vertexCount * columns.size()
-  // floats laid out [glTF vertex][column] (Editor::keyframeOffsets); empty
-  // when the instance carries no offsets.
+  // Light-direction keys (issue 15), in the store's order; empty without.
+  std::vector<session::LightKeyId> lightKeys;
+  // Per instance of the scene, per key: vertexCount * columns.size() floats
+  // laid out [glTF vertex][column] (Editor::keyframeOffsets): the keyframes,
+  // then the light keys, then the instance's expression deltas; empty when
+  // the instance carries no offsets.
   std::vector<std::vector<std::vector<float>>> offsets;
+  // Per instance, the morph target of each of its expression deltas.
+  std::vector<std::vector<int>> deltaTargets;
 };
 
 // The offsets of `scene`, loaded by scene::load from an export; nullopt when

@@ -300,17 +300,6 @@ ReplayResult runReplay(const ReplayOptions& options) {
   for (std::size_t i = 0; i < log.strokes.size(); ++i)
     inFile(logName, [&] { session.editor().check(log.strokes[i], i); });
   warnAboutFrames(shot, log, logName, options, result);
-  // The export and the MToon bake carry time keys only so far: an edit keyed
-  // to the light or an expression is refused there rather than dropped.
-  if (options.exportPath)
-    for (std::size_t i = 0; i < log.strokes.size(); ++i)
-      if (log.strokes[i].key != edit::KeyKind::Time)
-        throw Error(logName + ": strokes[" + std::to_string(i) + "].key: \"" +
-                    edit::describe(log.strokes[i].key) + "\" keys are not exported yet (" +
-                    (options.mtoon ? "--bake mtoon" : "--export") +
-                    " writes time keyframes only; the frames and report show them); replay "
-                    "without " +
-                    (options.mtoon ? "--bake mtoon and --export" : "--export"));
   result.loadMs = msSince(start);
 
   // Strokes replay in full, in log order, whatever frames are rendered: a
