@@ -51,6 +51,10 @@ const SAMPLES = [
   { log: 'strokes/lee-light-region.json', scene: 'assets/LeePerrySmith/LeePerrySmith.glb', frames: '0', list: [0] },
   { log: 'strokes/lee-smooth-boundary.json', scene: 'assets/LeePerrySmith/LeePerrySmith.glb', frames: '0', list: [0] },
   { log: 'strokes/cesiumman-animated.json', scene: 'assets/CesiumMan/CesiumMan.gltf', frames: '0-48:12', list: [0, 12, 24, 36, 48], readme: 12 },
+  // Keys beyond time (issue 15): four light keys blended by the orbiting
+  // light's direction; an expression delta under the log's Angry track.
+  { log: 'strokes/lee-light-orbit.json', scene: 'assets/LeePerrySmith/LeePerrySmith.glb', frames: '0-96:12', list: [0, 12, 24, 36, 48, 60, 72, 84, 96] },
+  { log: 'strokes/robot-angry-brow.json', scene: 'assets/RobotExpressive/RobotExpressive.glb', frames: '0-48:6', list: [0, 6, 12, 18, 24, 30, 36, 42, 48] },
   // 20 keyframes x 2 lights x 2 channels: 80 offset attributes in the file.
   { log: 'tests/web/logs/cesiumman-20-keyframes.json', scene: 'assets/CesiumMan/CesiumMan.gltf', frames: '0-48:6', list: [0, 6, 12, 18, 24, 30, 36, 42, 48], readme: 18, offsetAttributes: 80 },
   // What the samples leave out: morph targets with normal deltas, continuous

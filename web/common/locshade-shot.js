@@ -6,7 +6,7 @@ import * as THREE from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 import { baseColorTexture, decodeImage, vertexBaseColors } from './base-color.js';
 import { floatTexture } from './data-texture.js';
-import { blendKey, frameView, readMetadata } from './metadata.js';
+import { blendKey, frameView, lightKeyWeights, readMetadata, trackWeight } from './metadata.js';
 import { createToonMaterial, MAX_LIGHTS, VIEW_TOON } from './toon-shader.js';
 import { multiply, viewProjection } from './view.js';
 
@@ -70,10 +70,13 @@ function offsetTexture(source, meta, vertexCount, maxTextureSize, where) {
   const names = Object.keys(source.attributes).filter((n) => n.startsWith(lower) || n.startsWith(meta.prefix));
   if (names.length === 0) return null; // unedited: its offsets are zero
   const columns = meta.columns.length;
-  const keyframes = meta.keyframes.length;
+  // keys: the keyframes, then the light keys, then this primitive's
+  // expression deltas (extras.locshade_deltas, three.js: geometry.userData)
+  const deltas = readDeltas(source.userData?.locshade_deltas, meta, where);
+  const keyframes = meta.keyframes.length + meta.lightKeys.length + deltas.length;
   const expected = keyframes * columns;
   if (names.length !== expected) {
-    throw new Error(`${where}: ${names.length} offset attributes, expected ${keyframes} keyframes x ${columns} columns = ${expected}`);
+    throw new Error(`${where}: ${names.length} offset attributes, expected ${keyframes} keys (${meta.keyframes.length} keyframes, ${meta.lightKeys.length} light keys, ${deltas.length} expression deltas) x ${columns} columns = ${expected}`);
   }
   const groups = Math.ceil(columns / 4);
   const data = new Float32Array(keyframes * vertexCount * groups * 4);
@@ -93,7 +96,20 @@ function offsetTexture(source, meta, vertexCount, maxTextureSize, where) {
     }
   }
   for (const n of names) source.deleteAttribute(n);
-  return { groups, firstName: names.sort()[0], ...floatTexture(data, keyframes * vertexCount * groups, maxTextureSize, `${where} offsets`) };
+  return { groups, deltas, firstName: names.sort()[0], ...floatTexture(data, keyframes * vertexCount * groups, maxTextureSize, `${where} offsets`) };
+}
+
+// extras.locshade_deltas: [{target, key}], keys after the light keys.
+function readDeltas(raw, meta, where) {
+  if (raw === undefined) return [];
+  if (!Array.isArray(raw)) throw new Error(`${where}.extras.locshade_deltas: expected an array, got ${JSON.stringify(raw)}`);
+  const first = meta.keyframes.length + meta.lightKeys.length;
+  return raw.map((d, m) => {
+    if (!Number.isInteger(d?.target) || d.target < 0 || d.key !== first + m) {
+      throw new Error(`${where}.extras.locshade_deltas[${m}]: expected {"target": index, "key": ${first + m}}, got ${JSON.stringify(d)}`);
+    }
+    return { target: d.target, key: d.key };
+  });
 }
 
 // Morph targets' position and normal deltas: [target][vertex][2] texels.
@@ -196,13 +212,40 @@ export class LocshadeShot {
     const time = frame / this.meta.fps;
     for (const { interpolant, binding } of this.tracks) binding.setValue(interpolant.evaluate(time), 0);
     this.gltf.scene.updateMatrixWorld(true);
+    // the log's expression tracks over the animation's morph weights
+    for (const track of this.meta.expressions) {
+      const weight = trackWeight(track, frame);
+      for (const draw of this.draws) {
+        const { object } = draw;
+        if (!object.morphTargetInfluences) continue;
+        const t = typeof track.expression === 'number' ? track.expression : object.morphTargetDictionary?.[track.expression];
+        if (t !== undefined && t < object.morphTargetInfluences.length) object.morphTargetInfluences[t] = weight;
+      }
+    }
     const view = frameView(this.meta, frame);
     const viewProj = viewProjection(view.camera, aspect);
     const key = blendKey(this.meta.keyframes, frame);
-    for (const draw of this.draws) this.updateDraw(draw, view, viewProj, key);
+    const lightWeights = this.lightKeyWeights(view);
+    for (const draw of this.draws) this.updateDraw(draw, view, viewProj, key, lightWeights);
   }
 
-  updateDraw(draw, view, viewProj, key) {
+  // Per light key, its weight at the frame's direction of its light (0 when
+  // that light is not directional): OffsetStore::lightWeights.
+  lightKeyWeights(view) {
+    const weights = new Array(this.meta.lightKeys.length).fill(0);
+    view.lights.forEach((light, l) => {
+      if (light.type !== 'directional') return;
+      const which = [];
+      this.meta.lightKeys.forEach((k, j) => {
+        if (k.light === l) which.push(j);
+      });
+      const w = lightKeyWeights(which.map((j) => this.meta.lightKeys[j].direction), light.direction);
+      which.forEach((j, i) => (weights[j] = w[i]));
+    });
+    return weights;
+  }
+
+  updateDraw(draw, view, viewProj, key, lightWeights) {
     const u = draw.mesh.material.uniforms;
     const object = draw.object;
     u.uViewProj.value.fromArray(viewProj);
@@ -229,6 +272,24 @@ export class LocshadeShot {
     u.uKeyA.value = key.a;
     u.uKeyB.value = key.b;
     u.uBlend.value = Math.fround(key.t);
+    if (draw.offsets && draw.extraKeys > 0) {
+      // the weights as the engine passes them: fp32 (OffsetStore::lightKeyColumnWeights)
+      const columns = this.meta.columns;
+      let e = 0;
+      const set = (keyIndex, perColumn) => {
+        u.uExtraKey.value[e] = keyIndex;
+        u.uExtraW0.value[e].set(...[0, 1, 2, 3].map((c) => Math.fround(perColumn(c))));
+        u.uExtraW1.value[e].set(...[4, 5, 6, 7].map((c) => Math.fround(perColumn(c))));
+        ++e;
+      };
+      const first = this.meta.keyframes.length;
+      this.meta.lightKeys.forEach((k, j) => set(first + j, (c) => (c < columns.length && columns[c].light === k.light ? lightWeights[j] : 0)));
+      const weights = draw.object.morphTargetInfluences ?? [];
+      for (const d of draw.offsets.deltas) {
+        const w = Math.fround(weights[d.target] ?? 0);
+        set(d.key, (c) => (c < columns.length ? w : 0));
+      }
+    }
   }
 
   // Draws the frame set by setFrame into `target` (a WebGLRenderTarget, or
@@ -333,6 +394,8 @@ export async function loadShot(buffer, name, { maxTextureSize }) {
       morphTargets: p.morphs?.targets ?? 0,
       morphNormals: p.morphs?.normals ?? false,
       offsetGroups: p.offsets?.groups ?? 0,
+      timeKeys: meta.keyframes.length > 0,
+      extraKeys: p.offsets ? meta.lightKeys.length + p.offsets.deltas.length : 0,
       continuous: meta.shading.continuous,
     });
     const joints = fixedUniforms(material, meta, p, object);
@@ -340,7 +403,7 @@ export async function loadShot(buffer, name, { maxTextureSize }) {
     mesh.frustumCulled = false; // the engine clips, it does not cull
     mesh.matrixAutoUpdate = false;
     mesh.renderOrder = draws.length; // the engine's instance order decides depth ties
-    draws.push({ object, mesh, joints, offsets: p.offsets, morphs: p.morphs });
+    draws.push({ object, mesh, joints, offsets: p.offsets, morphs: p.morphs, extraKeys: p.offsets ? meta.lightKeys.length + p.offsets.deltas.length : 0 });
   }
   return new LocshadeShot(gltf, meta, draws, trackSamplers(gltf, meta, name));
 }

@@ -133,6 +133,19 @@ export function readMetadata(json, sceneUserData, name) {
     if (c.light >= lights.length) fail(`${where}.columns[${i}].light`, `${c.light} names no light (${lights.length} given)`);
   });
   const animation = raw.animation === null ? null : integer(raw.animation, `${where}.animation`);
+  // Keys beyond time (optional): light keys and the log's morph weight tracks.
+  const lightKeys = raw.light_keys === undefined ? [] : array(raw.light_keys, `${where}.light_keys`).map((k, i) => {
+    const at = `${where}.light_keys[${i}]`;
+    const light = integer(k?.light, `${at}.light`);
+    if (light >= lights.length) fail(`${at}.light`, `${light} names no light (${lights.length} given)`);
+    return { light, direction: vec3(k.direction, `${at}.direction`) };
+  });
+  const expressions = raw.expressions === undefined ? [] : array(raw.expressions, `${where}.expressions`).map((e, i) => {
+    const at = `${where}.expressions[${i}]`;
+    const ref = e?.expression;
+    if (!(typeof ref === 'string' && ref !== '') && !Number.isInteger(ref)) fail(`${at}.expression`, `expected a morph target name or index, got ${show(ref)}`);
+    return { expression: ref, keys: keys(e.keys, `${at}.keys`, (key, kat) => ({ weight: number(key.weight, `${kat}.weight`) })) };
+  });
   return {
     where,
     prefix,
@@ -144,7 +157,38 @@ export function readMetadata(json, sceneUserData, name) {
     camera: readCamera(raw.camera, `${where}.camera`),
     lights,
     shading: readShading(raw.shading, `${where}.shading`),
+    lightKeys,
+    expressions,
   };
+}
+
+// The light-key weights at unit direction d (engine/edit/light_keys.h,
+// lightKeyWeights, in the same double arithmetic): w_k = (c_min / c_k)^4
+// normalised, c_k = |d - k_k|; one-hot at a key d equals.
+export function lightKeyWeights(keys, d) {
+  const w = new Array(keys.length).fill(0);
+  if (keys.length === 0) return w;
+  const chord = keys.map((k) => {
+    const x = d[0] - k[0], y = d[1] - k[1], z = d[2] - k[2];
+    return Math.sqrt(x * x + y * y + z * z);
+  });
+  const hit = chord.indexOf(0);
+  if (hit >= 0) {
+    w[hit] = 1;
+    return w;
+  }
+  const nearest = Math.min(...chord);
+  let sum = 0;
+  chord.forEach((c, k) => {
+    w[k] = Math.pow(nearest / c, 4);
+    sum += w[k];
+  });
+  return w.map((x) => x / sum);
+}
+
+// The weight of an expression track at `frame` (edit::weightAt).
+export function trackWeight(track, frame) {
+  return sampleKeys(track.keys, frame).weight;
 }
 
 // The keys' value at `frame` (may be fractional): linear between keys, held

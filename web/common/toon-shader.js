@@ -71,6 +71,14 @@ uniform ivec4 uSpecularColumn;  // per light: the column of its specular offset,
 float column(vec4 o0, vec4 o1, int c) {
   return c < 0 ? 0.0 : c < 4 ? o0[c] : o1[c - 4];
 }
+#if EXTRA_KEYS > 0
+// Light keys and expression deltas (OffsetStore's layers): key uExtraKey[e]
+// of the offset texture times weights per column (uExtraW0: columns 0-3,
+// uExtraW1: 4-7), zero weights skipped as the engine skips them.
+uniform int uExtraKey[EXTRA_KEYS];
+uniform vec4 uExtraW0[EXTRA_KEYS];
+uniform vec4 uExtraW1[EXTRA_KEYS];
+#endif
 #endif
 
 // common.glsl transformNormal: the cofactor matrix, sign of det restored.
@@ -129,12 +137,25 @@ void main() {
   float eyeLen = length(toEye);
   vec3 view = eyeLen > 0.0 ? toEye / eyeLen : wn;
 #if OFFSET_GROUPS > 0
+  vec4 o0 = vec4(0.0);
+  vec4 o1 = vec4(0.0);
+#ifdef TIME_KEYS
   int a = (uKeyA * uVertexCount + v) * OFFSET_GROUPS;
   int b = (uKeyB * uVertexCount + v) * OFFSET_GROUPS;
-  vec4 o0 = mix(fetch(uOffsets, uOffsetWidth, a), fetch(uOffsets, uOffsetWidth, b), uBlend);
-  vec4 o1 = vec4(0.0);
+  o0 = mix(fetch(uOffsets, uOffsetWidth, a), fetch(uOffsets, uOffsetWidth, b), uBlend);
 #if OFFSET_GROUPS > 1
   o1 = mix(fetch(uOffsets, uOffsetWidth, a + 1), fetch(uOffsets, uOffsetWidth, b + 1), uBlend);
+#endif
+#endif
+#if EXTRA_KEYS > 0
+  for (int e = 0; e < EXTRA_KEYS; ++e) {
+    if (uExtraW0[e] == vec4(0.0) && uExtraW1[e] == vec4(0.0)) continue;
+    int k = (uExtraKey[e] * uVertexCount + v) * OFFSET_GROUPS;
+    o0 += uExtraW0[e] * fetch(uOffsets, uOffsetWidth, k);
+#if OFFSET_GROUPS > 1
+    o1 += uExtraW1[e] * fetch(uOffsets, uOffsetWidth, k + 1);
+#endif
+  }
 #endif
 #endif
   vColor = locshadeBaseColor;
@@ -218,7 +239,9 @@ export function createToonMaterial(variant) {
     LIGHTS: variant.lights,
     MORPH_TARGETS: variant.morphTargets,
     OFFSET_GROUPS: variant.offsetGroups,
+    EXTRA_KEYS: variant.extraKeys ?? 0,
   };
+  if (variant.timeKeys ?? true) defines.TIME_KEYS = '';
   if (variant.skinned) defines.SKINNED = '';
   if (variant.morphNormals) defines.MORPH_NORMALS = '';
   if (variant.continuous) defines.CONTINUOUS = '';
@@ -245,6 +268,9 @@ export function createToonMaterial(variant) {
     uKeyA: { value: 0 },
     uKeyB: { value: 0 },
     uBlend: { value: 0 },
+    uExtraKey: { value: new Array(Math.max(1, variant.extraKeys ?? 0)).fill(0) },
+    uExtraW0: { value: vec4s(Math.max(1, variant.extraKeys ?? 0)) },
+    uExtraW1: { value: vec4s(Math.max(1, variant.extraKeys ?? 0)) },
     uDiffuseColumn: { value: [-1, -1, -1, -1] },
     uSpecularColumn: { value: [-1, -1, -1, -1] },
   };
