@@ -268,6 +268,68 @@ TEST_F(PaintProtocolTest, SaveExportAndSetCamera) {
             std::string::npos);
 }
 
+// set-light keys the light's direction at a frame into the log (the saved
+// log replays it), a light-keyed stroke then makes a light key; set-expression
+// on a scene without that morph target, a zero direction and a point light are
+// refused with nothing changed.
+TEST_F(PaintProtocolTest, SetLightAndSetExpression) {
+  auto painter = open();
+  const Reply lit = send(*painter, R"({"type":"set-light","light":0,"frame":6,)"
+                                   R"("direction":[0.2,-0.45,-0.8],"render":{"frame":6}})");
+  ASSERT_EQ(lit.texts.size(), 2u) << lit.texts[0].dump();  // state, frame
+  const json& frame = lit.texts[1];
+  ASSERT_EQ(frame["type"], "frame");
+  const glm::dvec3 d = glm::normalize(glm::dvec3(0.2, -0.45, -0.8));
+  EXPECT_NEAR(frame["light_directions"][0][0].get<double>(), d.x, 1e-12);
+  EXPECT_NEAR(frame["light_directions"][0][2].get<double>(), d.z, 1e-12);
+  const Reply painted =
+      send(*painter, std::string(R"({"type":"paint","frame":6,)") + kDrag + "," +
+                         R"("stroke":{"brush":"dark","radius":0.012,"band":0.012,"key":"light"}})");
+  ASSERT_EQ(painted.texts.at(0)["type"], "applied") << painted.texts[0].dump();
+  EXPECT_EQ(painted.texts[0]["record"]["key"], "light");
+  EXPECT_EQ(painted.texts[0]["stroke"]["key"], "light");
+  json state = stateOf(*painter);
+  ASSERT_EQ(state["light_keys"].size(), 1u);
+  EXPECT_EQ(state["light_keys"][0]["frame"], 6);
+  EXPECT_TRUE(state["keyframes"].empty());
+  EXPECT_TRUE(state["expressions"].empty());
+  // saved, the log holds the light's key and replays to the same frame
+  const Reply saved = send(*painter, R"({"type":"save"})");
+  ASSERT_EQ(saved.texts.at(0)["type"], "saved") << saved.texts[0].dump();
+  const edit::StrokeLog log = edit::loadStrokeLog(saved.texts[0]["path"].get<std::string>());
+  ASSERT_TRUE(log.lights);
+  ASSERT_EQ((*log.lights)[0].keys.size(), 1u);
+  EXPECT_EQ((*log.lights)[0].keys[0].frame, 6);
+  auto replayed = open(log);
+  EXPECT_EQ(frameOf(*replayed, 6), frameOf(*painter, 6));
+
+  const json before = stateOf(*painter);
+  for (const char* bad :
+       {R"({"type":"set-light","light":0,"frame":6,"direction":[0,0,0]})",
+        R"({"type":"set-light","light":1,"frame":6,"direction":[0,0,-1]})",
+        R"({"type":"set-expression","expression":"Angry","frame":0,"weight":1})",
+        R"({"type":"set-expression","expression":"","frame":0,"weight":1})",
+        R"({"type":"set-light","light":0,"frame":7,"direction":[-0.2,0.45,0.8]})"}) {
+    const Reply r = send(*painter, bad);
+    ASSERT_EQ(r.texts.size(), 1u) << bad;
+    EXPECT_EQ(r.texts[0]["type"], "error") << bad;
+  }
+  EXPECT_EQ(stateOf(*painter), before);
+  const Reply angry =
+      send(*painter, R"({"type":"set-expression","expression":"Angry","frame":0,"weight":1})");
+  EXPECT_NE(
+      angry.texts[0]["message"].get<std::string>().find(
+          R"(expressions[0].expression: no mesh has morph target "Angry" (the scene's morph targets: none))"),
+      std::string::npos)
+      << angry.texts[0].dump();
+  const Reply opposite =
+      send(*painter, R"({"type":"set-light","light":0,"frame":7,"direction":[-0.2,0.45,0.8]})");
+  EXPECT_NE(opposite.texts[0]["message"].get<std::string>().find(
+                "lights[0].keys[1].direction: is opposite"),
+            std::string::npos)
+      << opposite.texts[0].dump();
+}
+
 TEST_F(PaintProtocolTest, PickGivesTheSurfaceAndABrushCircleAroundIt) {
   auto painter = open();
   const Reply hit = send(*painter, R"({"type":"pick","frame":0,"uv":[0.4,0.37],"radius":0.012})");

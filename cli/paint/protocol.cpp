@@ -2,7 +2,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
+#include <climits>
 #include <cmath>
 #include <numbers>
 #include <set>
@@ -398,13 +400,60 @@ std::vector<Outgoing> Painter::dispatch(const Request& r) {
     spec.up = camera->up;
     spec.yfovDeg = camera->yfov * 180.0 / std::numbers::pi;
     header.camera = spec;
-    // A new session with the new camera, the applied strokes applied again;
-    // the old one stays until every stroke applied (a refusal keeps it).
-    const edit::StrokeLog applied = s.log();
-    auto next = std::make_unique<session::Session>(context_, scene_, header, settings_.session);
-    for (const edit::Stroke& stroke : applied.strokes) next->apply(stroke);
-    header_ = std::move(header);
-    session_ = std::move(next);
+    reopen(std::move(header));
+    state();
+    renderInto(r, render, out);
+  } else if (t == "set-light") {
+    onlyFields(b, t, {"light", "frame", "direction", "render"});
+    const int light = intIn(required(b, t, "light"), t + ".light", 0, s.shot().lights - 1);
+    const int frame = intIn(required(b, t, "frame"), t + ".frame", 0, frames_ - 1);
+    const glm::dvec3 direction = vec<3>(required(b, t, "direction"), t + ".direction");
+    if (direction == glm::dvec3(0.0)) refuse(t + ".direction", "must be non-zero");
+    edit::StrokeLog header = header_;
+    if (!header.lights) header.lights = logLights(s.shot());
+    edit::LightSpec& spec = (*header.lights)[static_cast<std::size_t>(light)];
+    if (spec.type != edit::LightSpec::Type::Directional)
+      refuse(t + ".light",
+             std::to_string(light) + " is a point light; only a directional light has a direction");
+    // The light's direction at `frame` becomes a key of its track (the first
+    // key makes the light that direction at every frame).
+    auto at = std::find_if(spec.keys.begin(), spec.keys.end(),
+                           [&](const edit::LightKey& k) { return k.frame >= frame; });
+    if (at != spec.keys.end() && at->frame == frame)
+      at->value = direction;
+    else
+      spec.keys.insert(at, edit::LightKey{frame, direction});
+    if (spec.keys.size() == 1) spec.value = direction;
+    reopen(std::move(header));
+    state();
+    renderInto(r, render, out);
+  } else if (t == "set-expression") {
+    onlyFields(b, t, {"expression", "frame", "weight", "render"});
+    const json& ref = required(b, t, "expression");
+    edit::ExpressionRef expression;
+    if (ref.is_string() && !ref.get<std::string>().empty())
+      expression = ref.get<std::string>();
+    else if (ref.is_number_integer())
+      expression = intIn(ref, t + ".expression", 0, INT_MAX);
+    else
+      refuse(t + ".expression", "must be a morph target name or index, got " + describe(ref));
+    const int frame = intIn(required(b, t, "frame"), t + ".frame", 0, frames_ - 1);
+    const double weight = finiteNumber(required(b, t, "weight"), t + ".weight");
+    edit::StrokeLog header = header_;
+    auto track =
+        std::find_if(header.expressions.begin(), header.expressions.end(),
+                     [&](const edit::ExpressionTrack& e) { return e.expression == expression; });
+    if (track == header.expressions.end()) {
+      header.expressions.push_back({expression, {}});
+      track = std::prev(header.expressions.end());
+    }
+    auto at = std::find_if(track->keys.begin(), track->keys.end(),
+                           [&](const edit::WeightKey& k) { return k.frame >= frame; });
+    if (at != track->keys.end() && at->frame == frame)
+      at->weight = weight;
+    else
+      track->keys.insert(at, edit::WeightKey{frame, weight});
+    reopen(std::move(header));
     state();
     renderInto(r, render, out);
   } else if (t == "save") {
@@ -434,9 +483,48 @@ std::vector<Outgoing> Painter::dispatch(const Request& r) {
   } else {
     refuse("type",
            "unknown message type " + describe(b.at("type")) +
-               " (known: hello, render, pick, paint, apply, undo, redo, set-camera, save, export)");
+               " (known: hello, render, pick, paint, apply, undo, redo, set-camera, set-light, "
+               "set-expression, save, export)");
   }
   return out;
+}
+
+// A new session on `header` with the applied strokes applied again; the old
+// one stays until every stroke applied (a refusal keeps it, and the header).
+// The header is read back by the stroke log's own rules first, so a change
+// that a log could not hold (opposite neighbouring light keys, ...) is refused
+// with the log's message.
+void Painter::reopen(edit::StrokeLog header) {
+  header.strokes.clear();
+  header = edit::parseStrokeLog(edit::writeStrokeLog(header), "");
+  const edit::StrokeLog applied = session_->log();
+  auto next = std::make_unique<session::Session>(context_, scene_, header, settings_.session);
+  for (const edit::Stroke& stroke : applied.strokes) next->apply(stroke);
+  header_ = std::move(header);
+  session_ = std::move(next);
+  extendTimeline();
+}
+
+// The shot's lights as the log's (for a first set-light on a log without
+// lights): each light as frame 0 shades it. A spot light has no log form.
+std::vector<edit::LightSpec> Painter::logLights(const session::Shot& shot) const {
+  const scene::Pose pose = shot.poseAt(0);
+  const render::FrameState state = shot.frameState(0, pose);
+  std::vector<edit::LightSpec> lights;
+  for (std::size_t l = 0; l < state.lights.size(); ++l) {
+    const render::LightState& light = state.lights[l];
+    edit::LightSpec spec;
+    if (light.type == render::LightState::Type::Spot)
+      refuse("set-light", "the shot's light " + std::to_string(l) +
+                              " is a spot light (from the scene), which a stroke log cannot "
+                              "describe; give the log its own \"lights\"");
+    spec.type = light.type == render::LightState::Type::Point ? edit::LightSpec::Type::Point
+                                                              : edit::LightSpec::Type::Directional;
+    spec.value = spec.type == edit::LightSpec::Type::Point ? light.position : light.direction;
+    spec.color = light.color;
+    lights.push_back(spec);
+  }
+  return lights;
 }
 
 // The frame a request's "render" asks for (or, for "render", the request
@@ -497,6 +585,20 @@ void Painter::renderInto(const Request& r, const std::optional<RenderSpec>& spec
       {"camera",
        cameraJson(camera ? *camera : s.shot().frameState(frame, s.shot().poseAt(frame)).camera)},
       {"ms", {{"render", ms}}}};
+  // What the light and expression keys of this frame blend by.
+  const render::FrameState state = s.shot().frameState(frame, s.shot().poseAt(frame));
+  ordered_json lights = ordered_json::array();
+  for (const render::LightState& light : state.lights)
+    lights.push_back(light.type == render::LightState::Type::Directional
+                         ? ordered_json{light.direction.x, light.direction.y, light.direction.z}
+                         : ordered_json(nullptr));
+  j["light_directions"] = std::move(lights);
+  ordered_json weights = ordered_json::object();
+  for (const edit::ExpressionTrack& track : header_.expressions)
+    weights[std::holds_alternative<int>(track.expression)
+                ? std::to_string(std::get<int>(track.expression))
+                : std::get<std::string>(track.expression)] = edit::weightAt(track, frame);
+  j["expression_weights"] = std::move(weights);
   if (!r.id.is_null()) j["id"] = r.id;
   out.push_back({false, text(j)});
   out.push_back({true, std::string(image.pixels.begin(), image.pixels.end())});
@@ -515,6 +617,22 @@ nlohmann::ordered_json Painter::stateJson() const {
   for (const session::StrokeRecord& record : s.records())
     strokes.push_back(ordered_json::parse(replay::strokeJson(record).dump()));
   const std::string logText = s.logJson();
+  ordered_json lightKeys = ordered_json::array();
+  for (const session::LightKeyId& key : s.editor().offsets().lightKeys())
+    lightKeys.push_back({{"light", key.light},
+                         {"direction", {key.direction.x, key.direction.y, key.direction.z}},
+                         {"frame", key.frame}});
+  ordered_json deltas = ordered_json::array();
+  for (const session::DeltaId& d : s.editor().offsets().deltas()) {
+    const scene::Mesh& mesh =
+        scene_.meshes[static_cast<std::size_t>(scene_.instances[d.instance].mesh)];
+    const auto t = static_cast<std::size_t>(d.target);
+    const std::string target = resolver.targetName(d.instance);
+    deltas.push_back({{"target", target.empty() ? ordered_json(nullptr) : ordered_json(target)},
+                      {"morph_target", d.target},
+                      {"name", t < mesh.targetNames.size() ? ordered_json(mesh.targetNames[t])
+                                                           : ordered_json(nullptr)}});
+  }
   ordered_json j = {{"type", "state"},
                     {"scene", settings_.scenePath.filename().string()},
                     {"frame_count", frames_},
@@ -525,6 +643,9 @@ nlohmann::ordered_json Painter::stateJson() const {
                     {"lights", std::min(shot.lights, int(gpu::layout::kMaxLights))},
                     {"targets", std::move(targets)},
                     {"keyframes", s.editor().keyframes()},
+                    {"light_keys", lightKeys},
+                    {"deltas", deltas},
+                    {"expressions", expressionNames()},
                     {"strokes", std::move(strokes)},
                     {"can_undo", s.canUndo()},
                     {"can_redo", s.canRedo()},
@@ -538,6 +659,21 @@ nlohmann::ordered_json Painter::stateJson() const {
                     {"saved", !savedLog_.empty() && savedLog_ == logText},
                     {"validation_messages", validationMessages_}};
   return j;
+}
+
+// The morph targets the page offers for expression keys: each name (or
+// index, for meshes without extras.targetNames) once, in scene order.
+nlohmann::ordered_json Painter::expressionNames() const {
+  ordered_json names = ordered_json::array();
+  for (const scene::Mesh& mesh : scene_.meshes) {
+    const std::size_t targets = mesh.primitives.empty() ? 0 : mesh.primitives[0].targets.size();
+    for (std::size_t t = 0; t < targets; ++t) {
+      const ordered_json name = t < mesh.targetNames.size() ? ordered_json(mesh.targetNames[t])
+                                                            : ordered_json(static_cast<int>(t));
+      if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+    }
+  }
+  return names;
 }
 
 }  // namespace locshade::paint

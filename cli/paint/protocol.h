@@ -84,6 +84,9 @@ class Painter {
   void renderInto(const Request& request, const std::optional<RenderSpec>& spec,
                   std::vector<Outgoing>& out);
   void countValidationMessages();
+  void reopen(edit::StrokeLog header);
+  std::vector<edit::LightSpec> logLights(const session::Shot& shot) const;
+  nlohmann::ordered_json expressionNames() const;
 
   gpu::Context& context_;
   const scene::Scene& scene_;

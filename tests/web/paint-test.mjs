@@ -11,7 +11,7 @@
 //     second keyframe. The server must report no validation message.
 // Usage: node tests/web/paint-test.mjs --paint BIN --replay BIN --out DIR [--images DIR]
 import { spawn, spawnSync } from 'node:child_process';
-import { mkdirSync, readFileSync, rmSync, existsSync } from 'node:fs';
+import { mkdirSync, readFileSync, rmSync, existsSync, writeFileSync } from 'node:fs';
 import http from 'node:http';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -263,6 +263,48 @@ async function main() {
     const markers = await page.locator('#keyframes .keyframe').count();
     check(keyframes.join(',') === '0,12' && markers === 2, `painting on frame 12 adds a keyframe: [${keyframes}] with ${markers} markers`);
 
+    // The light gizmo (issue 15): with the strokes undone, a drag sets the light's direction at
+    // frame 12 (a key of the log's light); a stroke keyed to the light then makes a light key.
+    for (let i = 0; i < 2; i += 1) {
+      n = await framesShown(page);
+      await page.keyboard.press('Control+z');
+      await waitFrames(page, n + 1);
+    }
+    const lightBefore = await page.evaluate(() => window.locshadePaint.lastFrame.light_directions[0]);
+    const gizmo = await page.locator('#light-gizmo').boundingBox();
+    const dot = await page.evaluate(() => {
+      const c = window.locshadePaint.lastFrame.camera;
+      const d = window.locshadePaint.lastFrame.light_directions[0];
+      const sub = (a, b) => a.map((x, i) => x - b[i]);
+      const norm = (v) => v.map((x) => x / Math.hypot(...v));
+      const cross = (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+      const f = norm(sub(c.target, c.eye));
+      const r = norm(cross(f, c.up));
+      const u = cross(r, f);
+      const from = d.map((x) => -x);
+      return [from[0] * r[0] + from[1] * r[1] + from[2] * r[2], from[0] * u[0] + from[1] * u[1] + from[2] * u[2]];
+    });
+    const half = gizmo.width / 2;
+    const at = [gizmo.x + half + dot[0] * (half - 6), gizmo.y + half - dot[1] * (half - 6)];
+    n = await framesShown(page);
+    await page.mouse.move(at[0], at[1]);
+    await page.mouse.down();
+    await page.mouse.move(at[0] - 12, at[1] + 8, { steps: 4 });
+    await page.mouse.up();
+    await waitFrames(page, n + 1);
+    const lightAfter = await page.evaluate(() => window.locshadePaint.lastFrame.light_directions[0]);
+    const turned = Math.acos(Math.min(1, lightBefore.reduce((a, x, i) => a + x * lightAfter[i], 0) / Math.hypot(...lightBefore) / Math.hypot(...lightAfter)));
+    check(turned > 0.01 && turned < 0.5, `the light gizmo turns the light at frame 12 by ${turned.toFixed(3)} rad`);
+    await page.selectOption('#key', 'light');
+    n = await framesShown(page);
+    await drag(page, [440, 200], [470, 205]);
+    await page.waitForFunction(() => (window.locshadePaint.state.light_keys ?? []).length === 1, null, { timeout: 60000 });
+    await waitFrames(page, n + 1);
+    const keyed = await page.evaluate(() => window.locshadePaint.lastApplied);
+    const lightMarkers = await page.locator('#keyframes .light-key').count();
+    check(keyed.record.key === 'light' && keyed.stroke.key === 'light' && lightMarkers === 1, `a stroke keyed to the light makes a light key (record key "${keyed.record.key}", ${lightMarkers} light-key marker)`);
+    check(!(await page.locator('#no-expressions').isHidden()), 'LeePerrySmith has no morph targets: the page says so');
+
     const state = await page.evaluate(() => window.locshadePaint.state);
     check(state.validation_messages === 0, `no validation message from the server (${state.validation_messages})`);
     if (args.images) {
@@ -276,8 +318,74 @@ async function main() {
   }
   const log = stderr();
   if (log.includes('validation:')) check(false, `validation messages:\n${log}`);
+  await expressionChecks(args);
   console.log(`paint-test: ${failures === 0 ? 'passed' : `${failures} check(s) failed`} in ${((Date.now() - start) / 1000).toFixed(1)} s`);
   process.exit(failures === 0 ? 0 : 1);
+}
+
+// The expression slider and an expression key (issue 15), on RobotExpressive: the slider
+// sets the Angry weight at frame 12 (a key of the log's expression track), a stroke keyed to
+// Angry makes a delta, and with the weight back at 0 the frame is the unedited one byte for
+// byte (a delta at weight 0 adds nothing).
+async function expressionChecks(args) {
+  const scene = join(ROOT, 'assets/RobotExpressive/RobotExpressive.glb');
+  const logPath = join(args.out, 'robot.json');
+  const sample = JSON.parse(readFileSync(join(ROOT, 'strokes/robot-angry-brow.json'), 'utf8'));
+  writeFileSync(logPath, JSON.stringify({ locshade: 1, animation: sample.animation, units: sample.units, camera: sample.camera, lights: sample.lights, strokes: [] }));
+  const { child, url, stderr } = await startPaint(args.paint, [scene, '--log', logPath, '--size', `${W}x${H}`, '--validation', 'core']);
+  const browser = await chromium.launch({ executablePath: CHROMIUM_PATH, args: CHROMIUM_FLAGS });
+  try {
+    const page = await browser.newPage({ viewport: { width: 1700, height: 1000 } });
+    page.on('pageerror', (e) => check(false, `no page error: ${e.message}`));
+    await page.goto(url);
+    await waitFrames(page, 1);
+    const names = await page.evaluate(() => window.locshadePaint.state.expressions);
+    check(names.join(',') === 'Angry,Surprised,Sad', `the page offers the scene's morph targets (${names})`);
+    await page.evaluate(() => {
+      const f = document.getElementById('frame');
+      f.value = '12';
+      f.dispatchEvent(new Event('input', { bubbles: true }));
+    });
+    await page.waitForFunction(() => window.locshadePaint.lastFrame.frame === 12, null, { timeout: 30000 });
+    const neutral = await pixels(page);
+    const setWeight = async (w) => {
+      const n = await framesShown(page);
+      await page.evaluate((weight) => {
+        const slider = document.getElementById('weight');
+        slider.value = String(weight);
+        slider.dispatchEvent(new Event('input', { bubbles: true }));
+        slider.dispatchEvent(new Event('change', { bubbles: true }));
+      }, w);
+      await waitFrames(page, n + 1);
+    };
+    await page.selectOption('#expression', 'Angry');
+    await setWeight(1);
+    const weights = await page.evaluate(() => window.locshadePaint.lastFrame.expression_weights);
+    check(weights.Angry === 1, `the weight slider keys Angry to 1 at frame 12 (${JSON.stringify(weights)})`);
+    const angry = await pixels(page);
+    await page.selectOption('#brush', 'dark');
+    await page.selectOption('#key', 'expression');
+    await page.evaluate(() => {
+      const r = document.getElementById('radius');
+      r.value = '0.06';
+      r.dispatchEvent(new Event('input', { bubbles: true }));
+    });
+    let n = await framesShown(page);
+    await drag(page, [432, 167], [528, 167]);
+    await page.waitForFunction(() => (window.locshadePaint.state.deltas ?? []).length === 1, null, { timeout: 60000 });
+    await waitFrames(page, n + 1);
+    const applied = await page.evaluate(() => window.locshadePaint.lastApplied);
+    const painted = await pixels(page);
+    check(applied.record.key === 'expression' && applied.stroke.expression === 'Angry' && Buffer.compare(painted, angry) !== 0, `a stroke keyed to Angry makes a delta and changes the angry frame (C ok ${applied.record.frac_C_ok})`);
+    await setWeight(0);
+    check(Buffer.compare(await pixels(page), neutral) === 0, 'with Angry back at 0 the frame is the neutral one, byte for byte');
+    const state = await page.evaluate(() => window.locshadePaint.state);
+    check(state.validation_messages === 0, `no validation message from the server (${state.validation_messages})`);
+  } finally {
+    await browser.close();
+    child.kill('SIGTERM');
+  }
+  if (stderr().includes('validation:')) check(false, `validation messages:\n${stderr()}`);
 }
 
 if (process.argv[1] === fileURLToPath(import.meta.url)) {

@@ -22,7 +22,7 @@ const POLE = 0.01;
 const MAX_POINTS = 50000;
 const BOUNDARY = new Set(['light', 'dark']);
 // Requests that change the session (or write a file): their success clears a shown error.
-const CHANGES = new Set(['paint', 'apply', 'undo', 'redo', 'set-camera', 'save', 'export']);
+const CHANGES = new Set(['paint', 'apply', 'undo', 'redo', 'set-camera', 'set-light', 'set-expression', 'save', 'export']);
 
 // Test hooks (tests drive the page with Playwright and read these; handy from the console too).
 // lastError mirrors #error: the last `error` message while it is shown, else null.
@@ -204,6 +204,8 @@ function onPixels(buffer) {
   lastFrame = message;
   hook.lastFrame = message;
   hook.framesShown++;
+  drawGizmo();
+  showWeight();
   const record = pending.get(message.id);
   if (record) {
     reportLatency(record);
@@ -299,6 +301,7 @@ function setUpControls() {
   showBrushFields();
   showLengths();
   showViewMode();
+  showExpressions();
 }
 
 function setRange(input, min, max, value) {
@@ -366,14 +369,19 @@ function setFrame(frame) {
 // #keyframes by half the thumb's width).
 function showKeyframes() {
   const last = Math.max(1, state.frame_count - 1);
-  $('keyframes').replaceChildren(...state.keyframes.map((frame) => {
-    const tick = document.createElement('span');
-    tick.className = 'keyframe';
-    tick.dataset.frame = String(frame);
-    tick.style.left = `${(frame / last) * 100}%`;
-    tick.title = `keyframe ${frame}`;
-    return tick;
-  }));
+  const tick = (frame, className, title) => {
+    const element = document.createElement('span');
+    element.className = className;
+    element.dataset.frame = String(frame);
+    element.style.left = `${(frame / last) * 100}%`;
+    element.title = title;
+    return element;
+  };
+  // time keyframes, and the frames light keys were painted at (green)
+  $('keyframes').replaceChildren(
+    ...state.keyframes.map((frame) => tick(frame, 'keyframe', `keyframe ${frame}`)),
+    ...(state.light_keys ?? []).map((k) => tick(k.frame, 'keyframe light-key', `light ${k.light} key painted at frame ${k.frame}, direction [${k.direction.map((x) => x.toFixed(3)).join(', ')}]`)),
+  );
 }
 
 function showStrokes() {
@@ -389,7 +397,7 @@ function strokeItem(record, i) {
   const item = document.createElement('li');
   const refine = `refine ${record.refine_passes ?? '—'}${record.refinement ? ` ${record.refinement}` : ''}`;
   const head = [
-    `${record.brush} ${record.channel} light ${record.light} frame ${record.frame}`,
+    `${record.brush} ${record.channel} light ${record.light} frame ${record.frame}${record.key && record.key !== 'time' ? ` key ${record.key}${record.key === 'expression' ? ` (target ${record.morph_target})` : ''}` : ''}`,
     `|C| ${record.c_vertices} |D| ${record.d_vertices} l ${record.constraint_points}`,
     `${record.solver || '—'}`,
     refine,
@@ -577,8 +585,129 @@ function strokeFields() {
     stroke.strength = Number($('strength').value);
     stroke.iterations = $('iterations').valueAsNumber;
   }
+  const key = $('key').value;
+  if (key !== 'time') stroke.key = key;
+  if (key === 'expression') stroke.expression = expressionValue();
   return stroke;
 }
+
+// The expression chosen: a name, or an index for unnamed targets (state.expressions).
+function expressionValue() {
+  const option = $('expression').selectedOptions[0];
+  if (!option) return null;
+  return option.dataset.index !== undefined ? Number(option.dataset.index) : option.value;
+}
+
+// ---------------------------------------------------------------- light gizmo and expression
+
+// The camera's basis of the last frame: right, up, and towards the viewer.
+function cameraBasis() {
+  const c = lastFrame?.camera;
+  if (!c) return null;
+  const f = normalize(sub(c.target, c.eye));
+  const r = normalize(cross(f, c.up));
+  return { r, u: cross(r, f), back: f.map((x) => -x) };
+}
+
+// Where the chosen light comes from at the shown frame, in the gizmo's disc: {x, y, front}.
+function gizmoPoint() {
+  const d = lastFrame?.light_directions?.[Number($('light').value)];
+  const basis = cameraBasis();
+  if (!d || !basis) return null;
+  const from = d.map((x) => -x); // the light travels along d
+  return { x: dot(from, basis.r), y: dot(from, basis.u), front: dot(from, basis.back) >= 0 };
+}
+
+function drawGizmo(point = gizmoDrag ?? gizmoPoint()) {
+  const canvas = $('light-gizmo');
+  const g = canvas.getContext('2d');
+  const half = canvas.width / 2;
+  g.clearRect(0, 0, canvas.width, canvas.height);
+  g.strokeStyle = '#5f6368';
+  g.beginPath();
+  g.arc(half, half, half - 2, 0, 2 * Math.PI);
+  g.stroke();
+  const d = lastFrame?.light_directions?.[Number($('light').value)];
+  $('light-direction').textContent = d ? `travels [${d.map((x) => x.toFixed(3)).join(', ')}]` : 'not a directional light';
+  if (!point) return;
+  g.beginPath();
+  g.arc(half + point.x * (half - 6), half - point.y * (half - 6), 5, 0, 2 * Math.PI);
+  g.fillStyle = g.strokeStyle = '#fdd663';
+  if (point.front) g.fill();
+  else g.stroke();
+  if (!gizmoDrag) $('gizmo-behind').checked = !point.front;
+}
+
+let gizmoDrag = null;
+
+function gizmoAt(event) {
+  const canvas = $('light-gizmo');
+  const half = canvas.width / 2;
+  let x = (event.offsetX - half) / (half - 6);
+  let y = (half - event.offsetY) / (half - 6);
+  const len = Math.hypot(x, y);
+  if (len > 1) [x, y] = [x / len, y / len];
+  return { x, y, front: !$('gizmo-behind').checked };
+}
+
+function onGizmoDown(event) {
+  if (!canPaint() || !lastFrame?.light_directions?.[Number($('light').value)]) return;
+  $('light-gizmo').setPointerCapture(event.pointerId);
+  gizmoDrag = gizmoAt(event);
+  drawGizmo();
+}
+
+function onGizmoMove(event) {
+  if (!gizmoDrag) return;
+  gizmoDrag = gizmoAt(event);
+  drawGizmo();
+}
+
+// On release the direction becomes the light's key at this frame (set-light).
+function onGizmoUp() {
+  if (!gizmoDrag) return;
+  const p = gizmoDrag;
+  gizmoDrag = null;
+  const basis = cameraBasis();
+  const z = Math.sqrt(Math.max(0, 1 - p.x * p.x - p.y * p.y)) * (p.front ? 1 : -1);
+  const from = [0, 1, 2].map((i) => p.x * basis.r[i] + p.y * basis.u[i] + z * basis.back[i]);
+  change('set-light', { light: Number($('light').value), frame: sliderFrame(), direction: from.map((x) => -x) });
+}
+
+function showExpressions() {
+  const names = state.expressions ?? [];
+  $('no-expressions').hidden = names.length > 0;
+  $('expression-field').hidden = names.length === 0;
+  $('weight-field').hidden = names.length === 0;
+  const keyOption = [...$('key').options].find((o) => o.value === 'expression');
+  keyOption.disabled = names.length === 0;
+  const chosen = $('expression').value;
+  $('expression').replaceChildren(...names.map((name) => {
+    const option = new Option(typeof name === 'number' ? `target ${name}` : name, String(name));
+    if (typeof name === 'number') option.dataset.index = String(name);
+    return option;
+  }));
+  if (names.map(String).includes(chosen)) $('expression').value = chosen;
+}
+
+// The slider follows the shown frame's weight of the chosen expression (its log track).
+function showWeight() {
+  if (weightDragging) return;
+  const weight = lastFrame?.expression_weights?.[String(expressionValue())];
+  $('weight').value = String(weight ?? 0);
+  $('weight-value').textContent = weight === undefined ? 'animation' : Number(weight).toFixed(2);
+}
+
+let weightDragging = false;
+
+function sendWeight() {
+  weightDragging = false;
+  const expression = expressionValue();
+  if (expression === null) return;
+  change('set-expression', { expression, frame: sliderFrame(), weight: Number($('weight').value) });
+}
+
+
 
 // The brush circle: at most one pick in flight; when it returns, the latest position goes.
 function sendPick() {
@@ -736,6 +865,21 @@ function wire() {
   window.addEventListener('keydown', onKeyDown);
 
   $('brush').addEventListener('change', showBrushFields);
+  $('light-gizmo').addEventListener('pointerdown', onGizmoDown);
+  $('light-gizmo').addEventListener('pointermove', onGizmoMove);
+  $('light-gizmo').addEventListener('pointerup', onGizmoUp);
+  $('light-gizmo').addEventListener('pointercancel', () => {
+    gizmoDrag = null;
+    drawGizmo();
+  });
+  $('gizmo-behind').addEventListener('change', () => drawGizmo());
+  $('light').addEventListener('change', () => drawGizmo());
+  $('expression').addEventListener('change', showWeight);
+  $('weight').addEventListener('input', () => {
+    weightDragging = true;
+    $('weight-value').textContent = Number($('weight').value).toFixed(2);
+  });
+  $('weight').addEventListener('change', sendWeight);
   for (const id of ['radius', 'band', 'strength']) {
     $(id).addEventListener('input', () => {
       showLengths();
