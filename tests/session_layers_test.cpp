@@ -16,18 +16,14 @@
 #include "session/session.h"
 #include "testing/assets.h"
 #include "testing/gpu.h"
+#include "testing/session.h"
 
 namespace locshade::session {
 namespace {
 
 namespace fs = std::filesystem;
 
-SessionSettings smallFrames() {
-  SessionSettings s;
-  s.render.width = 128;  // 16:9, as the samples' screen coordinates assume
-  s.render.height = 72;
-  return s;
-}
+using testing::smallFrames;
 
 edit::StrokeLog sampleLog(const std::string& name) {
   return edit::parseStrokeLog(testing::readFile(testing::sourceDir() / "strokes" / name), name);

@@ -22,18 +22,14 @@
 #include "session/session.h"
 #include "testing/assets.h"
 #include "testing/gpu.h"
+#include "testing/session.h"
 
 namespace locshade::session {
 namespace {
 
 namespace fs = std::filesystem;
 
-SessionSettings smallFrames() {
-  SessionSettings s;
-  s.render.width = 128;  // 16:9, as the samples' screen coordinates assume
-  s.render.height = 72;
-  return s;
-}
+using testing::smallFrames;
 
 // Everything a session's offsets are: keyframes, columns, and per instance
 // whether it is edited and each keyframe buffer's bits.
