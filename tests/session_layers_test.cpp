@@ -251,6 +251,46 @@ TEST_F(SessionLayersTest, SixtyFourLightKeysAndTwentyDeltas) {
   }
 }
 
+// The fp64 stress layouts on the GPU: keys 1e-4 rad apart, an opposite key,
+// three keys with the light exactly between them; each key exact, the blend
+// as the twin.
+TEST_F(SessionLayersTest, CloseOppositeAndEquidistantKeysOnTheGpu) {
+  const std::uint32_t vertices = 500;
+  std::mt19937 random(4);
+  std::uniform_real_distribution<float> value(-1.0f, 1.0f);
+  const auto storeWith = [&](const std::vector<glm::dvec3>& keys) {
+    auto store = std::make_unique<OffsetStore>(context(), std::vector<std::uint32_t>{vertices});
+    store->addColumn({0, edit::Channel::Diffuse});
+    store->addInstance(0);
+    for (std::size_t k = 0; k < keys.size(); ++k) {
+      store->insertLightKey(store->prepareLightKey({0, keys[k], static_cast<int>(k)}));
+      for (float& x : store->lightKey(0, k).as<float>()) x = value(random);
+    }
+    return store;
+  };
+  const glm::dvec3 a{std::sin(0.3), 0.0, -std::cos(0.3)};
+  const glm::dvec3 b{std::sin(0.3 + 1e-4), 0.0, -std::cos(0.3 + 1e-4)};
+  auto close = storeWith({a, b, -a});
+  for (std::size_t k = 0; k < 3; ++k) {
+    FrameLayers at;
+    at.lightDirections = {close->lightKeys()[k].direction};
+    EXPECT_TRUE(bitEqual(floatsOf(*close->blendFrame(0, at)[0].buffer, vertices),
+                         close->lightKeyOffsets(0, k)))
+        << "key " << k;
+  }
+  for (double t : {0.3 + 2e-5, 0.3 + 5e-5, 0.3 + 1e-3, 1.9}) {
+    FrameLayers layers;
+    layers.lightDirections = {glm::dvec3(std::sin(t), 0.0, -std::cos(t))};
+    expectComposeMatchesTwin(*close, 0, 0, layers, 3);
+  }
+  auto three = storeWith({{1, 0, 0}, {0, 1, 0}, {0, 0, 1}});
+  FrameLayers centre;
+  centre.lightDirections = {glm::normalize(glm::dvec3(1, 1, 1))};
+  const std::vector<std::vector<double>> weights = three->lightWeights(centre);
+  for (double w : weights[0]) EXPECT_NEAR(w, 1.0 / 3.0, 1e-15);
+  expectComposeMatchesTwin(*three, 0, 0, centre, 3);
+}
+
 // Refusals name the field and change nothing: an expression no mesh has, a
 // stroke's expression its primitive lacks, a light key on a point light.
 TEST_F(SessionLayersTest, RefusalsNameTheField) {
