@@ -291,6 +291,18 @@ TEST_F(SessionLayersTest, CloseOppositeAndEquidistantKeysOnTheGpu) {
   expectComposeMatchesTwin(*three, 0, 0, centre, 3);
 }
 
+// A static scene's shot lasts to the log's last key only when the log has
+// keys beyond time: a time-only log with a keyed light keeps its one frame.
+TEST_F(SessionLayersTest, StaticShotLengthChangesOnlyWithKeysBeyondTime) {
+  const scene::Scene lee = scene::load(testing::asset("LeePerrySmith/LeePerrySmith.glb"));
+  edit::StrokeLog log = sampleLog("lee-light-orbit.json");
+  EXPECT_EQ(resolveShot(log, lee, 16.0 / 9.0).frameCount, 97);
+  for (edit::Stroke& stroke : log.strokes) stroke.key = edit::KeyKind::Time;
+  EXPECT_EQ(resolveShot(log, lee, 16.0 / 9.0).frameCount, 1);
+  log.expressions.push_back({std::string("Angry"), {{0, 0.0}, {30, 1.0}}});
+  EXPECT_THROW(resolveShot(log, lee, 16.0 / 9.0), Error);  // Lee has no morph targets
+}
+
 // Refusals name the field and change nothing: an expression no mesh has, a
 // stroke's expression its primitive lacks, a light key on a point light.
 TEST_F(SessionLayersTest, RefusalsNameTheField) {

@@ -400,17 +400,21 @@ std::vector<Outgoing> Painter::dispatch(const Request& r) {
     spec.up = camera->up;
     spec.yfovDeg = camera->yfov * 180.0 / std::numbers::pi;
     header.camera = spec;
-    reopen(std::move(header));
+    reopen(std::move(header), t);
     state();
     renderInto(r, render, out);
   } else if (t == "set-light") {
     onlyFields(b, t, {"light", "frame", "direction", "render"});
-    const int light = intIn(required(b, t, "light"), t + ".light", 0, s.shot().lights - 1);
+    const int shaded = std::min(s.shot().lights, static_cast<int>(gpu::layout::kMaxLights));
+    const int light = intIn(required(b, t, "light"), t + ".light", 0, shaded - 1);
     const int frame = intIn(required(b, t, "frame"), t + ".frame", 0, frames_ - 1);
     const glm::dvec3 direction = vec<3>(required(b, t, "direction"), t + ".direction");
     if (direction == glm::dvec3(0.0)) refuse(t + ".direction", "must be non-zero");
     edit::StrokeLog header = header_;
     if (!header.lights) header.lights = logLights(s.shot());
+    if (static_cast<std::size_t>(light) >= header.lights->size())
+      refuse(t + ".light", std::to_string(light) + " is out of range (the log has " +
+                               std::to_string(header.lights->size()) + " light(s))");
     edit::LightSpec& spec = (*header.lights)[static_cast<std::size_t>(light)];
     if (spec.type != edit::LightSpec::Type::Directional)
       refuse(t + ".light",
@@ -424,7 +428,7 @@ std::vector<Outgoing> Painter::dispatch(const Request& r) {
     else
       spec.keys.insert(at, edit::LightKey{frame, direction});
     if (spec.keys.size() == 1) spec.value = direction;
-    reopen(std::move(header));
+    reopen(std::move(header), t);
     state();
     renderInto(r, render, out);
   } else if (t == "set-expression") {
@@ -453,7 +457,7 @@ std::vector<Outgoing> Painter::dispatch(const Request& r) {
       at->weight = weight;
     else
       track->keys.insert(at, edit::WeightKey{frame, weight});
-    reopen(std::move(header));
+    reopen(std::move(header), t);
     state();
     renderInto(r, render, out);
   } else if (t == "save") {
@@ -494,12 +498,18 @@ std::vector<Outgoing> Painter::dispatch(const Request& r) {
 // The header is read back by the stroke log's own rules first, so a change
 // that a log could not hold (opposite neighbouring light keys, ...) is refused
 // with the log's message.
-void Painter::reopen(edit::StrokeLog header) {
+void Painter::reopen(edit::StrokeLog header, const std::string& request) {
   header.strokes.clear();
-  header = edit::parseStrokeLog(edit::writeStrokeLog(header), "");
   const edit::StrokeLog applied = session_->log();
-  auto next = std::make_unique<session::Session>(context_, scene_, header, settings_.session);
-  for (const edit::Stroke& stroke : applied.strokes) next->apply(stroke);
+  std::unique_ptr<session::Session> next;
+  try {
+    header = edit::parseStrokeLog(edit::writeStrokeLog(header), "");
+    next = std::make_unique<session::Session>(context_, scene_, header, settings_.session);
+    for (const edit::Stroke& stroke : applied.strokes) next->apply(stroke);
+  } catch (const Error& e) {
+    // named by the request, then by the log's field the change would make
+    throw Error(request + ": the log would not hold it (nothing changed): " + e.what(), e.kind());
+  }
   header_ = std::move(header);
   session_ = std::move(next);
   extendTimeline();
@@ -510,14 +520,33 @@ void Painter::reopen(edit::StrokeLog header) {
 std::vector<edit::LightSpec> Painter::logLights(const session::Shot& shot) const {
   const scene::Pose pose = shot.poseAt(0);
   const render::FrameState state = shot.frameState(0, pose);
+  const auto cannot = [](const std::string& why) {
+    refuse("set-light", why +
+                            ", which a stroke log's lights cannot describe; give the log its "
+                            "own \"lights\" first");
+  };
+  if (shot.lights > static_cast<int>(state.lights.size()))
+    cannot("the shot has " + std::to_string(shot.lights) + " lights, more than the " +
+           std::to_string(state.lights.size()) + " shaded");
+  // Copied as frame 0 shades them, so they must not move over the shot.
+  for (int frame = 1; frame < frames_; ++frame) {
+    const scene::Pose at = shot.poseAt(frame);
+    const render::FrameState other = shot.frameState(frame, at);
+    for (std::size_t l = 0; l < state.lights.size(); ++l) {
+      const render::LightState &a = state.lights[l], &b = other.lights[l];
+      if (a.direction != b.direction || a.position != b.position || a.color != b.color)
+        cannot("the shot's light " + std::to_string(l) + " moves (it differs at frame " +
+               std::to_string(frame) + " from frame 0)");
+    }
+  }
   std::vector<edit::LightSpec> lights;
   for (std::size_t l = 0; l < state.lights.size(); ++l) {
     const render::LightState& light = state.lights[l];
     edit::LightSpec spec;
     if (light.type == render::LightState::Type::Spot)
-      refuse("set-light", "the shot's light " + std::to_string(l) +
-                              " is a spot light (from the scene), which a stroke log cannot "
-                              "describe; give the log its own \"lights\"");
+      cannot("the shot's light " + std::to_string(l) + " is a spot light (from the scene)");
+    if (light.range > 0.0)
+      cannot("the shot's light " + std::to_string(l) + " has a range (from the scene)");
     spec.type = light.type == render::LightState::Type::Point ? edit::LightSpec::Type::Point
                                                               : edit::LightSpec::Type::Directional;
     spec.value = spec.type == edit::LightSpec::Type::Point ? light.position : light.direction;

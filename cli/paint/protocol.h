@@ -84,7 +84,8 @@ class Painter {
   void renderInto(const Request& request, const std::optional<RenderSpec>& spec,
                   std::vector<Outgoing>& out);
   void countValidationMessages();
-  void reopen(edit::StrokeLog header);
+  // `request` names the message in a refusal.
+  void reopen(edit::StrokeLog header, const std::string& request);
   std::vector<edit::LightSpec> logLights(const session::Shot& shot) const;
   nlohmann::ordered_json expressionNames() const;
 

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "error.h"
@@ -41,12 +42,19 @@ ImportedOffsets readHeader(const json& extras, const std::string& where) {
                                                               : edit::Channel::Diffuse});
   }
   if (const auto keys = extras.find("light_keys"); keys != extras.end()) {
-    for (const json& key : *keys) {
+    for (std::size_t k = 0; k < keys->size(); ++k) {
+      const json& key = keys->at(k);
+      const std::string at = where + ".light_keys[" + std::to_string(k) + "]";
       const json& d = key.at("direction");
-      out.lightKeys.push_back(
-          {key.at("light").get<int>(),
-           {d.at(0).get<double>(), d.at(1).get<double>(), d.at(2).get<double>()},
-           key.at("frame").get<int>()});
+      const glm::dvec3 direction{d.at(0).get<double>(), d.at(1).get<double>(),
+                                 d.at(2).get<double>()};
+      if (!std::isfinite(direction.x) || !std::isfinite(direction.y) ||
+          !std::isfinite(direction.z) || direction == glm::dvec3(0.0))
+        throw Error(at + ".direction: must be a finite non-zero vector");
+      if (key.at("key").get<std::size_t>() != out.keyframes.size() + k)
+        throw Error(at + ".key: must be " + std::to_string(out.keyframes.size() + k) +
+                    " (the keyframes come first)");
+      out.lightKeys.push_back({key.at("light").get<int>(), direction, key.at("frame").get<int>()});
     }
   }
   return out;

@@ -132,6 +132,8 @@ int lastMovingFrame(const session::Shot& shot) {
       for (const edit::LightKey& key : light.keys) last = std::max(last, key.frame);
   if (shot.log->camera)
     for (const edit::CameraKey& key : shot.log->camera->keys) last = std::max(last, key.frame);
+  for (const edit::ExpressionTrack& track : shot.log->expressions)
+    for (const edit::WeightKey& key : track.keys) last = std::max(last, key.frame);
   return last;
 }
 

@@ -237,7 +237,11 @@ StrokeRecord Editor::apply(const edit::Stroke& stroke, std::size_t index, Stroke
       if (prepared) prepared->write(in, {store_.keys(instance, *k), columns, *column}, rec);
     } else if (prepared) {
       // The brush writes the new offsets into a copy of the frame's (in the
-      // store's layout now); the key gains what the brush changed.
+      // store's layout now); the key gains what the brush changed. `now` is
+      // `base` again after the commit, equal but for the last bit where a new
+      // light key's seed was summed on its own (prepare solved against
+      // `base`); the difference stays inside the stroke's region, which undo
+      // restores exactly.
       const gpu::Buffer now = store_.compose(instance, stroke.frame, layers);
       gpu::Buffer written = store_.compose(instance, stroke.frame, layers);
       prepared->write(in, {written, columns, *column}, rec);

@@ -155,9 +155,12 @@ Shot resolveShot(const edit::StrokeLog& log, const scene::Scene& scene, double a
   if (shot.animation >= 0) {
     const double duration = scene.animations[static_cast<std::size_t>(shot.animation)].duration;
     shot.frameCount = static_cast<int>(std::floor(duration * log.fps + 1e-9)) + 1;
-  } else {
-    // A static scene's shot lasts to the last key the log animates (lights,
-    // camera, expression weights): a turntable of a static head is a shot.
+  } else if (!log.expressions.empty() ||
+             std::any_of(log.strokes.begin(), log.strokes.end(),
+                         [](const edit::Stroke& s) { return s.key != edit::KeyKind::Time; })) {
+    // A static scene's shot with keys beyond time lasts to the last key the
+    // log animates (lights, camera, expression weights): a turntable of a
+    // static head is a shot. Logs without them keep one frame, as before.
     int last = 0;
     if (log.lights)
       for (const edit::LightSpec& light : *log.lights)

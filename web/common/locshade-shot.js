@@ -62,6 +62,9 @@ function skinWeights(attribute) {
   return out;
 }
 
+// Light keys and expression deltas one primitive may blend (offsetTexture).
+const MAX_EXTRA_KEYS = 64;
+
 // The offset attributes of a primitive moved into one texture:
 // [keyframe][vertex][group] texels, group g holding columns 4g .. 4g+3.
 // three.js lowercases custom attribute names; both spellings are accepted.
@@ -75,6 +78,11 @@ function offsetTexture(source, meta, vertexCount, maxTextureSize, where) {
   const deltas = readDeltas(source.userData?.locshade_deltas, meta, where);
   const keyframes = meta.keyframes.length + meta.lightKeys.length + deltas.length;
   const expected = keyframes * columns;
+  // Each light key and delta takes three of the vertex stage's uniform vectors (a key index
+  // and two weight vectors); WebGL 2 promises 256 in all.
+  if (meta.lightKeys.length + deltas.length > MAX_EXTRA_KEYS) {
+    throw new Error(`${where}: ${meta.lightKeys.length} light keys and ${deltas.length} expression deltas; the player blends at most ${MAX_EXTRA_KEYS} per primitive (WebGL 2's vertex uniforms)`);
+  }
   if (names.length !== expected) {
     throw new Error(`${where}: ${names.length} offset attributes, expected ${keyframes} keys (${meta.keyframes.length} keyframes, ${meta.lightKeys.length} light keys, ${deltas.length} expression deltas) x ${columns} columns = ${expected}`);
   }
