@@ -291,13 +291,16 @@ TEST_F(SessionLayersTest, CloseOppositeAndEquidistantKeysOnTheGpu) {
   expectComposeMatchesTwin(*three, 0, 0, centre, 3);
 }
 
-// A static scene's shot lasts to the log's last key only when the log has
-// keys beyond time: a time-only log with a keyed light keeps its one frame.
-TEST_F(SessionLayersTest, StaticShotLengthChangesOnlyWithKeysBeyondTime) {
+// A static scene's shot lasts to the log's last light, camera or expression
+// key, whatever its strokes (a live session's shot is resolved before any);
+// without keys it has one frame.
+TEST_F(SessionLayersTest, StaticShotLastsToTheLogsLastKey) {
   const scene::Scene lee = scene::load(testing::asset("LeePerrySmith/LeePerrySmith.glb"));
   edit::StrokeLog log = sampleLog("lee-light-orbit.json");
   EXPECT_EQ(resolveShot(log, lee, 16.0 / 9.0).frameCount, 97);
-  for (edit::Stroke& stroke : log.strokes) stroke.key = edit::KeyKind::Time;
+  log.strokes.clear();
+  EXPECT_EQ(resolveShot(log, lee, 16.0 / 9.0).frameCount, 97);
+  log.lights->front().keys.clear();
   EXPECT_EQ(resolveShot(log, lee, 16.0 / 9.0).frameCount, 1);
   log.expressions.push_back({std::string("Angry"), {{0, 0.0}, {30, 1.0}}});
   EXPECT_THROW(resolveShot(log, lee, 16.0 / 9.0), Error);  // Lee has no morph targets

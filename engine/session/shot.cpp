@@ -155,12 +155,13 @@ Shot resolveShot(const edit::StrokeLog& log, const scene::Scene& scene, double a
   if (shot.animation >= 0) {
     const double duration = scene.animations[static_cast<std::size_t>(shot.animation)].duration;
     shot.frameCount = static_cast<int>(std::floor(duration * log.fps + 1e-9)) + 1;
-  } else if (!log.expressions.empty() ||
-             std::any_of(log.strokes.begin(), log.strokes.end(),
-                         [](const edit::Stroke& s) { return s.key != edit::KeyKind::Time; })) {
-    // A static scene's shot with keys beyond time lasts to the last key the
-    // log animates (lights, camera, expression weights): a turntable of a
-    // static head is a shot. Logs without them keep one frame, as before.
+  } else {
+    // A static scene's shot lasts to the last key the log animates (lights,
+    // camera, expression weights): a turntable of a static head is a shot.
+    // (It cannot depend on the strokes: a live session's shot is resolved
+    // before any is painted.) Before issue 15 it had one frame, and frames
+    // past it were rendered only when --frames asked for them; the export
+    // then recorded frame 0's lights and camera only.
     int last = 0;
     if (log.lights)
       for (const edit::LightSpec& light : *log.lights)

@@ -19,8 +19,8 @@ struct Shot {
   int animation = -1;  // -1: the rest pose (no animation)
   double fps = 24.0;
   // Frames 0 .. frameCount-1 cover the animation: floor(duration * fps) + 1;
-  // a static scene has one frame, or, when the log has light or expression
-  // keys, lasts to its last light, camera or expression key.
+  // a static scene's shot lasts to the log's last light, camera or
+  // expression key (one frame without keys).
   int frameCount = 1;
   scene::Bounds bounds0;    // all instances at frame 0
   double lengthUnit = 1.0;  // scene units per log length unit (1, or the frame-0 diagonal)
