@@ -242,6 +242,8 @@ void loadDefaultWeights(const LoadContext& ctx, const tinygltf::Mesh& source,
   // extras.targetNames (the convention three.js, Blender and FBX2glTF write):
   // kept only when it is an array of one string per target, else ignored, as
   // those readers do; it names the targets for expression keys.
+  // (tinygltf's Value::Get asserts an object: check before asking.)
+  if (!source.extras.IsObject() || !source.extras.Has("targetNames")) return;
   const tinygltf::Value& names = source.extras.Get("targetNames");
   if (names.IsArray() && names.ArrayLen() == targets) {
     std::vector<std::string> read;
