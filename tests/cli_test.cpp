@@ -104,30 +104,25 @@ TEST(Cli, UsageErrorsArePrefixedAndSuggest) {
   const fs::path dir = testing::tempDir();
   const std::string sample =
       src("strokes/cesiumman-animated.json") + " " + src("assets/CesiumMan/CesiumMan.gltf");
-  CliRun r = replay(sample + " --format jpg", dir);
-  EXPECT_EQ(r.code, 2);
-  EXPECT_CONTAINS(r.err, "locshade-replay: error: --format: expected one of png, exr, got 'jpg'");
-  r = replay(sample + " --frams 3", dir);
-  EXPECT_EQ(r.code, 2);
-  EXPECT_CONTAINS(r.err, "locshade-replay: error: unknown option --frams (did you mean --frames?)");
-  r = replay(sample + " --view contour", dir);
-  EXPECT_EQ(r.code, 2);
-  EXPECT_CONTAINS(r.err, "got 'contour' (did you mean contours?)");
-  r = replay(src("strokes/cesiumman-animated.json"), dir);
-  EXPECT_EQ(r.code, 2);
-  EXPECT_CONTAINS(r.err, "locshade-replay: error: SCENE is required");
-  r = replay(sample + " --bake mtoon -o bake", dir);
-  EXPECT_EQ(r.code, 2);
-  EXPECT_CONTAINS(r.err, "--bake mtoon: needs --export PATH.glb");
-  r = replay(sample + " --bake-frame 3 -o bake", dir);
-  EXPECT_EQ(r.code, 2);
-  EXPECT_CONTAINS(r.err, "--bake-frame requires --bake");
-  r = replay(sample + " --bake mtoon --export bake.glb --bake-encoding srg -o bake", dir);
-  EXPECT_EQ(r.code, 2);
-  EXPECT_CONTAINS(r.err, "got 'srg' (did you mean srgb?)");
-  r = replay(sample + " --bake mtoon --export bake.glb --bake-size 9000 -o bake", dir);
-  EXPECT_EQ(r.code, 2);
-  EXPECT_CONTAINS(r.err, "--bake-size: 1..8192 texels per side, got 9000");
+  const std::pair<std::string, std::string> cases[] = {
+      {sample + " --format jpg",
+       "locshade-replay: error: --format: expected one of png, exr, got 'jpg'"},
+      {sample + " --frams 3",
+       "locshade-replay: error: unknown option --frams (did you mean --frames?)"},
+      {sample + " --view contour", "got 'contour' (did you mean contours?)"},
+      {src("strokes/cesiumman-animated.json"), "locshade-replay: error: SCENE is required"},
+      {sample + " --bake mtoon -o bake", "--bake mtoon: needs --export PATH.glb"},
+      {sample + " --bake-frame 3 -o bake", "--bake-frame requires --bake"},
+      {sample + " --bake mtoon --export bake.glb --bake-encoding srg -o bake",
+       "got 'srg' (did you mean srgb?)"},
+      {sample + " --bake mtoon --export bake.glb --bake-size 9000 -o bake",
+       "--bake-size: 1..8192 texels per side, got 9000"},
+  };
+  for (const auto& [args, message] : cases) {
+    const CliRun r = replay(args, dir);
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_CONTAINS(r.err, message);
+  }
   EXPECT_FALSE(fs::exists(dir / "bake"));
 }
 

@@ -7,8 +7,6 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <string>
 #include <vector>
 
@@ -53,8 +51,7 @@ TEST(IoImage, PngKeepsEveryByteAndSaysSrgb) {
   ASSERT_EQ(h, 3);
   for (std::size_t i = 0; i < pixels.size(); ++i)
     EXPECT_EQ(std::lround(back[i] * 255.0f), pixels[i]) << "byte " << i;
-  std::ifstream file(path, std::ios::binary);
-  const std::string bytes{std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
+  const std::string bytes = testing::readFile(path);
   EXPECT_NE(bytes.find("sRGB"), std::string::npos);
   EXPECT_NE(bytes.find("IEND"), std::string::npos);
 }

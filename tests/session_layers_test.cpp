@@ -58,9 +58,10 @@ void expectComposeMatchesTwin(OffsetStore& store, std::size_t instance, int fram
   for (std::size_t i = 0; i < store.floatsPerKeyframe(instance); ++i)
     largest = std::max(largest, double(std::abs(data[i])));
   const double tolerance = 1e-6 * double(keys + 1) * std::max(largest, 1.0);
+  const std::vector<std::vector<double>> perLight = store.lightWeights(layers);
   for (std::uint32_t v = 0; v < store.vertexCount(instance); ++v)
     for (std::uint32_t c = 0; c < columns; ++c) {
-      const double twin = store.composeReference(instance, frame, layers, v, c);
+      const double twin = store.composeReference(instance, frame, layers, perLight, v, c);
       ASSERT_NEAR(data[std::size_t{v} * columns + c], twin, tolerance)
           << "vertex " << v << " column " << c;
     }

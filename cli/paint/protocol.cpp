@@ -159,6 +159,17 @@ double msSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
+// Puts `key` into a track of keys ordered by frame, replacing the key at its frame.
+template <typename Key>
+void setKey(std::vector<Key>& keys, Key key) {
+  auto at =
+      std::find_if(keys.begin(), keys.end(), [&](const Key& k) { return k.frame >= key.frame; });
+  if (at != keys.end() && at->frame == key.frame)
+    *at = key;
+  else
+    keys.insert(at, key);
+}
+
 std::string text(const ordered_json& j) {
   return j.dump(-1, ' ', false, json::error_handler_t::replace);
 }
@@ -421,12 +432,7 @@ std::vector<Outgoing> Painter::dispatch(const Request& r) {
              std::to_string(light) + " is a point light; only a directional light has a direction");
     // The light's direction at `frame` becomes a key of its track (the first
     // key makes the light that direction at every frame).
-    auto at = std::find_if(spec.keys.begin(), spec.keys.end(),
-                           [&](const edit::LightKey& k) { return k.frame >= frame; });
-    if (at != spec.keys.end() && at->frame == frame)
-      at->value = direction;
-    else
-      spec.keys.insert(at, edit::LightKey{frame, direction});
+    setKey(spec.keys, edit::LightKey{frame, direction});
     if (spec.keys.size() == 1) spec.value = direction;
     reopen(std::move(header), t);
     state();
@@ -451,12 +457,7 @@ std::vector<Outgoing> Painter::dispatch(const Request& r) {
       header.expressions.push_back({expression, {}});
       track = std::prev(header.expressions.end());
     }
-    auto at = std::find_if(track->keys.begin(), track->keys.end(),
-                           [&](const edit::WeightKey& k) { return k.frame >= frame; });
-    if (at != track->keys.end() && at->frame == frame)
-      at->weight = weight;
-    else
-      track->keys.insert(at, edit::WeightKey{frame, weight});
+    setKey(track->keys, edit::WeightKey{frame, weight});
     reopen(std::move(header), t);
     state();
     renderInto(r, render, out);
@@ -605,17 +606,16 @@ void Painter::renderInto(const Request& r, const std::optional<RenderSpec>& spec
       break;
   }
   const double ms = msSince(start);
-  ordered_json j = {
-      {"type", "frame"},
-      {"frame", frame},
-      {"view", replay::describeView(view)},
-      {"width", image.width},
-      {"height", image.height},
-      {"camera",
-       cameraJson(camera ? *camera : s.shot().frameState(frame, s.shot().poseAt(frame)).camera)},
-      {"ms", {{"render", ms}}}};
+  const scene::Pose pose = s.shot().poseAt(frame);
+  const render::FrameState state = s.shot().frameState(frame, pose);
+  ordered_json j = {{"type", "frame"},
+                    {"frame", frame},
+                    {"view", replay::describeView(view)},
+                    {"width", image.width},
+                    {"height", image.height},
+                    {"camera", cameraJson(camera ? *camera : state.camera)},
+                    {"ms", {{"render", ms}}}};
   // What the light and expression keys of this frame blend by.
-  const render::FrameState state = s.shot().frameState(frame, s.shot().poseAt(frame));
   ordered_json lights = ordered_json::array();
   for (const render::LightState& light : state.lights)
     lights.push_back(light.type == render::LightState::Type::Directional
@@ -690,18 +690,13 @@ nlohmann::ordered_json Painter::stateJson() const {
   return j;
 }
 
-// The morph targets the page offers for expression keys: each name (or
-// index, for meshes without extras.targetNames) once, in scene order.
+// The morph targets the page offers for expression keys (Shot::morphTargets):
+// names, or indices for meshes without extras.targetNames.
 nlohmann::ordered_json Painter::expressionNames() const {
   ordered_json names = ordered_json::array();
-  for (const scene::Mesh& mesh : scene_.meshes) {
-    const std::size_t targets = mesh.primitives.empty() ? 0 : mesh.primitives[0].targets.size();
-    for (std::size_t t = 0; t < targets; ++t) {
-      const ordered_json name = t < mesh.targetNames.size() ? ordered_json(mesh.targetNames[t])
-                                                            : ordered_json(static_cast<int>(t));
-      if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
-    }
-  }
+  for (const edit::ExpressionRef& ref : session_->shot().morphTargets())
+    names.push_back(std::holds_alternative<int>(ref) ? ordered_json(std::get<int>(ref))
+                                                     : ordered_json(std::get<std::string>(ref)));
   return names;
 }
 

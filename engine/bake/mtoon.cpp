@@ -67,8 +67,9 @@ MToonBake bakeMToon(gpu::Context& context, const scene::Scene& scene, const sess
   out.size = options.texture.size;
   out.encoding = options.encoding;
   // all three layers (time, light and expression keys) at the bake frame
+  const scene::Pose pose = shot.poseAt(options.frame);
   const std::vector<render::OffsetBinding> bindings = store.blendFrame(
-      options.frame, session::frameLayersAt(shot, options.frame, shot.poseAt(options.frame)));
+      options.frame, session::frameLayersAt(scene, shot.frameState(options.frame, pose)));
   const bool continuous = shot.shading.continuous;
   const double centre = continuous ? kContinuousCentre : shot.shading.threshold;
 

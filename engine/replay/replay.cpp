@@ -235,7 +235,7 @@ void renderFrames(session::Session& session, const ReplayOptions& options,
       image = lastImage;  // same pose, view, lights and offsets: same pixels
       record.reused = true;
     } else {
-      state.offsets = editor.offsetsAt(frames[i], &record.blendMs);
+      state.offsets = editor.offsetsAt(state, frames[i], &record.blendMs);
       state.view = renderView(options.view);
       image = renderer.render(state, &record.gpu);
       if (options.view == View::BeforeAfter) {

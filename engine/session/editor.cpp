@@ -66,16 +66,14 @@ gpu::Buffer& Editor::keyBuffer(const StrokeChange& change) {
   return const_cast<gpu::Buffer&>(std::as_const(*this).keyBuffer(change));
 }
 
-FrameLayers frameLayersAt(const Shot& shot, int frame, const scene::Pose& pose) {
+FrameLayers frameLayersAt(const scene::Scene& scene, const render::FrameState& state) {
   FrameLayers layers;
-  const render::FrameState state = shot.frameState(frame, pose);
   for (const render::LightState& light : state.lights)
     layers.lightDirections.push_back(light.type == render::LightState::Type::Directional
                                          ? std::optional(light.direction)
                                          : std::nullopt);
-  const scene::Scene& scene = *shot.scene;
   for (const scene::Instance& inst : scene.instances)
-    layers.morphWeights.push_back(pose.weights[static_cast<std::size_t>(inst.node)]);
+    layers.morphWeights.push_back(state.pose->weights[static_cast<std::size_t>(inst.node)]);
   return layers;
 }
 
@@ -243,7 +241,7 @@ StrokeRecord Editor::apply(const edit::Stroke& stroke, std::size_t index, Stroke
       // `base`); the difference stays inside the stroke's region, which undo
       // restores exactly.
       const gpu::Buffer now = store_.compose(instance, stroke.frame, layers);
-      gpu::Buffer written = store_.compose(instance, stroke.frame, layers);
+      gpu::Buffer written = store_.copyOf(now, instance);
       prepared->write(in, {written, columns, *column}, rec);
       store_.addChange(keyBuffer(change), written, now, instance);
     }
@@ -286,13 +284,19 @@ void Editor::redo(StrokeChange& change) {
   writeValues(change, change.after);
 }
 
-std::vector<render::OffsetBinding> Editor::offsetsAt(int frame, double* blendMs) {
+std::vector<render::OffsetBinding> Editor::offsetsAt(const render::FrameState& state, int frame,
+                                                     double* blendMs) {
   const auto start = Clock::now();
   std::vector<render::OffsetBinding> bindings =
-      store_.layered() ? store_.blendFrame(frame, layersAt(frame, shot_.poseAt(frame)))
+      store_.layered() ? store_.blendFrame(frame, frameLayersAt(*shot_.scene, state))
                        : store_.blendFrame(frame);
   if (blendMs) *blendMs = msSince(start);
   return bindings;
+}
+
+std::vector<render::OffsetBinding> Editor::offsetsAt(int frame, double* blendMs) {
+  const scene::Pose pose = shot_.poseAt(frame);
+  return offsetsAt(shot_.frameState(frame, pose), frame, blendMs);
 }
 
 }  // namespace locshade::session

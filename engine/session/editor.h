@@ -48,10 +48,10 @@ struct StrokeChange {
   std::size_t bytes() const;
 };
 
-// What the light and expression keys of `frame` blend by, posed as `pose`:
-// the direction of each directional light of the frame and every
-// instance's morph weights (OffsetStore::blendFrame).
-FrameLayers frameLayersAt(const Shot& shot, int frame, const scene::Pose& pose);
+// What the light and expression keys of a frame blend by: the direction of
+// each directional light of `state` and every instance's morph weights in
+// its pose (OffsetStore::blendFrame).
+FrameLayers frameLayersAt(const scene::Scene& scene, const render::FrameState& state);
 
 class Editor {
  public:
@@ -93,8 +93,12 @@ class Editor {
   // frame's offsets composed by a pass (the frame's light directions and
   // morph weights from the shot). blendMs: its wall time.
   std::vector<render::OffsetBinding> offsetsAt(int frame, double* blendMs = nullptr);
+  // The same for a frame already posed and lit as `state` (the shot's state
+  // of `frame`), so the frame's pose is not evaluated again.
+  std::vector<render::OffsetBinding> offsetsAt(const render::FrameState& state, int frame,
+                                               double* blendMs = nullptr);
   FrameLayers layersAt(int frame, const scene::Pose& pose) const {
-    return frameLayersAt(shot_, frame, pose);
+    return frameLayersAt(*shot_.scene, shot_.frameState(frame, pose));
   }
   const mesh::Topology& topology(std::size_t instance) const {
     return resolver_.topology(instance);

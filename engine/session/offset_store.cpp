@@ -282,14 +282,29 @@ std::vector<std::vector<double>> OffsetStore::lightWeights(const FrameLayers& la
   return perLight;
 }
 
-std::array<float, layout::kOffsetSlots> OffsetStore::lightKeyColumnWeights(
-    std::size_t k, const std::vector<std::vector<double>>& perLight) const {
-  std::array<float, layout::kOffsetSlots> w{};
-  const int light = lightKeys_[k].light;
-  for (std::size_t c = 0; c < columns_.size(); ++c)
-    if (columns_.keys()[c].light == light)
-      w[c] = static_cast<float>(perLight[static_cast<std::size_t>(light)][k]);
-  return w;
+OffsetStore::KeyWeights OffsetStore::lightKeyWeights(
+    const std::vector<std::vector<double>>& perLight) const {
+  KeyWeights weights(lightKeys_.size());
+  for (std::size_t k = 0; k < lightKeys_.size(); ++k) {
+    const int light = lightKeys_[k].light;
+    weights[k].fill(0.0f);
+    for (std::size_t c = 0; c < columns_.size(); ++c)
+      if (columns_.keys()[c].light == light)
+        weights[k][c] = static_cast<float>(perLight[static_cast<std::size_t>(light)][k]);
+  }
+  return weights;
+}
+
+bool OffsetStore::recordLightKeys(VkCommandBuffer cb, std::size_t instance,
+                                  const KeyWeights& weights, gpu::Buffer& out, bool wrote) const {
+  const Instance& e = *instances_[instance];
+  for (std::size_t k = 0; k < lightKeys_.size(); ++k) {
+    const auto& w = weights[k];
+    if (std::all_of(w.begin(), w.end(), [](float x) { return x == 0.0f; })) continue;
+    dispatchLayers(cb, e.lightKeys[k], e.lightKeys[k], out, instance, wrote ? 1u : 0u, w);
+    wrote = true;
+  }
+  return wrote;
 }
 
 void OffsetStore::dispatchLayers(VkCommandBuffer cb, const gpu::Buffer& a, const gpu::Buffer& b,
@@ -312,20 +327,13 @@ OffsetStore::PendingLightKey OffsetStore::prepareLightKey(LightKeyId id) {
   FrameLayers at;
   at.lightDirections.assign(layout::kMaxLights, std::nullopt);
   at.lightDirections[static_cast<std::size_t>(id.light)] = id.direction;
-  const std::vector<std::vector<double>> perLight = lightWeights(at);
+  const KeyWeights weights = lightKeyWeights(lightWeights(at));
   context_.submit([&](VkCommandBuffer cb) {
     for (std::size_t i = 0; i < instances_.size(); ++i) {
       if (!instances_[i]) continue;
       gpu::Buffer seed = newKeyBuffer(i, columns_.size());
-      bool wrote = false;
-      for (std::size_t k = 0; k < lightKeys_.size(); ++k) {
-        const auto w = lightKeyColumnWeights(k, perLight);
-        if (std::all_of(w.begin(), w.end(), [](float x) { return x == 0.0f; })) continue;
-        const gpu::Buffer& key = instances_[i]->lightKeys[k];
-        dispatchLayers(cb, key, key, seed, i, wrote ? 1u : 0u, w);
-        wrote = true;
-      }
-      if (!wrote) std::fill_n(seed.as<float>().data(), seed.size() / sizeof(float), 0.0f);
+      if (!recordLightKeys(cb, i, weights, seed, false))
+        std::fill_n(seed.as<float>().data(), seed.size() / sizeof(float), 0.0f);
       pending.buffers.emplace_back(i, std::move(seed));
     }
   });
@@ -389,7 +397,8 @@ float morphWeight(const FrameLayers& layers, DeltaId id) {
 }  // namespace
 
 bool OffsetStore::recordCompose(VkCommandBuffer cb, std::size_t instance, int frame,
-                                const FrameLayers& layers, gpu::Buffer& out) const {
+                                const FrameLayers& layers, const KeyWeights& weights,
+                                gpu::Buffer& out) const {
   assert(edited(instance));
   const Instance& e = *instances_[instance];
   bool wrote = false;
@@ -403,15 +412,7 @@ bool OffsetStore::recordCompose(VkCommandBuffer cb, std::size_t instance, int fr
     gpu::passBarrier(cb);
     wrote = true;
   }
-  if (!lightKeys_.empty()) {
-    const std::vector<std::vector<double>> perLight = lightWeights(layers);
-    for (std::size_t k = 0; k < lightKeys_.size(); ++k) {
-      const auto w = lightKeyColumnWeights(k, perLight);
-      if (std::all_of(w.begin(), w.end(), [](float x) { return x == 0.0f; })) continue;
-      dispatchLayers(cb, e.lightKeys[k], e.lightKeys[k], out, instance, wrote ? 1u : 0u, w);
-      wrote = true;
-    }
-  }
+  wrote = recordLightKeys(cb, instance, weights, out, wrote);
   for (std::size_t d = 0; d < deltas_.size(); ++d) {
     if (deltas_[d].instance != instance) continue;
     const float weight = morphWeight(layers, deltas_[d]);
@@ -426,11 +427,21 @@ bool OffsetStore::recordCompose(VkCommandBuffer cb, std::size_t instance, int fr
 
 gpu::Buffer OffsetStore::compose(std::size_t instance, int frame, const FrameLayers& layers) {
   gpu::Buffer out = newKeyBuffer(instance, columns_.size());
+  const KeyWeights weights = lightKeyWeights(lightWeights(layers));
   bool wrote = false;
-  context_.submit(
-      [&](VkCommandBuffer cb) { wrote = recordCompose(cb, instance, frame, layers, out); });
+  context_.submit([&](VkCommandBuffer cb) {
+    wrote = recordCompose(cb, instance, frame, layers, weights, out);
+  });
   if (!wrote) std::fill_n(out.as<float>().data(), out.size() / sizeof(float), 0.0f);
   return out;
+}
+
+gpu::Buffer OffsetStore::copyOf(const gpu::Buffer& buffer, std::size_t instance) const {
+  gpu::Buffer copy = newKeyBuffer(instance, columns_.size());
+  const auto from = buffer.as<const float>();
+  std::copy_n(from.data(), std::min(from.size(), copy.size() / sizeof(float)),
+              copy.as<float>().data());
+  return copy;
 }
 
 void OffsetStore::addChange(gpu::Buffer& key, const gpu::Buffer& after, const gpu::Buffer& before,
@@ -444,13 +455,14 @@ std::vector<render::OffsetBinding> OffsetStore::blendFrame(int frame, const Fram
   std::vector<render::OffsetBinding> bindings(instances_.size());
   const std::array<std::int32_t, layout::kOffsetSlots> slotColumn = slotColumns();
   std::vector<std::size_t> zero;
+  const KeyWeights weights = lightKeyWeights(lightWeights(layers));  // once for every instance
   context_.submit([&](VkCommandBuffer cb) {
     for (std::size_t i = 0; i < instances_.size(); ++i) {
       if (!instances_[i]) continue;
       gpu::Buffer& out = instances_[i]->frame;
       if (out.size() != std::max<VkDeviceSize>(sizeof(float) * floatsPerKeyframe(i), 16))
         out = newKeyBuffer(i, columns_.size());
-      if (!recordCompose(cb, i, frame, layers, out)) zero.push_back(i);
+      if (!recordCompose(cb, i, frame, layers, weights, out)) zero.push_back(i);
       render::OffsetBinding& binding = bindings[i];
       binding.buffer = &out;
       binding.next = nullptr;
@@ -467,6 +479,7 @@ std::vector<render::OffsetBinding> OffsetStore::blendFrame(int frame, const Fram
 }
 
 double OffsetStore::composeReference(std::size_t instance, int frame, const FrameLayers& layers,
+                                     const std::vector<std::vector<double>>& perLight,
                                      std::uint32_t vertex, std::uint32_t column) const {
   if (!edited(instance) || column >= columns_.size()) return 0.0;
   const std::size_t at = std::size_t{vertex} * columns_.size() + column;
@@ -477,7 +490,6 @@ double OffsetStore::composeReference(std::size_t instance, int frame, const Fram
     sum = edit::blendOffset(e.keys[key.a].as<const float>()[at],
                             e.keys[key.b].as<const float>()[at], key.t);
   }
-  const std::vector<std::vector<double>> perLight = lightWeights(layers);
   const int light = columns_.keys()[column].light;
   for (std::size_t k = 0; k < lightKeys_.size(); ++k)
     if (lightKeys_[k].light == light)

@@ -127,10 +127,6 @@ class OffsetStore {
   std::vector<float> lightKeyOffsets(std::size_t instance, std::size_t k) const;
   std::vector<float> deltaOffsets(std::size_t d) const;
 
-  // The weights of light key k for each column at the frame's directions:
-  // the key's blend weight in the columns of its light, 0 in the others.
-  std::array<float, gpu::layout::kOffsetSlots> lightKeyColumnWeights(
-      std::size_t k, const std::vector<std::vector<double>>& perLight) const;
   // Per light, the weight of each of the store's keys (0 for other lights' keys).
   std::vector<std::vector<double>> lightWeights(const FrameLayers& layers) const;
 
@@ -148,23 +144,23 @@ class OffsetStore {
   std::size_t addDelta(DeltaId id);
   void removeDelta(std::size_t d);
 
-  // The frame's offsets of `instance` (edited), all three layers, into `out`
-  // (floatsPerKeyframe floats), recorded into `cb`; fp32, one dispatch per
-  // contributing key. Returns false when nothing contributes (out untouched).
-  bool recordCompose(VkCommandBuffer cb, std::size_t instance, int frame, const FrameLayers& layers,
-                     gpu::Buffer& out) const;
-  // The same, submitted and waited for, into a new buffer (0 where nothing
-  // contributes); the editor's base for a layered stroke.
+  // The frame's offsets of `instance` (edited), all three layers, submitted
+  // and waited for, into a new buffer (0 where nothing contributes); the
+  // editor's base for a layered stroke.
   gpu::Buffer compose(std::size_t instance, int frame, const FrameLayers& layers);
+  // A copy of `buffer` (one of `instance`'s [vertex][columns] buffers).
+  gpu::Buffer copyOf(const gpu::Buffer& buffer, std::size_t instance) const;
   // A stroke's change added to a key buffer: key += after − before, one pass.
   void addChange(gpu::Buffer& key, const gpu::Buffer& after, const gpu::Buffer& before,
                  std::size_t instance);
   // The raster pass's bindings with all three layers (blendFrame(frame) when
   // the store is not layered).
   std::vector<render::OffsetBinding> blendFrame(int frame, const FrameLayers& layers);
-  // The fp64 twin of the frame's offsets of instance `i`, column c, vertex v.
+  // The fp64 twin of the frame's offsets of instance `i`, column c, vertex v;
+  // perLight: lightWeights(layers).
   double composeReference(std::size_t instance, int frame, const FrameLayers& layers,
-                          std::uint32_t vertex, std::uint32_t column) const;
+                          const std::vector<std::vector<double>>& perLight, std::uint32_t vertex,
+                          std::uint32_t column) const;
 
  private:
   struct Instance {
@@ -172,6 +168,19 @@ class OffsetStore {
     std::vector<gpu::Buffer> lightKeys;  // parallel to lightKeys_
     gpu::Buffer frame;                   // the layered frame's offsets (blendFrame)
   };
+  // Per light key, its fp32 weight in each column at the frame: its blend
+  // weight (perLight, lightWeights) in the columns of its light, 0 in others.
+  using KeyWeights = std::vector<std::array<float, gpu::layout::kOffsetSlots>>;
+  KeyWeights lightKeyWeights(const std::vector<std::vector<double>>& perLight) const;
+  // The light keys' dispatches accumulating into `out` (the first writes it
+  // unless `wrote`); returns whether any ran or `wrote`.
+  bool recordLightKeys(VkCommandBuffer cb, std::size_t instance, const KeyWeights& weights,
+                       gpu::Buffer& out, bool wrote) const;
+  // The frame's offsets of `instance`, all three layers, into `out`
+  // (floatsPerKeyframe floats), recorded into `cb`; fp32, one dispatch per
+  // contributing key. Returns false when nothing contributes (out untouched).
+  bool recordCompose(VkCommandBuffer cb, std::size_t instance, int frame, const FrameLayers& layers,
+                     const KeyWeights& weights, gpu::Buffer& out) const;
   // Per slot (2·light + channel), the column that holds it, or -1.
   std::array<std::int32_t, gpu::layout::kOffsetSlots> slotColumns() const;
   void dispatchLayers(VkCommandBuffer cb, const gpu::Buffer& a, const gpu::Buffer& b,

@@ -74,9 +74,9 @@ render::FrameImage Session::render(int frame, render::ViewMode view,
                                    double* blendMs) {
   const scene::Pose pose = shot_.poseAt(frame);
   render::FrameState state = shot_.frameState(frame, pose);
+  state.offsets = editor_->offsetsAt(state, frame, blendMs);  // the shot's lights, not `camera`'s
   if (camera) state.camera = *camera;
   state.view = view;
-  state.offsets = editor_->offsetsAt(frame, blendMs);
   return renderer_.render(state, timings);
 }
 

@@ -85,18 +85,26 @@ int Shot::expressionTarget(std::size_t instance, const edit::ExpressionRef& ref)
   return -1;
 }
 
-std::string Shot::expressionNames() const {
-  std::vector<std::string> names;
+std::vector<edit::ExpressionRef> Shot::morphTargets() const {
+  std::vector<edit::ExpressionRef> refs;
   for (const scene::Mesh& mesh : scene->meshes) {
     const std::size_t targets = mesh.primitives.empty() ? 0 : mesh.primitives[0].targets.size();
     for (std::size_t t = 0; t < targets; ++t) {
-      const std::string name = t < mesh.targetNames.size() ? "\"" + mesh.targetNames[t] + "\""
-                                                           : "target " + std::to_string(t);
-      if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+      const edit::ExpressionRef ref = t < mesh.targetNames.size()
+                                          ? edit::ExpressionRef(mesh.targetNames[t])
+                                          : edit::ExpressionRef(static_cast<int>(t));
+      if (std::find(refs.begin(), refs.end(), ref) == refs.end()) refs.push_back(ref);
     }
   }
+  return refs;
+}
+
+std::string Shot::expressionNames() const {
   std::string text;
-  for (const std::string& name : names) text += (text.empty() ? "" : ", ") + name;
+  for (const edit::ExpressionRef& ref : morphTargets())
+    text +=
+        (text.empty() ? "" : ", ") +
+        (std::holds_alternative<int>(ref) ? "target " + edit::describe(ref) : edit::describe(ref));
   return text.empty() ? "none" : text;
 }
 

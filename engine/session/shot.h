@@ -44,8 +44,10 @@ struct Shot {
   static bool names(const scene::Mesh& mesh, std::size_t target, const edit::ExpressionRef& ref);
   // The morph target of instance `instance`'s mesh that `ref` names, or -1.
   int expressionTarget(std::size_t instance, const edit::ExpressionRef& ref) const;
-  // The morph targets the scene has, for messages: "\"Angry\", \"Sad\"" or
-  // "none"; by name where the meshes name them.
+  // The scene's morph targets, each once in scene order: by name where the
+  // mesh names it (extras.targetNames), else by index.
+  std::vector<edit::ExpressionRef> morphTargets() const;
+  // The same for messages: "\"Angry\", \"Sad\", target 2", or "none".
   std::string expressionNames() const;
   // Throws locshade::Error unless stroke `index`'s light is one the shot
   // shades ("strokes[2].light: 3 is out of range (the shot has 1 light(s))").
