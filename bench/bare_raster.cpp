@@ -1,8 +1,8 @@
 #include "bare_raster.h"
 
 #include <array>
-#include <chrono>
 
+#include "clock.h"
 #include "shaders/bare_raster_frag.h"
 #include "shaders/bare_raster_vert.h"
 
@@ -31,7 +31,7 @@ BareRaster::BareRaster(gpu::Context& context, std::uint32_t width, std::uint32_t
 double BareRaster::draw(const gpu::Buffer& positions, const gpu::Buffer& indices,
                         std::uint32_t indexCount, const glm::mat4& viewProj,
                         std::vector<std::uint8_t>& pixels) {
-  const auto start = std::chrono::steady_clock::now();
+  const auto start = Clock::now();
   context_.submit([&](VkCommandBuffer cb) {
     target_.begin(cb);
     vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_.handle());
@@ -46,8 +46,7 @@ double BareRaster::draw(const gpu::Buffer& positions, const gpu::Buffer& indices
   });
   const auto* bytes = static_cast<const std::uint8_t*>(target_.readback().mapped());
   pixels.assign(bytes, bytes + target_.readback().size());
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-      .count();
+  return msSince(start);
 }
 
 }  // namespace locshade::bench

@@ -95,7 +95,7 @@ StrokeTrials::Trial StrokeTrials::run(std::span<const edit::Stroke> strokes, boo
   if (keepOffsets) {
     const auto instance = static_cast<std::size_t>(trial.stroke.instance);
     const std::size_t k = *editor_->offsets().timeline().find(trial.stroke.frame);
-    trial.offsets = editor_->keyframeOffsets(instance, k);
+    trial.offsets = editor_->offsets().keyframeOffsets(instance, k);
   }
   undoAll();
   return trial;

@@ -35,6 +35,7 @@
 
 #include "bare_raster.h"
 #include "bench_meshes.h"
+#include "clock.h"
 #include "edit/stroke_log.h"
 #include "gpu/context.h"
 #include "gpu/host_allocator.h"
@@ -49,7 +50,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace locshade;
-using Clock = std::chrono::steady_clock;
 using nlohmann::json;
 
 // Issue 14: a frame within 1.5x of what lavapipe needs to draw the same
@@ -84,10 +84,6 @@ double cpuMs() {
   timespec t{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
   return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
-}
-
-double msSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
 // ---- the benchmark scene: a mesh with a two-joint bend, as a .glb ----------
@@ -271,10 +267,9 @@ FrameStats measureFrames(gpu::Context& context, const BenchCase& c, const Option
   settings.render.height = o.height;
   settings.render.skinInVertexStage = skinInVertexStage;
   session::Session edits(context, scene, log, settings);
-  for (const edit::Stroke& stroke : log.strokes) edits.apply(stroke);
+  edits.applyLog(log, c.log.string());
   const session::Shot& shot = edits.shot();
-  render::Renderer& renderer = edits.renderer();
-  session::Editor& editor = edits.editor();
+  const render::Renderer& renderer = edits.renderer();
 
   bench::BareRaster bare(context, o.width, o.height);
   std::vector<std::uint8_t> barePixels;
@@ -306,21 +301,17 @@ FrameStats measureFrames(gpu::Context& context, const BenchCase& c, const Option
       bareFrame = drawBare(state);
       bareCpuMs = cpuMs() - cpu0;
     };
-    if (i % 2 == 0) {
-      const scene::Pose pose = shot.poseAt(f);
-      timeBare(shot.frameState(f, pose));
-    }
+    if (i % 2 == 0) timeBare(shot.frame(f).state());
     const double cpuStart = cpuMs();
     const auto start = Clock::now();
-    const scene::Pose pose = shot.poseAt(f);
-    render::FrameState state = shot.frameState(f, pose);
+    const session::PosedFrame frame = shot.frame(f);
     double blendMs = 0.0;
-    state.offsets = editor.offsetsAt(f, &blendMs);
     render::FrameTimings t;
-    const render::FrameImage image = renderer.render(state, &t);
+    const render::FrameImage image =
+        edits.render(frame, session::View::Toon, nullptr, &t, &blendMs);
     const double ms = msSince(start);
     const double frameCpuMs = cpuMs() - cpuStart;
-    if (i % 2 == 1) timeBare(state);
+    if (i % 2 == 1) timeBare(frame.state());
     if (i < warmup) continue;
     deform.push_back(t.deformMs);
     blend.push_back(blendMs);

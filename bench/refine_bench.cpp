@@ -24,6 +24,7 @@
 #include <CLI/CLI.hpp>
 
 #include "bench_meshes.h"
+#include "clock.h"
 #include "edit/constraints.h"
 #include "edit/footprint.h"
 #include "edit/rbf.h"
@@ -34,11 +35,7 @@
 #include "session/settings.h"
 
 using namespace locshade;
-using Clock = std::chrono::steady_clock;
 
-static double msSince(Clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-}
 static double threadMs() {
   timespec ts;
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);

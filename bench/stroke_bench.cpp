@@ -27,6 +27,7 @@
 #include "bench_eval.h"
 #include "bench_meshes.h"
 #include "bench_plot.h"
+#include "clock.h"
 #include "edit/stroke_log.h"
 #include "error.h"
 #include "scene/load.h"
@@ -34,12 +35,7 @@
 namespace locshade::bench {
 namespace {
 
-using Clock = std::chrono::steady_clock;
 namespace fs = std::filesystem;
-
-double msSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 struct Settings {
   std::size_t reps = 15;

@@ -79,4 +79,10 @@ std::string chooseFrom(std::string_view option, const std::string& value,
               (close.empty() ? "" : " (did you mean " + close + "?)"));
 }
 
+std::optional<render::UpAxis> parseUpAxis(const std::string& text) {
+  const std::string axis = chooseFrom("--up", text, {"auto", "y", "z"});
+  if (axis == "auto") return std::nullopt;
+  return axis == "z" ? render::UpAxis::Z : render::UpAxis::Y;
+}
+
 }  // namespace locshade::cli

@@ -4,8 +4,11 @@
 // did-you-mean), and parsers for option values.
 #include <CLI/CLI.hpp>
 
+#include "render/view.h"
+
 #include <cstdint>
 #include <initializer_list>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -34,6 +37,10 @@ void parseSize(const std::string& text, std::uint32_t& width, std::uint32_t& hei
 // the option, the allowed values and the closest one.
 std::string chooseFrom(std::string_view option, const std::string& value,
                        std::initializer_list<std::string_view> allowed);
+
+// --up's value: "auto" (nullopt: detected from the scene) or "y" / "z"
+// (throws locshade::Error naming --up otherwise).
+std::optional<render::UpAxis> parseUpAxis(const std::string& text);
 
 // Runs a command body, turning locshade::Error and other exceptions into
 // printed errors and exit codes.

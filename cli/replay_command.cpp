@@ -38,14 +38,6 @@ const char* kExamples = R"(Examples (from a clone of the repository):
 Outputs: DIR/frame.NNNN.png (or .exr) per frame, DIR/report.json.
 Exit codes: 0 success, 2 invalid input or usage (or a warning with --strict), 1 other failure.)";
 
-replay::View viewOf(const std::string& name) {
-  if (name == "offset") return replay::View::Offset;
-  if (name == "contours") return replay::View::Contours;
-  if (name == "before-after") return replay::View::BeforeAfter;
-  if (name == "classes") return replay::View::Classes;
-  return replay::View::Toon;
-}
-
 // "transparent", "#rrggbb", "#rrggbbaa" or "r,g,b" (sRGB in [0, 1]).
 glm::vec4 parseBackground(const std::string& text) {
   if (text == "transparent") return glm::vec4(0.0f);
@@ -201,11 +193,10 @@ int runReplayCommand(int argc, char** argv) {
     options.format = chooseFrom("--format", format, {"png", "exr"}) == "exr"
                          ? replay::ImageFormat::Exr
                          : replay::ImageFormat::Png;
-    options.view = viewOf(
+    options.view = *session::findView(
         chooseFrom("--view", view, {"toon", "offset", "contours", "before-after", "classes"}));
     options.background = parseBackground(background);
-    const std::string axis = chooseFrom("--up", up, {"auto", "y", "z"});
-    if (axis != "auto") options.up = axis == "z" ? render::UpAxis::Z : render::UpAxis::Y;
+    options.up = parseUpAxis(up);
     options.device = device;
     if (!exportPath.empty()) options.exportPath = exportPath;
     if (!bake.empty()) {

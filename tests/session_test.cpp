@@ -39,8 +39,7 @@ struct StoreState {
   std::vector<std::vector<std::vector<float>>> buffers;  // [instance][keyframe], empty: unedited
 };
 
-StoreState stateOf(const Editor& editor) {
-  const OffsetStore& store = editor.offsets();
+StoreState stateOf(const OffsetStore& store) {
   StoreState s{store.keyframes(), store.columns().keys(), {}};
   for (std::size_t i = 0; i < store.instanceCount(); ++i) {
     s.buffers.emplace_back();
@@ -142,7 +141,7 @@ StoreState stateAfter(gpu::Context& context, const scene::Scene& scene, const Sh
                       std::size_t n) {
   Session s(context, scene, shot.log, smallFrames());
   for (std::size_t i = 0; i < n; ++i) s.apply(shot.log.strokes[i]);
-  return stateOf(s.editor());
+  return stateOf(s.offsets());
 }
 
 class SessionTest : public testing::GpuTest {};
@@ -154,16 +153,16 @@ TEST_F(SessionTest, StrokesWithFramesBetweenMatchTheBatchBitForBit) {
     const scene::Scene scene = scene::load(testing::asset(shot.asset));
     const StoreState batch = stateAfter(context(), scene, shot, shot.log.strokes.size());
     Session live(context(), scene, shot.log, smallFrames());
-    render::CameraState orbit = live.shot().frameState(0, live.shot().poseAt(0)).camera;
+    render::CameraState orbit = live.shot().frame(0).state().camera;
     orbit.eye = orbit.target + 1.3 * (orbit.eye - orbit.target) + glm::dvec3(0.5, 0.2, 0.0);
     for (const edit::Stroke& stroke : shot.log.strokes) {
       const int other = (stroke.frame + 7) % std::max(live.shot().frameCount, 2);
       live.render(other);
-      live.render(stroke.frame, render::ViewMode::Toon, &orbit);
+      live.render(stroke.frame, View::Toon, &orbit);
       live.apply(stroke);
-      live.render(other + 1, render::ViewMode::Offset);
+      live.render(other + 1, View::Offset);
     }
-    EXPECT_TRUE(sameState(stateOf(live.editor()), batch)) << shot.name;
+    EXPECT_TRUE(sameState(stateOf(live.offsets()), batch)) << shot.name;
   }
 }
 
@@ -176,10 +175,10 @@ TEST_F(SessionTest, UndoMatchesAFreshSessionAndRedoReturns) {
     const std::size_t n = shot.log.strokes.size();
     const scene::Scene scene = scene::load(testing::asset(shot.asset));
     Session s(context(), scene, shot.log, smallFrames());
-    std::vector<StoreState> after{stateOf(s.editor())};  // after[m]: the first m strokes
+    std::vector<StoreState> after{stateOf(s.offsets())};  // after[m]: the first m strokes
     for (const edit::Stroke& stroke : shot.log.strokes) {
       s.apply(stroke);
-      after.push_back(stateOf(s.editor()));
+      after.push_back(stateOf(s.offsets()));
     }
     if (shot.name == "mixed") {  // the same from fresh sessions, which never saw a later stroke
       for (std::size_t m = 0; m < n; ++m)
@@ -189,14 +188,14 @@ TEST_F(SessionTest, UndoMatchesAFreshSessionAndRedoReturns) {
       ASSERT_TRUE(s.canUndo());
       s.undo();
       EXPECT_EQ(s.strokeCount(), n - k);
-      EXPECT_TRUE(sameState(stateOf(s.editor()), after[n - k])) << shot.name << " undo " << k;
+      EXPECT_TRUE(sameState(stateOf(s.offsets()), after[n - k])) << shot.name << " undo " << k;
       s.render(0);  // frames between undos change nothing either
     }
     EXPECT_FALSE(s.canUndo());
     EXPECT_THROW(s.undo(), Error);
     for (std::size_t k = 1; k <= n; ++k) {
       s.redo();
-      EXPECT_TRUE(sameState(stateOf(s.editor()), after[k])) << shot.name << " redo " << k;
+      EXPECT_TRUE(sameState(stateOf(s.offsets()), after[k])) << shot.name << " redo " << k;
     }
     EXPECT_FALSE(s.canRedo());
     EXPECT_THROW(s.redo(), Error);
@@ -205,10 +204,10 @@ TEST_F(SessionTest, UndoMatchesAFreshSessionAndRedoReturns) {
       s.undo();
       s.undo();
       s.redo();
-      EXPECT_TRUE(sameState(stateOf(s.editor()), after[n - 1])) << shot.name;
+      EXPECT_TRUE(sameState(stateOf(s.offsets()), after[n - 1])) << shot.name;
       s.apply(shot.log.strokes[n - 1]);
       EXPECT_FALSE(s.canRedo());
-      EXPECT_TRUE(sameState(stateOf(s.editor()), after[n])) << shot.name;
+      EXPECT_TRUE(sameState(stateOf(s.offsets()), after[n])) << shot.name;
     }
     EXPECT_GT(s.undoBytes(), 0u);
   }
@@ -222,7 +221,7 @@ TEST_F(SessionTest, RefusedStrokesChangeNothing) {
   Session s(context(), lee, mixed, smallFrames());
   s.apply(mixed.strokes[0]);  // keyframe 0, column (0, diffuse)
   s.apply(mixed.strokes[1]);  // keyframe 10, column (1, specular)
-  const StoreState before = stateOf(s.editor());
+  const StoreState before = stateOf(s.offsets());
   const auto parse = [](const std::string& stroke) {
     return edit::parseStrokeLog(
                std::string(R"({"locshade":1,"units":"diagonal","strokes":[)") + stroke + "]}",
@@ -271,11 +270,11 @@ TEST_F(SessionTest, RefusedStrokesChangeNothing) {
           << r.what << ": " << e.what();
     }
     EXPECT_EQ(s.strokeCount(), 2u) << r.what;
-    EXPECT_TRUE(sameState(stateOf(s.editor()), before)) << r.what;
+    EXPECT_TRUE(sameState(stateOf(s.offsets()), before)) << r.what;
   }
   // and the session goes on as if nothing happened
   s.apply(mixed.strokes[2]);
-  EXPECT_TRUE(sameState(stateOf(s.editor()), stateAfter(context(), lee, {"", "", mixed}, 3)));
+  EXPECT_TRUE(sameState(stateOf(s.offsets()), stateAfter(context(), lee, {"", "", mixed}, 3)));
 }
 
 // A stroke that first uses a (light, channel) pair, an instance or a keyframe
@@ -306,7 +305,7 @@ TEST_F(SessionTest, GrowingColumnsInstancesAndKeyframesMatchTheBatchReplay) {
       live.render(stroke.frame + 3);
       live.apply(stroke);
     }
-    const StoreState state = stateOf(live.editor());
+    const StoreState state = stateOf(live.offsets());
     EXPECT_EQ(state.keyframes, imported->keyframes);
     EXPECT_EQ(state.columns, imported->columns);
     ASSERT_EQ(state.buffers.size(), imported->offsets.size());
@@ -319,10 +318,10 @@ TEST_F(SessionTest, GrowingColumnsInstancesAndKeyframesMatchTheBatchReplay) {
   const edit::StrokeLog log = edit::parseStrokeLog(kTwoInstanceLog, "log.json");
   Session s(context(), box, log, smallFrames());
   for (const edit::Stroke& stroke : log.strokes) s.apply(stroke);
-  EXPECT_EQ(s.editor().keyframes(), (std::vector<int>{0, 15, 30}));
-  EXPECT_EQ(s.editor().columns().size(), 2u);
-  EXPECT_TRUE(s.editor().offsets().edited(0));
-  EXPECT_TRUE(s.editor().offsets().edited(1));
+  EXPECT_EQ(s.keyframes(), (std::vector<int>{0, 15, 30}));
+  EXPECT_EQ(s.offsets().columns().size(), 2u);
+  EXPECT_TRUE(s.offsets().edited(0));
+  EXPECT_TRUE(s.offsets().edited(1));
 }
 
 // Adding a column re-lays out every keyframe buffer with the old columns bit
@@ -330,13 +329,13 @@ TEST_F(SessionTest, GrowingColumnsInstancesAndKeyframesMatchTheBatchReplay) {
 TEST_F(SessionTest, ColumnRelayoutKeepsEveryValue) {
   const scene::Scene lee = scene::load(testing::asset("LeePerrySmith/LeePerrySmith.glb"));
   const edit::StrokeLog mixed = edit::parseStrokeLog(kMixedLog, "mixed.json");
-  Session s(context(), lee, mixed, smallFrames());
-  for (std::size_t i = 0; i < 4; ++i) s.apply(mixed.strokes[i]);
-  OffsetStore& store = s.editor().offsets();
+  testing::EditorRig rig(context(), lee, mixed);
+  for (std::size_t i = 0; i < 4; ++i) rig.apply(i);
+  OffsetStore& store = rig.editor.offsets();
   ASSERT_EQ(store.columns().size(), 2u);
-  const StoreState before = stateOf(s.editor());
+  const StoreState before = stateOf(store);
   store.addColumn({1, edit::Channel::Diffuse});
-  const StoreState grown = stateOf(s.editor());
+  const StoreState grown = stateOf(store);
   ASSERT_EQ(grown.columns.size(), 3u);
   const std::size_t vertices = store.vertexCount(0);
   for (std::size_t k = 0; k < before.buffers[0].size(); ++k)
@@ -349,7 +348,7 @@ TEST_F(SessionTest, ColumnRelayoutKeepsEveryValue) {
       ASSERT_EQ(grown.buffers[0][k][v * 3 + 2], 0.0f) << "keyframe " << k << " vertex " << v;
     }
   store.removeLastColumn();
-  EXPECT_TRUE(sameState(stateOf(s.editor()), before));
+  EXPECT_TRUE(sameState(stateOf(store), before));
 }
 
 // A stroke on the frame already posed reuses the pose and its BVH; once the
@@ -381,7 +380,7 @@ TEST_F(SessionTest, StrokesReuseTheirFramesPoseAndBvhWhileCurrent) {
     EXPECT_FALSE(r.bvhBuilt);
   }
   // posing frame 24 for a pick does rewrite them: the next stroke at 0 poses again
-  ASSERT_TRUE(s.editor().resolver().pick(24, {0.5, 0.45}).has_value());
+  ASSERT_TRUE(s.pick(24, {0.5, 0.45}).has_value());
   const StrokeRecord c = s.apply(again);
   EXPECT_TRUE(c.posed);
   EXPECT_FALSE(c.bvhBuilt);  // the BVH of frame 0 is kept across the re-pose
@@ -389,7 +388,7 @@ TEST_F(SessionTest, StrokesReuseTheirFramesPoseAndBvhWhileCurrent) {
   // and every stroke computed exactly what it would have with nothing between
   Session plain(context(), man, shot.log, smallFrames());
   for (int i = 0; i < 5; ++i) plain.apply(i == 0 ? first : again);
-  EXPECT_TRUE(sameState(stateOf(s.editor()), stateOf(plain.editor())));
+  EXPECT_TRUE(sameState(stateOf(s.offsets()), stateOf(plain.offsets())));
 }
 
 // The log a session writes parses back to the log it holds, and replays with

@@ -87,13 +87,12 @@ int main(int argc, char** argv) {
   return cli::guarded([&] {
     paint::PainterSettings settings;
     settings.scenePath = scenePath;
-    if (frames > 0) settings.frames = frames;
+    if (frames > 0) settings.session.timeline = frames;
     // locshade-replay's default background, so a saved log replays to the
     // page's frames byte for byte.
     settings.session.render.background = replay::kDefaultBackground;
     cli::parseSize(size, settings.session.render.width, settings.session.render.height);
-    const std::string axis = cli::chooseFrom("--up", up, {"auto", "y", "z"});
-    if (axis != "auto") settings.session.up = axis == "z" ? render::UpAxis::Z : render::UpAxis::Y;
+    settings.session.up = cli::parseUpAxis(up);
     const std::string mode =
         cli::chooseFrom("--validation", validation, {"off", "core", "sync", "gpuav"});
     gpu::ContextOptions contextOptions;

@@ -1,180 +1,68 @@
 #include "paint/protocol.h"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
-#include <chrono>
 #include <climits>
-#include <cmath>
-#include <numbers>
-#include <set>
 
+#include "clock.h"
 #include "error.h"
 #include "io/atomic_file.h"
-#include "render/view.h"
+#include "paint/fields.h"
 #include "replay/report.h"
-#include "scene/pose.h"
 #include "shaders/layout.h"
 
 namespace locshade::paint {
 
-using nlohmann::json;
-using nlohmann::ordered_json;
+// The frame a request asks for: its own fields for "render", else its "render".
+struct Painter::RenderSpec {
+  int frame = 0;
+  session::View view = session::View::Toon;
+  std::optional<render::CameraState> camera;
+};
 
 // The parsed message: its type, id and the whole object.
 struct Painter::Request {
   std::string type;
   json id;  // null when absent
   json body;
+  std::optional<RenderSpec> render;  // the frame the request asks to see after it
 };
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 // Deeper JSON than this is refused while parsing (no message needs more than
 // 4 levels; the cap keeps recursion in nlohmann's dump and destructor bounded).
 constexpr int kMaxDepth = 32;
-// Points of the brush circle sent with a pick.
-constexpr int kOutlinePoints = 32;
 
 struct TooDeep {};
-
-[[noreturn]] void refuse(const std::string& path, const std::string& message) {
-  throw Error(path + ": " + message);
-}
-
-std::string describe(const json& v) {
-  std::string text = v.dump();
-  return text.size() > 60 ? text.substr(0, 57) + "..." : text;
-}
-
-// Refuses members not in `known` ("paint.colour: unknown field; known: ...").
-void onlyFields(const json& object, const std::string& path, std::set<std::string> known) {
-  known.insert("type");
-  known.insert("id");
-  for (const auto& [key, value] : object.items()) {
-    if (known.count(key)) continue;
-    std::string list;
-    for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
-    refuse(path.empty() ? key : path + "." + key,
-           "unknown field (this message takes: " + list + ")");
-  }
-}
-
-double finiteNumber(const json& v, const std::string& path) {
-  if (!v.is_number()) refuse(path, "must be a number, got " + describe(v));
-  const double d = v.get<double>();
-  if (!std::isfinite(d)) refuse(path, "must be finite");
-  return d;
-}
-
-int intIn(const json& v, const std::string& path, int lo, int hi) {
-  if (!v.is_number_integer()) refuse(path, "must be an integer, got " + describe(v));
-  const auto i = v.get<std::int64_t>();
-  if (i < lo || i > hi)
-    refuse(path, "must be in " + std::to_string(lo) + " .. " + std::to_string(hi) + ", got " +
-                     std::to_string(i));
-  return static_cast<int>(i);
-}
-
-template <int N>
-glm::vec<N, double> vec(const json& v, const std::string& path) {
-  if (!v.is_array() || v.size() != N)
-    refuse(path, "must be an array of " + std::to_string(N) + " numbers, got " + describe(v));
-  glm::vec<N, double> out;
-  for (int i = 0; i < N; ++i)
-    out[i] = finiteNumber(v[static_cast<std::size_t>(i)], path + "[" + std::to_string(i) + "]");
-  return out;
-}
-
-std::optional<render::CameraState> readCamera(const json* v, const std::string& path) {
-  if (!v || v->is_null()) return std::nullopt;
-  if (!v->is_object()) refuse(path, "must be a camera object or null, got " + describe(*v));
-  for (const auto& [key, value] : v->items())
-    if (key != "eye" && key != "target" && key != "up" && key != "yfov")
-      refuse(path + "." + key, "unknown field (a camera has eye, target, up, yfov)");
-  for (const char* key : {"eye", "target", "up", "yfov"})
-    if (!v->contains(key)) refuse(path + "." + key, "is required");
-  render::CameraState c;
-  c.eye = vec<3>(v->at("eye"), path + ".eye");
-  c.target = vec<3>(v->at("target"), path + ".target");
-  c.up = vec<3>(v->at("up"), path + ".up");
-  c.yfov = finiteNumber(v->at("yfov"), path + ".yfov");
-  const glm::dvec3 forward = c.target - c.eye;
-  if (glm::length(forward) <= 0.0) refuse(path + ".target", "must differ from eye");
-  if (glm::length(glm::cross(forward, c.up)) <= 1e-12 * glm::length(forward) * glm::length(c.up))
-    refuse(path + ".up", "must be non-zero and not along the view direction");
-  if (!(c.yfov > 0.0 && c.yfov < std::numbers::pi))
-    refuse(path + ".yfov", "must be in (0, pi) radians, got " + describe(v->at("yfov")));
-  return c;
-}
-
-ordered_json cameraJson(const render::CameraState& c) {
-  return {{"eye", {c.eye.x, c.eye.y, c.eye.z}},
-          {"target", {c.target.x, c.target.y, c.target.z}},
-          {"up", {c.up.x, c.up.y, c.up.z}},
-          {"yfov", c.yfov}};
-}
-
-using replay::View;
-
-// The CLI's --view modes (replay::View, named by replay::describeView), less
-// "classes" (a debugging view).
-View readView(const json* v, const std::string& path) {
-  if (!v) return View::Toon;
-  if (v->is_string())
-    for (View view : {View::Toon, View::Offset, View::Contours, View::BeforeAfter})
-      if (v->get<std::string>() == replay::describeView(view)) return view;
-  refuse(path,
-         "must be \"toon\", \"offset\", \"contours\" or \"before-after\", got " + describe(*v));
-}
-
-const json* member(const json& object, const char* key) {
-  const auto it = object.find(key);
-  return it == object.end() ? nullptr : &*it;
-}
-
-const json& required(const json& object, const std::string& path, const char* key) {
-  const json* v = member(object, key);
-  if (!v) refuse(path + "." + key, "is required");
-  return *v;
-}
-
-// Two images of one height side by side (before-after: unedited left).
-render::FrameImage sideBySide(const render::FrameImage& left, const render::FrameImage& right) {
-  render::FrameImage out;
-  out.width = left.width + right.width;
-  out.height = left.height;
-  out.pixels.resize(std::size_t{out.width} * out.height * 4);
-  const std::size_t l = std::size_t{left.width} * 4, r = std::size_t{right.width} * 4;
-  for (std::uint32_t y = 0; y < out.height; ++y) {
-    std::copy_n(left.pixels.data() + y * l, l, out.pixels.data() + y * (l + r));
-    std::copy_n(right.pixels.data() + y * r, r, out.pixels.data() + y * (l + r) + l);
-  }
-  return out;
-}
-
-double msSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
-// Puts `key` into a track of keys ordered by frame, replacing the key at its frame.
-template <typename Key>
-void setKey(std::vector<Key>& keys, Key key) {
-  auto at =
-      std::find_if(keys.begin(), keys.end(), [&](const Key& k) { return k.frame >= key.frame; });
-  if (at != keys.end() && at->frame == key.frame)
-    *at = key;
-  else
-    keys.insert(at, key);
-}
 
 std::string text(const ordered_json& j) {
   return j.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
+ordered_json vec3(const glm::dvec3& v) {
+  return {v.x, v.y, v.z};
+}
+
+ordered_json nameOrNull(const std::string& name) {
+  return name.empty() ? ordered_json(nullptr) : ordered_json(name);
+}
+
 }  // namespace
+
+// The replies of one request, each text reply carrying the request's id.
+class Painter::Replies {
+ public:
+  explicit Replies(const Request& request) : request_(request) {}
+  void text(ordered_json j) {
+    if (!request_.id.is_null()) j["id"] = request_.id;
+    out.push_back({false, paint::text(j)});
+  }
+  void binary(std::string data) { out.push_back({true, std::move(data)}); }
+  std::vector<Outgoing> out;
+
+ private:
+  const Request& request_;
+};
 
 std::string errorReply(std::string_view request, std::string_view message) {
   ordered_json j = {{"type", "error"},
@@ -183,20 +71,29 @@ std::string errorReply(std::string_view request, std::string_view message) {
   return text(j);
 }
 
+const std::vector<Painter::Handler>& Painter::handlers() {
+  static const std::vector<Handler> table = {
+      {"hello", {}, &Painter::onHello},
+      {"render", {"frame", "view", "camera"}, &Painter::onRender},
+      {"pick", {"frame", "uv", "camera", "radius"}, &Painter::onPick},
+      {"paint", {"frame", "camera", "points", "stroke", "render"}, &Painter::onPaint},
+      {"apply", {"stroke", "render"}, &Painter::onApply},
+      {"undo", {"render"}, &Painter::onUndo},
+      {"redo", {"render"}, &Painter::onRedo},
+      {"set-camera", {"camera", "render"}, &Painter::onSetCamera},
+      {"set-light", {"light", "frame", "direction", "render"}, &Painter::onSetLight},
+      {"set-expression", {"expression", "frame", "weight", "render"}, &Painter::onSetExpression},
+      {"save", {}, &Painter::onSave},
+      {"export", {}, &Painter::onExport},
+  };
+  return table;
+}
+
 Painter::Painter(gpu::Context& context, const scene::Scene& scene, const edit::StrokeLog& log,
                  PainterSettings settings)
-    : context_(context), scene_(scene), settings_(std::move(settings)), header_(log) {
-  header_.strokes.clear();
-  session_ = std::make_unique<session::Session>(context_, scene_, header_, settings_.session);
-  const std::string name = settings_.logPath ? settings_.logPath->string() : "the log";
-  for (const edit::Stroke& stroke : log.strokes) {
-    try {
-      session_->apply(stroke);
-    } catch (const Error& e) {
-      throw Error(name + ": " + e.what(), e.kind());
-    }
-  }
-  extendTimeline();
+    : context_(context), scene_(scene), settings_(std::move(settings)) {
+  session_ = std::make_unique<session::Session>(context_, scene_, log, settings_.session);
+  session_->applyLog(log, settings_.logPath ? settings_.logPath->string() : "the log");
   // A log read from disk is what is applied now.
   if (settings_.logPath && std::filesystem::exists(*settings_.logPath))
     savedLog_ = session_->logJson();
@@ -204,14 +101,6 @@ Painter::Painter(gpu::Context& context, const scene::Scene& scene, const edit::S
 }
 
 Painter::~Painter() = default;
-
-void Painter::extendTimeline() {
-  const session::Shot& shot = session_->shot();
-  frames_ =
-      settings_.frames.value_or(shot.animation >= 0 ? shot.frameCount : kStaticTimelineFrames);
-  for (const edit::Stroke& stroke : session_->log().strokes)
-    frames_ = std::max(frames_, stroke.frame + 1);
-}
 
 void Painter::countValidationMessages() {
   const std::vector<std::string> messages = context_.validationMessages();
@@ -252,7 +141,7 @@ std::vector<Outgoing> Painter::handle(std::string_view message) {
     out = dispatch(request);
   } catch (const std::exception& e) {
     // A request either completes or changes nothing (every session call
-    // below is transactional), so the error is the whole reply.
+    // is transactional), so the error is the whole reply.
     ordered_json j = {
         {"type", "error"},
         {"request", request.type.empty() ? ordered_json(nullptr) : ordered_json(request.type)},
@@ -264,297 +153,27 @@ std::vector<Outgoing> Painter::handle(std::string_view message) {
   return out;
 }
 
-std::vector<Outgoing> Painter::dispatch(const Request& r) {
-  const json& b = r.body;
-  const std::string& t = r.type;
-  std::vector<Outgoing> out;
-  const auto reply = [&](ordered_json j) {
-    if (!r.id.is_null()) j["id"] = r.id;
-    out.push_back({false, text(j)});
-  };
-  const auto state = [&] { reply(stateJson()); };
-  session::Session& s = *session_;
+std::vector<Outgoing> Painter::dispatch(Request& r) {
   // Every field is read before anything changes: a bad "render" refuses the
   // whole request.
-  const std::optional<RenderSpec> render = readRender(r);
-
-  if (t == "hello") {
-    onlyFields(b, t, {});
-    state();
-  } else if (t == "render") {
-    onlyFields(b, t, {"frame", "view", "camera"});
-    renderInto(r, render, out);
-  } else if (t == "pick") {
-    onlyFields(b, t, {"frame", "uv", "camera", "radius"});
-    const int frame = intIn(required(b, t, "frame"), t + ".frame", 0, frames_ - 1);
-    const glm::dvec2 uv = vec<2>(required(b, t, "uv"), t + ".uv");
-    const auto camera = readCamera(member(b, "camera"), t + ".camera");
-    std::optional<double> radius;
-    if (const json* v = member(b, "radius")) {
-      radius = finiteNumber(*v, t + ".radius");
-      if (*radius <= 0.0) refuse(t + ".radius", "must be > 0, got " + describe(*v));
-    }
-    session::SurfaceResolver& resolver = s.editor().resolver();
-    const auto hit = resolver.pick(frame, uv, camera ? &*camera : nullptr);
-    ordered_json j = {{"type", "pick"}, {"hit", bool(hit)}};
-    if (hit) {
-      const std::string target = resolver.targetName(hit->instance);
-      j["target"] = target.empty() ? ordered_json(nullptr) : ordered_json(target);
-      j["triangle"] = hit->triangle;
-      j["barycentric"] = {hit->barycentric.x, hit->barycentric.y, hit->barycentric.z};
-      j["position"] = {hit->position.x, hit->position.y, hit->position.z};
-      if (radius) {
-        // The brush circle on the hit triangle's plane, projected as the
-        // raster pass projects (render/view.h), so it lies on the surface.
-        const auto& indices = scene_.primitive(scene_.instances[hit->instance]).indices;
-        const edit::PositionField pos = resolver.positions(hit->instance);
-        const glm::dvec3 a = pos.at(indices[3 * hit->triangle]);
-        const glm::dvec3 bb = pos.at(indices[3 * hit->triangle + 1]);
-        const glm::dvec3 c = pos.at(indices[3 * hit->triangle + 2]);
-        glm::dvec3 n = glm::cross(bb - a, c - a);
-        n = glm::length(n) > 0.0 ? glm::normalize(n) : glm::dvec3(0.0, 0.0, 1.0);
-        const glm::dvec3 helper = std::abs(n.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
-        const glm::dvec3 t1 = glm::normalize(glm::cross(n, helper));
-        const glm::dvec3 t2 = glm::cross(n, t1);
-        const render::CameraState cam =
-            camera ? *camera : s.shot().frameState(frame, s.shot().poseAt(frame)).camera;
-        const glm::dmat4 viewProj =
-            render::projectionMatrix(cam, s.shot().aspect, s.shot().bounds0) *
-            render::viewMatrix(cam);
-        const double r0 = *radius * s.shot().lengthUnit;
-        ordered_json outline = ordered_json::array();
-        for (int i = 0; i < kOutlinePoints; ++i) {
-          const double angle = 2.0 * std::numbers::pi * i / kOutlinePoints;
-          const glm::dvec3 p = hit->position + r0 * (std::cos(angle) * t1 + std::sin(angle) * t2);
-          const glm::dvec4 clip = viewProj * glm::dvec4(p, 1.0);
-          if (clip.w <= 0.0) continue;  // behind the eye
-          outline.push_back({0.5 * (clip.x / clip.w + 1.0), 0.5 * (clip.y / clip.w + 1.0)});
-        }
-        j["outline"] = std::move(outline);
-      }
-    }
-    reply(std::move(j));
-  } else if (t == "paint" || t == "apply") {
-    std::string strokeText;
-    if (t == "paint") {
-      onlyFields(b, t, {"frame", "camera", "points", "stroke", "render"});
-      const int frame = intIn(required(b, t, "frame"), t + ".frame", 0, frames_ - 1);
-      const auto camera = readCamera(member(b, "camera"), t + ".camera");
-      const json& points = required(b, t, "points");
-      if (!points.is_array() || points.empty() || points.size() > edit::kMaxSamplesPerStroke)
-        refuse(t + ".points", "must be an array of 1 .. " +
-                                  std::to_string(edit::kMaxSamplesPerStroke) + " [u, v] points");
-      json stroke = required(b, t, "stroke");
-      if (!stroke.is_object()) refuse(t + ".stroke", "must be an object, got " + describe(stroke));
-      for (const char* key : {"frame", "target", "samples"})
-        if (stroke.contains(key))
-          refuse(t + ".stroke." + key, "is set by the server (from paint.frame and paint.points)");
-      // Each point's ray from the page's camera; the samples are the
-      // surface points on the primitive the first landing point hits.
-      session::SurfaceResolver& resolver = s.editor().resolver();
-      std::vector<glm::dvec2> uvs;
-      for (std::size_t i = 0; i < points.size(); ++i)
-        uvs.push_back(vec<2>(points[i], t + ".points[" + std::to_string(i) + "]"));
-      json samples = json::array();
-      std::optional<std::size_t> instance;
-      for (const glm::dvec2& uv : uvs) {
-        const auto hit = resolver.pick(frame, uv, camera ? &*camera : nullptr);
-        if (!hit || (instance && hit->instance != *instance)) continue;
-        instance = hit->instance;
-        samples.push_back(
-            {{"triangle", hit->triangle},
-             {"barycentric", {hit->barycentric.x, hit->barycentric.y, hit->barycentric.z}}});
-      }
-      if (!instance)
-        refuse(t + ".points", "none of the " + std::to_string(uvs.size()) +
-                                  " points lands on a surface at frame " + std::to_string(frame) +
-                                  " in this view; nothing changed");
-      const std::string target = resolver.targetName(*instance);
-      if (target.empty() && scene_.instances.size() > 1)
-        refuse(t + ".points",
-               "the painted surface has no name that selects it (a node or mesh name used "
-               "once), so a log cannot name its target; nothing changed");
-      stroke["frame"] = frame;
-      if (!target.empty()) stroke["target"] = target;
-      stroke["samples"] = std::move(samples);
-      strokeText = stroke.dump();
-    } else {
-      onlyFields(b, t, {"stroke", "render"});
-      strokeText = required(b, t, "stroke").dump();
-    }
-    // The same rules as a log's stroke, then the session's own checks.
-    const edit::Stroke stroke = edit::parseStroke(strokeText, s.strokeCount(), "");
-    const session::StrokeRecord record = s.apply(stroke);
-    extendTimeline();
-    edit::StrokeLog one = header_;
-    one.strokes.assign(1, stroke);
-    const json written = json::parse(edit::writeStrokeLog(one));
-    reply({{"type", "applied"},
-           {"record", ordered_json::parse(replay::strokeJson(record).dump())},
-           {"stroke", ordered_json::parse(written.at("strokes").at(0).dump())}});
-    state();
-    renderInto(r, render, out);
-  } else if (t == "undo" || t == "redo") {
-    onlyFields(b, t, {"render"});
-    if (t == "undo" ? !s.canUndo() : !s.canRedo()) throw Error(t + ": there is nothing to " + t);
-    t == "undo" ? s.undo() : s.redo();
-    state();
-    renderInto(r, render, out);
-  } else if (t == "set-camera") {
-    onlyFields(b, t, {"camera", "render"});
-    const auto camera = readCamera(&required(b, t, "camera"), t + ".camera");
-    if (!camera) refuse(t + ".camera", "must be a camera (null is the shot's own)");
-    edit::StrokeLog header = header_;
-    edit::CameraSpec spec;
-    spec.eye = camera->eye;
-    spec.target = camera->target;
-    spec.up = camera->up;
-    spec.yfovDeg = camera->yfov * 180.0 / std::numbers::pi;
-    header.camera = spec;
-    reopen(std::move(header), t);
-    state();
-    renderInto(r, render, out);
-  } else if (t == "set-light") {
-    onlyFields(b, t, {"light", "frame", "direction", "render"});
-    const int shaded = std::min(s.shot().lights, static_cast<int>(gpu::layout::kMaxLights));
-    const int light = intIn(required(b, t, "light"), t + ".light", 0, shaded - 1);
-    const int frame = intIn(required(b, t, "frame"), t + ".frame", 0, frames_ - 1);
-    const glm::dvec3 direction = vec<3>(required(b, t, "direction"), t + ".direction");
-    if (direction == glm::dvec3(0.0)) refuse(t + ".direction", "must be non-zero");
-    edit::StrokeLog header = header_;
-    if (!header.lights) header.lights = logLights(s.shot());
-    if (static_cast<std::size_t>(light) >= header.lights->size())
-      refuse(t + ".light", std::to_string(light) + " is out of range (the log has " +
-                               std::to_string(header.lights->size()) + " light(s))");
-    edit::LightSpec& spec = (*header.lights)[static_cast<std::size_t>(light)];
-    if (spec.type != edit::LightSpec::Type::Directional)
-      refuse(t + ".light",
-             std::to_string(light) + " is a point light; only a directional light has a direction");
-    // The light's direction at `frame` becomes a key of its track (the first
-    // key makes the light that direction at every frame).
-    setKey(spec.keys, edit::LightKey{frame, direction});
-    if (spec.keys.size() == 1) spec.value = direction;
-    reopen(std::move(header), t);
-    state();
-    renderInto(r, render, out);
-  } else if (t == "set-expression") {
-    onlyFields(b, t, {"expression", "frame", "weight", "render"});
-    const json& ref = required(b, t, "expression");
-    edit::ExpressionRef expression;
-    if (ref.is_string() && !ref.get<std::string>().empty())
-      expression = ref.get<std::string>();
-    else if (ref.is_number_integer())
-      expression = intIn(ref, t + ".expression", 0, INT_MAX);
-    else
-      refuse(t + ".expression", "must be a morph target name or index, got " + describe(ref));
-    const int frame = intIn(required(b, t, "frame"), t + ".frame", 0, frames_ - 1);
-    const double weight = finiteNumber(required(b, t, "weight"), t + ".weight");
-    edit::StrokeLog header = header_;
-    auto track =
-        std::find_if(header.expressions.begin(), header.expressions.end(),
-                     [&](const edit::ExpressionTrack& e) { return e.expression == expression; });
-    if (track == header.expressions.end()) {
-      header.expressions.push_back({expression, {}});
-      track = std::prev(header.expressions.end());
-    }
-    setKey(track->keys, edit::WeightKey{frame, weight});
-    reopen(std::move(header), t);
-    state();
-    renderInto(r, render, out);
-  } else if (t == "save") {
-    onlyFields(b, t, {});
-    if (!settings_.logPath)
-      throw Error(
-          "save: locshade-paint was started without --log PATH, so there is nowhere to "
-          "save");
-    const std::string logText = s.logJson();
-    io::writeFileAtomically(*settings_.logPath, logText);
-    savedLog_ = logText;
-    reply({{"type", "saved"},
-           {"path", settings_.logPath->string()},
-           {"strokes", s.strokeCount()},
-           {"bytes", logText.size()}});
-    state();
-  } else if (t == "export") {
-    onlyFields(b, t, {});
-    if (!settings_.exportPath)
-      throw Error(
-          "export: locshade-paint was started without --export PATH, so there is "
-          "nowhere to export");
-    replay::writeEditedScene(*settings_.exportPath, scene_, s.shot(), s.editor().offsets());
-    reply({{"type", "exported"},
-           {"path", settings_.exportPath->string()},
-           {"bytes", std::filesystem::file_size(*settings_.exportPath)}});
-  } else {
+  r.render = readRender(r);
+  const auto& table = handlers();
+  const auto entry =
+      std::find_if(table.begin(), table.end(), [&](const Handler& h) { return h.type == r.type; });
+  if (entry == table.end()) {
+    std::string known;
+    for (const Handler& h : table) known += (known.empty() ? "" : ", ") + h.type;
     refuse("type",
-           "unknown message type " + describe(b.at("type")) +
-               " (known: hello, render, pick, paint, apply, undo, redo, set-camera, set-light, "
-               "set-expression, save, export)");
+           "unknown message type " + describe(r.body.at("type")) + " (known: " + known + ")");
   }
-  return out;
+  onlyFields(r.body, r.type, {entry->fields.begin(), entry->fields.end()});
+  Replies replies(r);
+  (this->*entry->handle)(r, replies);
+  return std::move(replies.out);
 }
 
-// A new session on `header` with the applied strokes applied again; the old
-// one stays until every stroke applied (a refusal keeps it, and the header).
-// The header is read back by the stroke log's own rules first, so a change
-// that a log could not hold (opposite neighbouring light keys, ...) is refused
-// with the log's message.
-void Painter::reopen(edit::StrokeLog header, const std::string& request) {
-  header.strokes.clear();
-  const edit::StrokeLog applied = session_->log();
-  std::unique_ptr<session::Session> next;
-  try {
-    header = edit::parseStrokeLog(edit::writeStrokeLog(header), "");
-    next = std::make_unique<session::Session>(context_, scene_, header, settings_.session);
-    for (const edit::Stroke& stroke : applied.strokes) next->apply(stroke);
-  } catch (const Error& e) {
-    // named by the request, then by the log's field the change would make
-    throw Error(request + ": the log would not hold it (nothing changed): " + e.what(), e.kind());
-  }
-  header_ = std::move(header);
-  session_ = std::move(next);
-  extendTimeline();
-}
-
-// The shot's lights as the log's (for a first set-light on a log without
-// lights): each light as frame 0 shades it. A spot light has no log form.
-std::vector<edit::LightSpec> Painter::logLights(const session::Shot& shot) const {
-  const scene::Pose pose = shot.poseAt(0);
-  const render::FrameState state = shot.frameState(0, pose);
-  const auto cannot = [](const std::string& why) {
-    refuse("set-light", why +
-                            ", which a stroke log's lights cannot describe; give the log its "
-                            "own \"lights\" first");
-  };
-  if (shot.lights > static_cast<int>(state.lights.size()))
-    cannot("the shot has " + std::to_string(shot.lights) + " lights, more than the " +
-           std::to_string(state.lights.size()) + " shaded");
-  // Copied as frame 0 shades them, so they must not move over the shot.
-  for (int frame = 1; frame < frames_; ++frame) {
-    const scene::Pose at = shot.poseAt(frame);
-    const render::FrameState other = shot.frameState(frame, at);
-    for (std::size_t l = 0; l < state.lights.size(); ++l) {
-      const render::LightState &a = state.lights[l], &b = other.lights[l];
-      if (a.direction != b.direction || a.position != b.position || a.color != b.color)
-        cannot("the shot's light " + std::to_string(l) + " moves (it differs at frame " +
-               std::to_string(frame) + " from frame 0)");
-    }
-  }
-  std::vector<edit::LightSpec> lights;
-  for (std::size_t l = 0; l < state.lights.size(); ++l) {
-    const render::LightState& light = state.lights[l];
-    edit::LightSpec spec;
-    if (light.type == render::LightState::Type::Spot)
-      cannot("the shot's light " + std::to_string(l) + " is a spot light (from the scene)");
-    if (light.range > 0.0)
-      cannot("the shot's light " + std::to_string(l) + " has a range (from the scene)");
-    spec.type = light.type == render::LightState::Type::Point ? edit::LightSpec::Type::Point
-                                                              : edit::LightSpec::Type::Directional;
-    spec.value = spec.type == edit::LightSpec::Type::Point ? light.position : light.direction;
-    spec.color = light.color;
-    lights.push_back(spec);
-  }
-  return lights;
+int Painter::frameIn(const json& value, const std::string& path) const {
+  return intIn(value, path, 0, session_->timelineFrames() - 1);
 }
 
 // The frame a request's "render" asks for (or, for "render", the request
@@ -572,132 +191,259 @@ std::optional<Painter::RenderSpec> Painter::readRender(const Request& r) const {
         refuse(path + "." + key, "unknown field (render takes frame, view, camera)");
   }
   RenderSpec out;
-  out.frame = intIn(required(*spec, path, "frame"), path + ".frame", 0, frames_ - 1);
-  out.view = static_cast<int>(readView(member(*spec, "view"), path + ".view"));
+  out.frame = frameIn(required(*spec, path, "frame"), path + ".frame");
+  out.view = readView(member(*spec, "view"), path + ".view");
   out.camera = readCamera(member(*spec, "camera"), path + ".camera");
   return out;
 }
 
-// A "frame" reply and the pixels.
-void Painter::renderInto(const Request& r, const std::optional<RenderSpec>& spec,
-                         std::vector<Outgoing>& out) {
-  if (!spec) return;
-  session::Session& s = *session_;
-  const int frame = spec->frame;
-  const View view = static_cast<View>(spec->view);
-  const std::optional<render::CameraState>& camera = spec->camera;
-  const auto start = Clock::now();
-  const render::CameraState* cam = camera ? &*camera : nullptr;
-  render::FrameImage image;
-  switch (view) {
-    case View::Toon:
-      image = s.render(frame, render::ViewMode::Toon, cam);
-      break;
-    case View::Offset:
-      image = s.render(frame, render::ViewMode::Offset, cam);
-      break;
-    case View::Contours:
-      image = s.render(frame, render::ViewMode::Contours, cam);
-      break;
-    case View::Classes:  // not offered (readView)
-    case View::BeforeAfter:
-      image = sideBySide(s.render(frame, render::ViewMode::Unedited, cam),
-                         s.render(frame, render::ViewMode::Toon, cam));
-      break;
+// ---- the handlers ----
+
+void Painter::onHello(const Request&, Replies& replies) {
+  replies.text(stateJson());
+}
+
+void Painter::onRender(const Request& r, Replies& replies) {
+  renderInto(*r.render, replies);
+}
+
+void Painter::onPick(const Request& r, Replies& replies) {
+  const json& b = r.body;
+  const std::string& t = r.type;
+  const int frame = frameIn(required(b, t, "frame"), t + ".frame");
+  const glm::dvec2 uv = vec<2>(required(b, t, "uv"), t + ".uv");
+  const auto camera = readCamera(member(b, "camera"), t + ".camera");
+  std::optional<double> radius;
+  if (const json* v = member(b, "radius")) {
+    radius = finiteNumber(*v, t + ".radius");
+    if (*radius <= 0.0) refuse(t + ".radius", "must be > 0, got " + describe(*v));
   }
+  const render::CameraState* cam = camera ? &*camera : nullptr;
+  const auto hit = session_->pick(frame, uv, cam);
+  ordered_json j = {{"type", "pick"}, {"hit", bool(hit)}};
+  if (hit) {
+    j["target"] = nameOrNull(session_->targetName(hit->instance));
+    j["triangle"] = hit->triangle;
+    j["barycentric"] = vec3(hit->barycentric);
+    j["position"] = vec3(hit->position);
+    if (radius) {
+      ordered_json outline = ordered_json::array();
+      for (const glm::dvec2& p : session_->brushOutline(frame, *hit, *radius, cam))
+        outline.push_back({p.x, p.y});
+      j["outline"] = std::move(outline);
+    }
+  }
+  replies.text(std::move(j));
+}
+
+void Painter::onPaint(const Request& r, Replies& replies) {
+  const json& b = r.body;
+  const std::string& t = r.type;
+  const int frame = frameIn(required(b, t, "frame"), t + ".frame");
+  const auto camera = readCamera(member(b, "camera"), t + ".camera");
+  const json& points = required(b, t, "points");
+  if (!points.is_array() || points.empty() || points.size() > edit::kMaxSamplesPerStroke)
+    refuse(t + ".points", "must be an array of 1 .. " + std::to_string(edit::kMaxSamplesPerStroke) +
+                              " [u, v] points");
+  json stroke = required(b, t, "stroke");
+  if (!stroke.is_object()) refuse(t + ".stroke", "must be an object, got " + describe(stroke));
+  for (const char* key : {"frame", "target", "samples"})
+    if (stroke.contains(key))
+      refuse(t + ".stroke." + key, "is set by the server (from paint.frame and paint.points)");
+  std::vector<glm::dvec2> uvs;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    uvs.push_back(vec<2>(points[i], t + ".points[" + std::to_string(i) + "]"));
+  const session::ScreenStroke screen =
+      session_->screenStroke(frame, uvs, camera ? &*camera : nullptr, t + ".points");
+  json samples = json::array();
+  for (const session::SurfaceHit& hit : screen.hits)
+    samples.push_back({{"triangle", hit.triangle},
+                       {"barycentric", {hit.barycentric.x, hit.barycentric.y, hit.barycentric.z}}});
+  stroke["frame"] = frame;
+  if (!screen.target.empty()) stroke["target"] = screen.target;
+  stroke["samples"] = std::move(samples);
+  applyStroke(stroke.dump(), r, replies);
+}
+
+void Painter::onApply(const Request& r, Replies& replies) {
+  applyStroke(required(r.body, r.type, "stroke").dump(), r, replies);
+}
+
+// The same rules as a log's stroke, then the session's own checks.
+void Painter::applyStroke(const std::string& strokeText, const Request& r, Replies& replies) {
+  const edit::Stroke stroke = edit::parseStroke(strokeText, session_->strokeCount(), "");
+  const session::StrokeRecord record = session_->apply(stroke);
+  edit::StrokeLog one = session_->header();
+  one.strokes.assign(1, stroke);
+  const json written = json::parse(edit::writeStrokeLog(one));
+  replies.text({{"type", "applied"},
+                {"record", ordered_json::parse(replay::strokeJson(record).dump())},
+                {"stroke", ordered_json::parse(written.at("strokes").at(0).dump())}});
+  changed(r, replies);
+}
+
+void Painter::onUndo(const Request& r, Replies& replies) {
+  if (!session_->canUndo()) throw Error("undo: there is nothing to undo");
+  session_->undo();
+  changed(r, replies);
+}
+
+void Painter::onRedo(const Request& r, Replies& replies) {
+  if (!session_->canRedo()) throw Error("redo: there is nothing to redo");
+  session_->redo();
+  changed(r, replies);
+}
+
+void Painter::onSetCamera(const Request& r, Replies& replies) {
+  const auto camera = readCamera(&required(r.body, r.type, "camera"), r.type + ".camera");
+  if (!camera) refuse(r.type + ".camera", "must be a camera (null is the shot's own)");
+  session_->setCamera(*camera, r.type);
+  changed(r, replies);
+}
+
+void Painter::onSetLight(const Request& r, Replies& replies) {
+  const json& b = r.body;
+  const std::string& t = r.type;
+  const int light = intIn(required(b, t, "light"), t + ".light", INT_MIN, INT_MAX);
+  const int frame = frameIn(required(b, t, "frame"), t + ".frame");
+  const glm::dvec3 direction = vec<3>(required(b, t, "direction"), t + ".direction");
+  session_->setLightKey(light, frame, direction, t);
+  changed(r, replies);
+}
+
+void Painter::onSetExpression(const Request& r, Replies& replies) {
+  const json& b = r.body;
+  const std::string& t = r.type;
+  const json& ref = required(b, t, "expression");
+  edit::ExpressionRef expression;
+  if (ref.is_string() && !ref.get<std::string>().empty())
+    expression = ref.get<std::string>();
+  else if (ref.is_number_integer())
+    expression = intIn(ref, t + ".expression", 0, INT_MAX);
+  else
+    refuse(t + ".expression", "must be a morph target name or index, got " + describe(ref));
+  const int frame = frameIn(required(b, t, "frame"), t + ".frame");
+  const double weight = finiteNumber(required(b, t, "weight"), t + ".weight");
+  session_->setExpressionKey(expression, frame, weight, t);
+  changed(r, replies);
+}
+
+void Painter::onSave(const Request&, Replies& replies) {
+  if (!settings_.logPath)
+    throw Error(
+        "save: locshade-paint was started without --log PATH, so there is nowhere to "
+        "save");
+  const std::string logText = session_->logJson();
+  io::writeFileAtomically(*settings_.logPath, logText);
+  savedLog_ = logText;
+  replies.text({{"type", "saved"},
+                {"path", settings_.logPath->string()},
+                {"strokes", session_->strokeCount()},
+                {"bytes", logText.size()}});
+  replies.text(stateJson());
+}
+
+void Painter::onExport(const Request&, Replies& replies) {
+  if (!settings_.exportPath)
+    throw Error(
+        "export: locshade-paint was started without --export PATH, so there is "
+        "nowhere to export");
+  replay::writeEditedScene(*settings_.exportPath, scene_, session_->shot(), session_->offsets());
+  replies.text({{"type", "exported"},
+                {"path", settings_.exportPath->string()},
+                {"bytes", std::filesystem::file_size(*settings_.exportPath)}});
+}
+
+// ---- replies ----
+
+void Painter::changed(const Request& r, Replies& replies) {
+  replies.text(stateJson());
+  if (r.render) renderInto(*r.render, replies);
+}
+
+// A "frame" reply and the pixels.
+void Painter::renderInto(const RenderSpec& spec, Replies& replies) {
+  const auto start = Clock::now();
+  const session::PosedFrame frame = session_->frame(spec.frame);
+  const render::CameraState* camera = spec.camera ? &*spec.camera : nullptr;
+  const render::FrameImage image = session_->render(frame, spec.view, camera);
   const double ms = msSince(start);
-  const scene::Pose pose = s.shot().poseAt(frame);
-  const render::FrameState state = s.shot().frameState(frame, pose);
   ordered_json j = {{"type", "frame"},
-                    {"frame", frame},
-                    {"view", replay::describeView(view)},
+                    {"frame", spec.frame},
+                    {"view", session::describeView(spec.view)},
                     {"width", image.width},
                     {"height", image.height},
-                    {"camera", cameraJson(camera ? *camera : state.camera)},
+                    {"camera", cameraJson(camera ? *camera : frame.state().camera)},
                     {"ms", {{"render", ms}}}};
   // What the light and expression keys of this frame blend by.
   ordered_json lights = ordered_json::array();
-  for (const render::LightState& light : state.lights)
-    lights.push_back(light.type == render::LightState::Type::Directional
-                         ? ordered_json{light.direction.x, light.direction.y, light.direction.z}
-                         : ordered_json(nullptr));
+  for (const render::LightState& light : frame.state().lights)
+    lights.push_back(light.type == render::LightState::Type::Directional ? vec3(light.direction)
+                                                                         : ordered_json(nullptr));
   j["light_directions"] = std::move(lights);
   ordered_json weights = ordered_json::object();
-  for (const edit::ExpressionTrack& track : header_.expressions)
-    weights[std::holds_alternative<int>(track.expression)
-                ? std::to_string(std::get<int>(track.expression))
-                : std::get<std::string>(track.expression)] = edit::weightAt(track, frame);
+  for (const auto& [expression, weight] : session_->shot().expressionWeights(spec.frame))
+    weights[std::holds_alternative<int>(expression) ? std::to_string(std::get<int>(expression))
+                                                    : std::get<std::string>(expression)] = weight;
   j["expression_weights"] = std::move(weights);
-  if (!r.id.is_null()) j["id"] = r.id;
-  out.push_back({false, text(j)});
-  out.push_back({true, std::string(image.pixels.begin(), image.pixels.end())});
+  replies.text(std::move(j));
+  replies.binary(std::string(image.pixels.begin(), image.pixels.end()));
 }
 
 nlohmann::ordered_json Painter::stateJson() const {
   const session::Session& s = *session_;
   const session::Shot& shot = s.shot();
-  ordered_json targets = ordered_json::array();
-  const session::SurfaceResolver& resolver = s.editor().resolver();
-  for (std::size_t i = 0; i < scene_.instances.size(); ++i) {
-    const std::string name = resolver.targetName(i);
-    if (!name.empty()) targets.push_back(name);
-  }
   ordered_json strokes = ordered_json::array();
   for (const session::StrokeRecord& record : s.records())
     strokes.push_back(ordered_json::parse(replay::strokeJson(record).dump()));
-  const std::string logText = s.logJson();
   ordered_json lightKeys = ordered_json::array();
-  for (const session::LightKeyId& key : s.editor().offsets().lightKeys())
-    lightKeys.push_back({{"light", key.light},
-                         {"direction", {key.direction.x, key.direction.y, key.direction.z}},
-                         {"frame", key.frame}});
+  for (const session::KeyRef& key : s.lightKeys())
+    lightKeys.push_back(
+        {{"light", key.light}, {"direction", vec3(key.direction)}, {"frame", key.frame}});
   ordered_json deltas = ordered_json::array();
-  for (const session::DeltaId& d : s.editor().offsets().deltas()) {
+  for (const session::KeyRef& d : s.deltas()) {
     const scene::Mesh& mesh =
         scene_.meshes[static_cast<std::size_t>(scene_.instances[d.instance].mesh)];
     const auto t = static_cast<std::size_t>(d.target);
-    const std::string target = resolver.targetName(d.instance);
-    deltas.push_back({{"target", target.empty() ? ordered_json(nullptr) : ordered_json(target)},
+    deltas.push_back({{"target", nameOrNull(s.targetName(d.instance))},
                       {"morph_target", d.target},
                       {"name", t < mesh.targetNames.size() ? ordered_json(mesh.targetNames[t])
                                                            : ordered_json(nullptr)}});
   }
-  ordered_json j = {{"type", "state"},
-                    {"scene", settings_.scenePath.filename().string()},
-                    {"frame_count", frames_},
-                    {"animation_frames", shot.animation >= 0 ? shot.frameCount : 0},
-                    {"fps", shot.fps},
-                    {"width", settings_.session.render.width},
-                    {"height", settings_.session.render.height},
-                    {"lights", std::min(shot.lights, int(gpu::layout::kMaxLights))},
-                    {"targets", std::move(targets)},
-                    {"keyframes", s.editor().keyframes()},
-                    {"light_keys", lightKeys},
-                    {"deltas", deltas},
-                    {"expressions", expressionNames()},
-                    {"strokes", std::move(strokes)},
-                    {"can_undo", s.canUndo()},
-                    {"can_redo", s.canRedo()},
-                    {"refine", header_.refine},
-                    {"units", edit::describe(header_.units)},
-                    {"diagonal", shot.bounds0.diagonal()},
-                    {"log", settings_.logPath ? ordered_json(settings_.logPath->string())
-                                              : ordered_json(nullptr)},
-                    {"export", settings_.exportPath ? ordered_json(settings_.exportPath->string())
-                                                    : ordered_json(nullptr)},
-                    {"saved", !savedLog_.empty() && savedLog_ == logText},
-                    {"validation_messages", validationMessages_}};
-  return j;
-}
-
-// The morph targets the page offers for expression keys (Shot::morphTargets):
-// names, or indices for meshes without extras.targetNames.
-nlohmann::ordered_json Painter::expressionNames() const {
-  ordered_json names = ordered_json::array();
-  for (const edit::ExpressionRef& ref : session_->shot().morphTargets())
-    names.push_back(std::holds_alternative<int>(ref) ? ordered_json(std::get<int>(ref))
-                                                     : ordered_json(std::get<std::string>(ref)));
-  return names;
+  // The morph targets the page offers for expression keys (Shot::morphTargets):
+  // names, or indices for meshes without extras.targetNames.
+  ordered_json expressions = ordered_json::array();
+  for (const edit::ExpressionRef& ref : shot.morphTargets())
+    expressions.push_back(std::holds_alternative<int>(ref)
+                              ? ordered_json(std::get<int>(ref))
+                              : ordered_json(std::get<std::string>(ref)));
+  const std::string logText = s.logJson();
+  const auto path = [](const std::optional<std::filesystem::path>& p) {
+    return p ? ordered_json(p->string()) : ordered_json(nullptr);
+  };
+  return {{"type", "state"},
+          {"scene", settings_.scenePath.filename().string()},
+          {"frame_count", s.timelineFrames()},
+          {"animation_frames", shot.animation >= 0 ? shot.frameCount : 0},
+          {"fps", shot.fps},
+          {"width", settings_.session.render.width},
+          {"height", settings_.session.render.height},
+          {"lights", std::min(shot.lights, int(gpu::layout::kMaxLights))},
+          {"targets", s.targets()},
+          {"keyframes", s.keyframes()},
+          {"light_keys", lightKeys},
+          {"deltas", deltas},
+          {"expressions", expressions},
+          {"strokes", std::move(strokes)},
+          {"can_undo", s.canUndo()},
+          {"can_redo", s.canRedo()},
+          {"refine", s.header().refine},
+          {"units", edit::describe(s.header().units)},
+          {"diagonal", shot.bounds0.diagonal()},
+          {"log", path(settings_.logPath)},
+          {"export", path(settings_.exportPath)},
+          {"saved", !savedLog_.empty() && savedLog_ == logText},
+          {"validation_messages", validationMessages_}};
 }
 
 }  // namespace locshade::paint

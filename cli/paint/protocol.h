@@ -1,8 +1,10 @@
 #pragma once
-// The painter's protocol (README.md, "The painter's protocol"): one JSON text message in,
-// its replies out, as session calls. It owns no editing logic: strokes go to
-// session::Session::apply exactly as a log's would (the painter's saved log
-// replays bit for bit), frames come from Session::render. No sockets here:
+// The painter's protocol (docs/painter-protocol.md): one JSON text message
+// in, its replies out, as calls of the editing session. It is a thin
+// adapter: a table of message types, each with the fields it takes and a
+// short handler that reads them and calls session::Session (strokes go to
+// Session::apply exactly as a log's would, so the painter's saved log
+// replays bit for bit; frames come from Session::render). No sockets here:
 // the server (server.h) carries the messages, tests call handle() directly.
 #include <cstdint>
 #include <filesystem>
@@ -32,11 +34,8 @@ struct PainterSettings {
   std::filesystem::path scenePath;                  // for messages and the state's "scene"
   std::optional<std::filesystem::path> logPath;     // save writes here (--log)
   std::optional<std::filesystem::path> exportPath;  // export writes here (--export)
+  // The session's settings; `timeline` is the page's (--frames).
   session::SessionSettings session;
-  // Frames on the page's timeline (--frames); nullopt: the animation's
-  // frames, or kStaticTimelineFrames for a scene without animation. Always
-  // extended to cover the log's strokes.
-  std::optional<int> frames;
   // Called with each validation-layer message a request produced (--validation).
   std::function<void(const std::string&)> onValidationMessage;
 };
@@ -44,11 +43,6 @@ struct PainterSettings {
 // Messages larger than this are refused by the server before they are read
 // (a stroke of kMaxSamplesPerStroke points is about 4 MB of JSON; the page's
 // strokes are a few kilobytes).
-// A scene without animation still has a timeline, so offsets can be
-// keyframed (the paper animates shading between keyframes on any mesh):
-// 2 s at the default 24 fps. Later frames hold the rest pose.
-inline constexpr int kStaticTimelineFrames = 48;
-
 inline constexpr std::size_t kMaxMessageBytes = std::size_t{4} << 20;
 
 class Painter {
@@ -67,36 +61,51 @@ class Painter {
   // "error" reply and changes nothing; this never throws for bad input.
   std::vector<Outgoing> handle(std::string_view message);
 
-  session::Session& session() { return *session_; }
+  const session::Session& session() const { return *session_; }
   std::size_t validationMessages() const { return validationMessages_; }
 
  private:
   struct Request;
-  struct RenderSpec {
-    int frame = 0;
-    int view = 0;  // a replay::View
-    std::optional<render::CameraState> camera;
+  struct RenderSpec;
+  class Replies;
+  // One message type: the fields it takes (besides type and id) and its handler.
+  struct Handler {
+    std::string type;
+    std::vector<std::string> fields;
+    void (Painter::*handle)(const Request&, Replies&);
   };
-  std::vector<Outgoing> dispatch(const Request& request);
+  static const std::vector<Handler>& handlers();
+
+  void onHello(const Request&, Replies&);
+  void onRender(const Request&, Replies&);
+  void onPick(const Request&, Replies&);
+  void onPaint(const Request&, Replies&);
+  void onApply(const Request&, Replies&);
+  void onUndo(const Request&, Replies&);
+  void onRedo(const Request&, Replies&);
+  void onSetCamera(const Request&, Replies&);
+  void onSetLight(const Request&, Replies&);
+  void onSetExpression(const Request&, Replies&);
+  void onSave(const Request&, Replies&);
+  void onExport(const Request&, Replies&);
+
+  std::vector<Outgoing> dispatch(Request& request);
+  // A stroke in the stroke log's JSON, applied; replies applied, state, frame.
+  void applyStroke(const std::string& strokeText, const Request& request, Replies& replies);
+  // The reply every change sends: the state, then the frame its "render" asks for.
+  void changed(const Request& request, Replies& replies);
   nlohmann::ordered_json stateJson() const;
-  void extendTimeline();
   std::optional<RenderSpec> readRender(const Request& request) const;
-  void renderInto(const Request& request, const std::optional<RenderSpec>& spec,
-                  std::vector<Outgoing>& out);
+  void renderInto(const RenderSpec& spec, Replies& replies);
+  int frameIn(const nlohmann::json& value, const std::string& path) const;
   void countValidationMessages();
-  // `request` names the message in a refusal.
-  void reopen(edit::StrokeLog header, const std::string& request);
-  std::vector<edit::LightSpec> logLights(const session::Shot& shot) const;
-  nlohmann::ordered_json expressionNames() const;
 
   gpu::Context& context_;
   const scene::Scene& scene_;
   PainterSettings settings_;
-  edit::StrokeLog header_;  // the log's settings (strokes empty)
   std::unique_ptr<session::Session> session_;
   std::string savedLog_;  // the log text last saved or loaded ("" : not on disk)
   std::size_t validationMessages_ = 0;
-  int frames_ = 1;  // the timeline's length
 };
 
 // An "error" reply (for a message refused before it was read: binary, too large).

@@ -1,13 +1,11 @@
 #include "bake/mtoon.h"
 
-#include "session/editor.h"
-
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <map>
 #include <string>
 
+#include "clock.h"
 #include "error.h"
 #include "io/png_bytes.h"
 #include "scene/srgb.h"
@@ -59,22 +57,22 @@ double dequantise(std::uint8_t q, double base, double step, TextureEncoding enco
   return base + r * 255.0 * step;
 }
 
-MToonBake bakeMToon(gpu::Context& context, const scene::Scene& scene, const session::Shot& shot,
-                    session::OffsetStore& store, const MToonOptions& options) {
-  const auto started = std::chrono::steady_clock::now();
+MToonBake bakeMToon(gpu::Context& context, session::Session& session, const MToonOptions& options) {
+  const scene::Scene& scene = session.scene();
+  const session::Shot& shot = session.shot();
+  const auto started = Clock::now();
   MToonBake out;
   out.frame = options.frame;
   out.size = options.texture.size;
   out.encoding = options.encoding;
   // all three layers (time, light and expression keys) at the bake frame
-  const scene::Pose pose = shot.poseAt(options.frame);
-  const std::vector<render::OffsetBinding> bindings = store.blendFrame(
-      options.frame, session::frameLayersAt(scene, shot.frameState(options.frame, pose)));
+  const std::vector<render::OffsetBinding> bindings =
+      session.offsetsAt(session.frame(options.frame));
   const bool continuous = shot.shading.continuous;
   const double centre = continuous ? kContinuousCentre : shot.shading.threshold;
 
-  // Slot 0 is light 0's diffuse offset (OffsetStore::blendFrame).
-  for (const edit::ColumnKey key : store.columns().keys()) {
+  // Slot 0 is light 0's diffuse offset (FrameComposer::blendFrame).
+  for (const edit::ColumnKey key : session.offsets().columns().keys()) {
     if (key.light == 0 && key.channel == edit::Channel::Diffuse) continue;
     const std::string what = key.channel == edit::Channel::Specular
                                  ? "specular offsets of light " + std::to_string(key.light) +
@@ -180,8 +178,7 @@ MToonBake bakeMToon(gpu::Context& context, const scene::Scene& scene, const sess
     }
     out.materials.push_back(std::move(m));
   }
-  out.ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
+  out.ms = msSince(started);
   return out;
 }
 

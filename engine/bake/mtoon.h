@@ -18,7 +18,7 @@
 #include "bake/uv_bake.h"
 #include "gpu/context.h"
 #include "scene/scene.h"
-#include "session/offset_store.h"
+#include "session/session.h"
 #include "session/shot.h"
 
 namespace locshade::bake {
@@ -64,8 +64,8 @@ struct MToonBake {
 // material where the bake would be wrong: an edited material drawn by a
 // primitive without TEXCOORD_0 or with UVs outside [0, 1], or overlapping
 // UVs whose offsets differ by more than the texture can show.
-MToonBake bakeMToon(gpu::Context& context, const scene::Scene& scene, const session::Shot& shot,
-                    session::OffsetStore& store, const MToonOptions& options);
+// The offsets baked are the session's at options.frame, all three layers.
+MToonBake bakeMToon(gpu::Context& context, session::Session& session, const MToonOptions& options);
 
 // The 8-bit texel of an offset (the bake's quantisation, also the fp64
 // reference of the tests): `base` the offset of texel 0, `step` of one level.

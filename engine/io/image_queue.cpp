@@ -1,6 +1,6 @@
 #include "io/image_queue.h"
 
-#include <chrono>
+#include "clock.h"
 
 namespace locshade::io {
 
@@ -44,12 +44,9 @@ void ImageQueue::run() {
     }
     changed_.notify_all();
     try {
-      const auto start = std::chrono::steady_clock::now();
+      const auto start = Clock::now();
       writeImage(job.path, ImageView{job.width, job.height, job.isFloat, job.pixels});
-      if (job.writeMs)
-        *job.writeMs =
-            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-                .count();
+      if (job.writeMs) *job.writeMs = msSince(start);
     } catch (...) {
       std::lock_guard lock(mutex_);
       if (!failure_) failure_ = std::current_exception();

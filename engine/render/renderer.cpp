@@ -8,6 +8,7 @@
 #include <span>
 #include <string>
 
+#include "clock.h"
 #include "gpu/check.h"
 #include "gpu/finite.h"
 #include "render/check_outputs.h"
@@ -21,13 +22,8 @@
 namespace locshade::render {
 
 namespace layout = gpu::layout;
-using Clock = std::chrono::steady_clock;
 
 namespace {
-
-double msSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 std::uint32_t lightsOf(const FrameState& frame) {
   return static_cast<std::uint32_t>(std::min<std::size_t>(frame.lights.size(), layout::kMaxLights));

@@ -148,6 +148,7 @@ class Renderer {
   const gpu::Buffer& frameData() const { return frameData_; }
 
   GpuScene& gpuScene() { return gpuScene_; }
+  const GpuScene& gpuScene() const { return gpuScene_; }
   const scene::Scene& scene() const { return scene_; }
   const RenderSettings& settings() const { return settings_; }
   gpu::Context& context() { return context_; }

@@ -170,7 +170,7 @@ json exportMetadata(const session::Shot& shot, const session::OffsetStore& store
         "primitive's expression deltas (its extras.locshade_deltas)";
     json lightKeys = json::array();
     for (std::size_t k = 0; k < store.lightKeys().size(); ++k) {
-      const session::LightKeyId& key = store.lightKeys()[k];
+      const session::KeyRef& key = store.lightKeys()[k];
       lightKeys.push_back({{"light", key.light},
                            {"direction", vec3(key.direction)},
                            {"frame", key.frame},

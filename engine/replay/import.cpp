@@ -54,7 +54,8 @@ ImportedOffsets readHeader(const json& extras, const std::string& where) {
       if (key.at("key").get<std::size_t>() != out.keyframes.size() + k)
         throw Error(at + ".key: must be " + std::to_string(out.keyframes.size() + k) +
                     " (the keyframes come first)");
-      out.lightKeys.push_back({key.at("light").get<int>(), direction, key.at("frame").get<int>()});
+      out.lightKeys.push_back(session::KeyRef::lightKey(key.at("light").get<int>(), direction,
+                                                        key.at("frame").get<int>()));
     }
   }
   return out;

@@ -17,7 +17,7 @@ struct ImportedOffsets {
   std::vector<int> keyframes;            // ascending frames
   std::vector<edit::ColumnKey> columns;  // (light, channel), the store's column order
   // Light-direction keys (issue 15), in the store's order; empty without.
-  std::vector<session::LightKeyId> lightKeys;
+  std::vector<session::KeyRef> lightKeys;
   // Per instance of the scene, per key: vertexCount * columns.size() floats
   // laid out [glTF vertex][column] (Editor::keyframeOffsets): the keyframes,
   // then the light keys, then the instance's expression deltas; empty when

@@ -6,8 +6,6 @@
 #include "error.h"
 #include "scene/load.h"
 #include "scene/pose.h"
-#include "session/session.h"
-#include "shaders/layout.h"
 
 namespace locshade::replay {
 namespace {
@@ -16,38 +14,6 @@ using nlohmann::ordered_json;
 
 ordered_json vec3(const glm::dvec3& v) {
   return ordered_json::array({v.x, v.y, v.z});
-}
-
-void fillShading(session::Session& session, PickResult& r) {
-  session::SurfaceResolver& resolver = session.editor().resolver();
-  const auto& indices = session.scene().primitive(session.scene().instances[r.instance]).indices;
-  const std::uint32_t corner[3] = {indices[3 * r.triangle], indices[3 * r.triangle + 1],
-                                   indices[3 * r.triangle + 2]};
-  const auto interpolate = [&](const edit::FloatField& f) {
-    double v = 0.0;
-    for (int c = 0; c < 3; ++c) v += r.barycentric[c] * f.at(corner[c]);
-    return v;
-  };
-  const std::vector<render::OffsetBinding> offsets = session.editor().offsetsAt(r.frame);
-  const render::OffsetBinding* binding =
-      r.instance < offsets.size() && offsets[r.instance].buffer ? &offsets[r.instance] : nullptr;
-  const auto interpolateSlot = [&](std::uint32_t slot) {
-    double v = 0.0;
-    for (int c = 0; c < 3; ++c) v += r.barycentric[c] * binding->slotValue(corner[c], slot);
-    return v;
-  };
-  resolver.pose(r.frame);
-  for (int l = 0; l < session.shot().lights && l < int(gpu::layout::kMaxLights); ++l) {
-    PickedLight light;
-    light.light = l;
-    light.lDotN = interpolate(resolver.term(r.instance, {l, edit::Channel::Diffuse}));
-    light.hDotN = interpolate(resolver.term(r.instance, {l, edit::Channel::Specular}));
-    if (binding) {
-      light.diffuseOffset = interpolateSlot(static_cast<std::uint32_t>(2 * l));
-      light.specularOffset = interpolateSlot(static_cast<std::uint32_t>(2 * l + 1));
-    }
-    r.lights.push_back(light);
-  }
 }
 
 }  // namespace
@@ -110,28 +76,21 @@ PickResult pick(const PickOptions& o) {
   settings.render.width = o.width;
   settings.render.height = o.height;
   session::Session session(context, scene, log, settings);
-  const std::string logName = o.strokes ? o.strokes->string() : "";
-  for (std::size_t i = 0; i < log.strokes.size(); ++i) {
-    try {
-      session.apply(log.strokes[i]);
-    } catch (const Error& e) {
-      throw Error(logName + ": " + e.what(), e.kind());
-    }
-  }
+  session.applyLog(log, o.strokes ? o.strokes->string() : "");
+  const session::Shot& shot = session.shot();
   PickResult r;
   r.frame = o.frame;
-  r.frameCount = session.shot().frameCount;
+  r.frameCount = shot.frameCount;
   r.uv = o.uv;
   r.threshold = log.shading.threshold;
   r.specularThreshold = log.shading.specularThreshold;
-  const scene::Pose pose = session.shot().poseAt(o.frame);
-  r.camera = session.shot().frameState(o.frame, pose).camera;
-  r.cameraSource = log.camera ? "log" : scene.cameras.empty() ? "default" : "scene";
-  if (o.frame >= r.frameCount && session.shot().animation >= 0)
+  r.camera = shot.frame(o.frame).state().camera;
+  r.cameraSource = shot.cameraSource();
+  if (o.frame >= r.frameCount && shot.animation >= 0)
     r.warnings.push_back("--frame: " + std::to_string(o.frame) +
                          " is past the animation's last frame " + std::to_string(r.frameCount - 1) +
                          ": its pose is held");
-  const auto hit = session.editor().resolver().pick(o.frame, o.uv);
+  const auto hit = session.pick(o.frame, o.uv);
   if (!hit) return r;
   r.hit = true;
   r.instance = hit->instance;
@@ -141,8 +100,8 @@ PickResult pick(const PickOptions& o) {
   const scene::Instance& inst = scene.instances[r.instance];
   r.node = scene.nodes[static_cast<std::size_t>(inst.node)].name;
   r.mesh = scene.meshes[static_cast<std::size_t>(inst.mesh)].name;
-  r.target = session.editor().resolver().targetName(r.instance);
-  if (r.target.empty() && scene.instances.size() > 1)
+  r.target = session.targetName(r.instance);
+  if (!session.selectable(r.instance))
     r.warnings.push_back(
         "the primitive hit has no node or mesh name that selects it, so a "
         "triangle sample cannot name its target; use a screen or world sample");
@@ -151,7 +110,7 @@ PickResult pick(const PickOptions& o) {
   for (int c = 1; c < 3; ++c)
     if (r.barycentric[c] > r.barycentric[best]) best = c;
   r.nearestVertex = indices[3 * r.triangle + static_cast<std::uint32_t>(best)];
-  fillShading(session, r);
+  r.lights = session.shadingAt(o.frame, *hit);
   return r;
 }
 

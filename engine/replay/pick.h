@@ -15,6 +15,7 @@
 
 #include "gpu/context.h"
 #include "render/view.h"
+#include "session/session.h"
 
 namespace locshade::replay {
 
@@ -29,15 +30,8 @@ struct PickOptions {
   gpu::Validation validation = gpu::Validation::Off;
 };
 
-// The shading at the picked point of one light, interpolated from the
-// triangle's corners as the raster pass interpolates them.
-struct PickedLight {
-  int light = 0;
-  double lDotN = 0.0;           // L·N
-  double hDotN = 0.0;           // Blinn's H·N
-  double diffuseOffset = 0.0;   // the current offset of L·N at this frame
-  double specularOffset = 0.0;  // of H·N
-};
+// The shading at the picked point of one light (session::PointShading).
+using PickedLight = session::PointShading;
 
 struct PickResult {
   int frame = 0;

@@ -8,6 +8,7 @@
 #include <thread>
 #include <tuple>
 
+#include "clock.h"
 #include "edit/stroke_log.h"
 #include "error.h"
 #include "io/atomic_file.h"
@@ -20,12 +21,6 @@
 
 namespace locshade::replay {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double msSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 void checkOptions(const ReplayOptions& o) {
   // 16384 is the smallest maxImageDimension2D any Vulkan 1.3 device may have
@@ -51,35 +46,6 @@ void checkOptions(const ReplayOptions& o) {
     throw Error("--size: before-after doubles the width; at most 8192 wide");
 }
 
-render::ViewMode renderView(View view) {
-  switch (view) {
-    case View::Offset:
-      return render::ViewMode::Offset;
-    case View::Contours:
-      return render::ViewMode::Contours;
-    case View::Classes:
-      return render::ViewMode::Classes;
-    default:
-      return render::ViewMode::Toon;
-  }
-}
-
-// Places `left` and `right` side by side (the before-after view).
-render::FrameImage sideBySide(const render::FrameImage& left, const render::FrameImage& right) {
-  render::FrameImage out;
-  out.width = left.width * 2;
-  out.height = left.height;
-  out.isFloat = left.isFloat;
-  const std::size_t bpp = left.isFloat ? 8 : 4;
-  const std::size_t row = std::size_t{left.width} * bpp;
-  out.pixels.resize(row * 2 * left.height);
-  for (std::size_t y = 0; y < left.height; ++y) {
-    std::copy_n(left.pixels.data() + y * row, row, out.pixels.data() + y * 2 * row);
-    std::copy_n(right.pixels.data() + y * row, row, out.pixels.data() + y * 2 * row + row);
-  }
-  return out;
-}
-
 // Everything a frame's image depends on besides the fixed scene and settings:
 // the posed nodes and weights, camera, lights and the keyframe blend. Equal
 // signatures give equal images, so such a frame is copied, not re-rendered.
@@ -101,40 +67,11 @@ std::vector<double> frameSignature(const scene::Pose& pose, const render::FrameS
   return s;
 }
 
-// Runs `step`, naming `file` in the message of any locshade::Error it throws
-// (the session's messages name the stroke and field, not the file).
-template <class Step>
-void inFile(const std::string& file, Step&& step) {
-  try {
-    step();
-  } catch (const Error& e) {
-    throw Error(file + ": " + e.what(), e.kind());
-  }
-}
-
 // Where the shot's camera and lights come from, and the default camera's axis.
 void describeSources(const session::Shot& shot, ReplayResult& result) {
-  result.cameraSource = shot.log->camera              ? "log"
-                        : shot.scene->cameras.empty() ? "default"
-                                                      : "scene";
-  result.lightSource = shot.log->lights                          ? "log"
-                       : render::lightNodes(*shot.scene).empty() ? "default"
-                                                                 : "scene";
+  result.cameraSource = shot.cameraSource();
+  result.lightSource = shot.lightSource();
   result.upAxis = shot.up == render::UpAxis::Z ? "z" : "y";
-}
-
-// The last frame at which anything moves: the animation's end, or a light
-// or camera key after it.
-int lastMovingFrame(const session::Shot& shot) {
-  int last = shot.frameCount - 1;
-  if (shot.log->lights)
-    for (const edit::LightSpec& light : *shot.log->lights)
-      for (const edit::LightKey& key : light.keys) last = std::max(last, key.frame);
-  if (shot.log->camera)
-    for (const edit::CameraKey& key : shot.log->camera->keys) last = std::max(last, key.frame);
-  for (const edit::ExpressionTrack& track : shot.log->expressions)
-    for (const edit::WeightKey& key : track.keys) last = std::max(last, key.frame);
-  return last;
 }
 
 void warn(const ReplayOptions& options, ReplayResult& result, const std::string& message) {
@@ -148,7 +85,7 @@ void warn(const ReplayOptions& options, ReplayResult& result, const std::string&
 void warnAboutFrames(const session::Shot& shot, const edit::StrokeLog& log,
                      const std::string& logName, const ReplayOptions& options,
                      ReplayResult& result) {
-  const int last = lastMovingFrame(shot);
+  const int last = shot.lastMovingFrame();
   const std::string why =
       shot.animation >= 0 ? "the animation has " + std::to_string(shot.frameCount) + " frames at " +
                                 std::to_string(static_cast<int>(shot.fps)) + " fps"
@@ -213,8 +150,6 @@ void recordView(int frame, const render::FrameState& state, ReplayResult& result
 void renderFrames(session::Session& session, const ReplayOptions& options,
                   const std::vector<int>& frames, Clock::time_point start, ReplayResult& result) {
   const session::Shot& shot = session.shot();
-  session::Editor& editor = session.editor();
-  render::Renderer& renderer = session.renderer();
   const auto framesStart = Clock::now();
   result.frames.resize(frames.size());
   // Two writers overlap encoding with rendering; four frames in flight
@@ -226,23 +161,16 @@ void renderFrames(session::Session& session, const ReplayOptions& options,
     FrameRecord& record = result.frames[i];
     record.frame = frames[i];
     const auto frameStart = Clock::now();
-    const scene::Pose pose = shot.poseAt(frames[i]);
-    render::FrameState state = shot.frameState(frames[i], pose);
-    recordView(frames[i], state, result);
-    std::vector<double> signature = frameSignature(pose, state, editor.blendKey(frames[i]));
+    const session::PosedFrame frame = shot.frame(frames[i]);
+    recordView(frames[i], frame.state(), result);
+    std::vector<double> signature = frameSignature(
+        frame.pose(), frame.state(), session.offsets().timeline().blendKey(frames[i]));
     render::FrameImage image;
     if (!lastImage.pixels.empty() && signature == lastSignature) {
       image = lastImage;  // same pose, view, lights and offsets: same pixels
       record.reused = true;
     } else {
-      state.offsets = editor.offsetsAt(state, frames[i], &record.blendMs);
-      state.view = renderView(options.view);
-      image = renderer.render(state, &record.gpu);
-      if (options.view == View::BeforeAfter) {
-        state.view = render::ViewMode::Unedited;
-        const render::FrameImage before = renderer.render(state);
-        image = sideBySide(before, image);
-      }
+      image = session.render(frame, options.view, nullptr, &record.gpu, &record.blendMs);
       lastImage = image;
       lastSignature = std::move(signature);
     }
@@ -299,23 +227,20 @@ ReplayResult runReplay(const ReplayOptions& options) {
   result.frameCount = shot.frameCount;
   describeSources(shot, result);
   const std::string logName = options.strokes.string();
-  for (std::size_t i = 0; i < log.strokes.size(); ++i)
-    inFile(logName, [&] { session.editor().check(log.strokes[i], i); });
+  session.checkLog(log, logName);
   warnAboutFrames(shot, log, logName, options, result);
   result.loadMs = msSince(start);
 
   // Strokes replay in full, in log order, whatever frames are rendered: a
   // chunk of a shot renders exactly what the whole shot would.
   const auto strokesStart = Clock::now();
-  for (const edit::Stroke& stroke : log.strokes)
-    inFile(logName, [&] { result.strokes.push_back(session.apply(stroke)); });
+  result.strokes = session.applyLog(log, logName);
   result.strokesMs = msSince(strokesStart);
-  result.keyframes = session.editor().keyframes();
+  result.keyframes = session.keyframes();
 
   // The bake before any frame: a material it refuses leaves nothing written.
   if (options.mtoon) {
-    result.mtoon =
-        bake::bakeMToon(context, scene, shot, session.editor().offsets(), *options.mtoon);
+    result.mtoon = bake::bakeMToon(context, session, *options.mtoon);
     for (const std::string& note : result.mtoon->notes) result.notes.push_back(note);
   }
   const std::vector<int> frames = selectFrames(options.frames, shot.frameCount, result.keyframes);
@@ -324,7 +249,7 @@ ReplayResult runReplay(const ReplayOptions& options) {
   result.validationMessages = context.validationMessages();
 
   if (options.exportPath) {
-    writeEditedScene(*options.exportPath, scene, shot, session.editor().offsets(),
+    writeEditedScene(*options.exportPath, scene, shot, session.offsets(),
                      result.mtoon ? &*result.mtoon : nullptr);
     result.outputs.push_back(*options.exportPath);
   }

@@ -19,11 +19,13 @@
 #include "replay/frames.h"
 #include "session/record.h"
 #include "session/settings.h"
+#include "session/views.h"
 
 namespace locshade::replay {
 
 enum class ImageFormat { Png, Exr };
-enum class View { Toon, Offset, Contours, BeforeAfter, Classes };
+// The views of --view (session/views.h: one table for the replay and the painter).
+using session::View;
 
 // #333333: far from both tones of a white mesh (lit 1.0, shade 0.4 linear =
 // 0.66 sRGB) and from black ink lines, and neutral in hue.

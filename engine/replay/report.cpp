@@ -151,27 +151,12 @@ std::string describeFrames(const FrameSelection& f) {
   return text;
 }
 
-std::string describeView(View view) {
-  switch (view) {
-    case View::Offset:
-      return "offset";
-    case View::Contours:
-      return "contours";
-    case View::BeforeAfter:
-      return "before-after";
-    case View::Classes:
-      return "classes";
-    default:
-      return "toon";
-  }
-}
-
 json frameIdentity(const ReplayOptions& o, const ReplayResult& r) {
   return {{"strokes_sha256", r.strokesSha256},
           {"scene_sha256", r.sceneSha256},
           {"width", o.width},
           {"height", o.height},
-          {"view", describeView(o.view)},
+          {"view", session::describeView(o.view)},
           {"format", o.format == ImageFormat::Exr ? "exr" : "png"},
           {"background", describeBackground(o.background)},
           {"up", r.upAxis},
@@ -212,7 +197,7 @@ std::string reportJson(const ReplayResult& r, const ReplayOptions& o) {
                    {"frames", describeFrames(o.frames)},
                    {"width", o.width},
                    {"height", o.height},
-                   {"view", describeView(o.view)},
+                   {"view", session::describeView(o.view)},
                    {"format", o.format == ImageFormat::Exr ? "exr" : "png"},
                    {"background", describeBackground(o.background)},
                    {"export", o.exportPath ? json(o.exportPath->string()) : json(nullptr)},

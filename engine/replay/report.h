@@ -26,8 +26,6 @@ nlohmann::json frameIdentity(const ReplayOptions& options, const ReplayResult& r
 std::string describeBackground(const glm::vec4& srgb);
 // --frames as written: "all", "keys", "A", "A-B" or "A-B:step".
 std::string describeFrames(const FrameSelection& frames);
-// A replay View's --view name.
-std::string describeView(View view);
 
 // One stroke's record as report.json's "strokes" entries hold it (the
 // painter sends the same object).

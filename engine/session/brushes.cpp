@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "clock.h"
 #include "edit/brush_twins.h"
 #include "edit/constraints.h"
 #include "edit/rbf.h"
@@ -20,11 +21,6 @@ namespace locshade::session {
 namespace {
 
 namespace layout = gpu::layout;
-using Clock = std::chrono::steady_clock;
-
-double msSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 std::string field(std::size_t stroke, const std::string& name) {
   return "strokes[" + std::to_string(stroke) + "]." + name;

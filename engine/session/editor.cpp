@@ -1,19 +1,13 @@
 #include "session/editor.h"
 
-#include <chrono>
 #include <utility>
 
+#include "clock.h"
 #include "edit/footprint.h"
 #include "error.h"
 
 namespace locshade::session {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double msSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 std::vector<std::uint32_t> vertexCounts(render::Renderer& renderer) {
   std::vector<std::uint32_t> counts;
@@ -22,15 +16,35 @@ std::vector<std::uint32_t> vertexCounts(render::Renderer& renderer) {
   return counts;
 }
 
+std::string field(std::size_t index, const std::string& name) {
+  return "strokes[" + std::to_string(index) + "]." + name;
+}
+
 }  // namespace
 
+// What apply's steps hand on: the stroke resolved to its instance and key,
+// and the offsets it starts from.
+struct Editor::Draft {
+  const edit::Stroke& stroke;
+  std::size_t index;
+  ResolvedStroke resolved;
+  KeyRef key;
+  edit::ColumnKey column;
+  // Whether the key's buffer is not the frame's offsets as they are (a key
+  // beyond time, or any key once such keys exist): the stroke then starts
+  // from the frame's composed offsets and adds its change to the key.
+  bool composed = false;
+  FrameLayers layers;                // composed: what the frame's keys blend by
+  std::optional<PendingKey> newKey;  // the key, when the store does not have it yet
+  gpu::Buffer baseBuffer;            // composed: the frame's offsets before the stroke
+  edit::FloatField before;           // the offsets the stroke starts from (0: none yet)
+};
+
 std::size_t StrokeChange::bytes() const {
-  std::size_t n = sizeof(*this) + vertices.capacity() * sizeof(std::uint32_t) +
+  std::size_t n = sizeof(*this) + grew.capacity() * sizeof(Growth) +
+                  vertices.capacity() * sizeof(std::uint32_t) +
                   (before.capacity() + after.capacity()) * sizeof(float);
-  if (removedKeyframe)
-    for (const auto& [i, buffer] : removedKeyframe->buffers) n += buffer.size();
-  if (removedLightKey)
-    for (const auto& [i, buffer] : removedLightKey->buffers) n += buffer.size();
+  if (removedKey) n += removedKey->bytes();
   return n;
 }
 
@@ -41,6 +55,7 @@ Editor::Editor(gpu::Context& context, render::Renderer& renderer, const Shot& sh
       settings_(settings),
       resolver_(shot, renderer),
       store_(context, vertexCounts(renderer)),
+      composer_(store_),
       passes_(context, settings_) {}
 
 Editor::~Editor() = default;
@@ -49,38 +64,10 @@ void Editor::check(const edit::Stroke& stroke, std::size_t index) const {
   resolver_.check(stroke, index);
 }
 
-const gpu::Buffer& Editor::keyBuffer(const StrokeChange& change) const {
-  switch (change.key) {
-    case edit::KeyKind::Light:
-      return store_.lightKey(change.instance,
-                             *store_.findLightKey(change.column.light, change.lightDirection));
-    case edit::KeyKind::Expression:
-      return store_.delta(*store_.findDelta({change.instance, change.target}));
-    case edit::KeyKind::Time:
-      break;
-  }
-  return store_.keys(change.instance, *store_.timeline().find(change.frame));
-}
-
-gpu::Buffer& Editor::keyBuffer(const StrokeChange& change) {
-  return const_cast<gpu::Buffer&>(std::as_const(*this).keyBuffer(change));
-}
-
-FrameLayers frameLayersAt(const scene::Scene& scene, const render::FrameState& state) {
-  FrameLayers layers;
-  for (const render::LightState& light : state.lights)
-    layers.lightDirections.push_back(light.type == render::LightState::Type::Directional
-                                         ? std::optional(light.direction)
-                                         : std::nullopt);
-  for (const scene::Instance& inst : scene.instances)
-    layers.morphWeights.push_back(state.pose->weights[static_cast<std::size_t>(inst.node)]);
-  return layers;
-}
-
 std::vector<float> Editor::readValues(const StrokeChange& change) const {
   const std::uint32_t column = *store_.columns().find(change.column);
   const std::size_t columns = store_.columns().size();
-  const auto data = keyBuffer(change).as<const float>();
+  const auto data = store_.buffer(change.instance, change.key).as<const float>();
   std::vector<float> values;
   values.reserve(change.vertices.size());
   for (std::uint32_t v : change.vertices) values.push_back(data[std::size_t{v} * columns + column]);
@@ -90,7 +77,7 @@ std::vector<float> Editor::readValues(const StrokeChange& change) const {
 void Editor::writeValues(const StrokeChange& change, const std::vector<float>& values) {
   const std::uint32_t column = *store_.columns().find(change.column);
   const std::size_t columns = store_.columns().size();
-  const auto data = keyBuffer(change).as<float>();
+  const auto data = store_.buffer(change.instance, change.key).as<float>();
   for (std::size_t i = 0; i < change.vertices.size(); ++i)
     data[std::size_t{change.vertices[i]} * columns + column] = values[i];
 }
@@ -103,153 +90,40 @@ StrokeRecord Editor::apply(const edit::Stroke& stroke, std::size_t index, Stroke
   rec.brush = stroke.brush;
   rec.channel = stroke.channel;
   rec.light = stroke.light;
-
   rec.key = stroke.key;
 
-  // ---- checks: nothing below changes the store until "commit" ----
+  // ---- checks: nothing below changes the store until commit ----
   check(stroke, index);
-  rec.posed = resolver_.pose(stroke.frame, stroke.expression);
-  const ResolvedStroke resolved = resolver_.resolve(stroke, index);
-  rec.bvhBuilt = resolver_.builtBvh();
+  Draft draft{stroke, index, {}, {}, edit::columnKeyOf(stroke)};
+  resolve(draft, rec);
   rec.poseMs = msSince(start);
-  const std::size_t instance = resolved.instance;
-  rec.instance = static_cast<int>(instance);
-  // A stroke on a layered store (or keyed to light or expression) starts from
-  // the frame's offsets of all three layers and adds its change to its key.
-  const bool layered = stroke.key != edit::KeyKind::Time || store_.layered();
-  FrameLayers layers;
-  if (layered) layers = layersAt(stroke.frame, shot_.poseAt(stroke.frame, stroke.expression));
-  if (stroke.key == edit::KeyKind::Light) {
-    const auto& d = layers.lightDirections[static_cast<std::size_t>(stroke.light)];
-    if (!d)
-      throw Error("strokes[" + std::to_string(index) + "].key: a light key follows the direction " +
-                  "of a directional light, and light " + std::to_string(stroke.light) +
-                  " is not directional");
-    rec.lightDirection = *d;
-  }
-  if (stroke.key == edit::KeyKind::Expression) {
-    rec.morphTarget = shot_.expressionTarget(instance, *stroke.expression);
-    if (rec.morphTarget < 0)
-      throw Error("strokes[" + std::to_string(index) + "].expression: the painted primitive (" +
-                  (resolver_.targetName(instance).empty()
-                       ? "instance " + std::to_string(instance)
-                       : "\"" + resolver_.targetName(instance) + "\"") +
-                  ") has no morph target " + edit::describe(*stroke.expression) +
-                  " (the scene's morph targets: " + shot_.expressionNames() + ")");
-  }
-  const mesh::Topology& topo = resolver_.topology(instance);
-  const edit::PositionField positions = resolver_.positions(instance);
+  const edit::Footprint fp = footprint(draft, rec);
+  base(draft);
+  const std::size_t instance = draft.resolved.instance;
   const bool boundary = edit::isBoundary(stroke.brush);
-  const double radius = stroke.radius * shot_.lengthUnit;
-  const double band = boundary ? stroke.band * shot_.lengthUnit : 0.0;
-
-  auto t = Clock::now();
-  const edit::Footprint fp = edit::computeFootprint(topo, positions, resolved.centreline,
-                                                    resolved.seeds, radius, radius + band);
-  rec.footprintMs = msSince(t);
-  rec.cVertices = fp.cCount;
-  rec.dVertices = fp.size();
-  if (fp.cCount == 0)
-    throw Error("strokes[" + std::to_string(index) +
-                "].radius: the painted area holds no vertex (radius " + std::to_string(radius) +
-                " scene units is smaller than the triangles under the stroke)");
-
-  // The offsets the stroke starts from: its keyframe's (or the seed of a new
-  // one), 0 where its column or instance has none yet.
-  const edit::ColumnKey columnKey = edit::columnKeyOf(stroke);
-  const bool timeKey = stroke.key == edit::KeyKind::Time;
-  std::optional<std::size_t> k = store_.timeline().find(stroke.frame);
-  std::optional<std::uint32_t> column = store_.columns().find(columnKey);
-  OffsetStore::PendingKeyframe pending;
-  if (timeKey && !k) pending = store_.prepareKeyframe(stroke.frame);
-  const bool newLightKey =
-      stroke.key == edit::KeyKind::Light && !store_.findLightKey(stroke.light, rec.lightDirection);
-  OffsetStore::PendingLightKey pendingLight;
-  if (newLightKey)
-    pendingLight = store_.prepareLightKey({stroke.light, rec.lightDirection, stroke.frame});
-  edit::FloatField before;
-  gpu::Buffer base;  // layered: the frame's offsets before the stroke
-  if (column && store_.edited(instance)) {
-    const gpu::Buffer* from = nullptr;
-    if (layered) {
-      base = store_.compose(instance, stroke.frame, layers);
-      from = &base;
-    } else {
-      from = k ? &store_.keys(instance, *k) : pending.seedOf(instance);
-    }
-    before = {from->as<const float>().data(), store_.columns().size(), *column};
-  }
   const double threshold = stroke.channel == edit::Channel::Specular
                                ? shot_.log->shading.specularThreshold
                                : shot_.log->shading.threshold;
   StrokeInputs in{stroke,
                   index,
                   instance,
-                  topo,
-                  positions,
+                  resolver_.topology(instance),
+                  resolver_.positions(instance),
                   resolver_.positionBuffer(instance),
                   resolver_.positionModel(instance),
-                  resolver_.term(instance, columnKey),
+                  resolver_.term(instance, draft.column),
                   fp,
-                  before,
+                  draft.before,
                   threshold,
                   boundary && edit::refines(*shot_.log, stroke),
                   shot_.bounds0.diagonal()};
   const std::unique_ptr<PreparedStroke> prepared =
       brushEntry(stroke.brush).prepare(passes_, in, rec);
 
-  // ---- commit: the keyframe, column and instance, then the region ----
-  StrokeChange change;
-  change.instance = instance;
-  change.frame = stroke.frame;
-  change.column = columnKey;
-  change.key = stroke.key;
-  change.lightDirection = rec.lightDirection;
-  change.target = rec.morphTarget;
-  if (timeKey && !k) {
-    k = store_.insertKeyframe(std::move(pending));
-    change.newKeyframe = true;
-  }
-  if (newLightKey) {
-    store_.insertLightKey(std::move(pendingLight));
-    change.newLightKey = true;
-  }
-  if (!column) {
-    column = store_.addColumn(columnKey);
-    change.newColumn = true;
-  }
-  if (!store_.edited(instance)) {
-    store_.addInstance(instance);
-    change.newInstance = true;
-  }
-  if (stroke.key == edit::KeyKind::Expression && !store_.findDelta({instance, rec.morphTarget})) {
-    store_.addDelta({instance, rec.morphTarget});
-    change.newDelta = true;
-  }
-  change.vertices = strokeRegion(fp, topo, boundary);
-  change.before = readValues(change);
+  // ---- commit: the key, column and instance, then the region ----
+  StrokeChange change = commit(draft, fp);
   in.before = {};  // it may point at a seed buffer the store now owns and re-laid out
-  const auto columns = static_cast<std::uint32_t>(store_.columns().size());
-  try {
-    if (!layered) {
-      if (prepared) prepared->write(in, {store_.keys(instance, *k), columns, *column}, rec);
-    } else if (prepared) {
-      // The brush writes the new offsets into a copy of the frame's (in the
-      // store's layout now); the key gains what the brush changed. `now` is
-      // `base` again after the commit, equal but for the last bit where a new
-      // light key's seed was summed on its own (prepare solved against
-      // `base`); the difference stays inside the stroke's region, which undo
-      // restores exactly.
-      const gpu::Buffer now = store_.compose(instance, stroke.frame, layers);
-      gpu::Buffer written = store_.copyOf(now, instance);
-      prepared->write(in, {written, columns, *column}, rec);
-      store_.addChange(keyBuffer(change), written, now, instance);
-    }
-  } catch (...) {
-    undo(change);  // a failure no check foresaw: put back what the stroke wrote
-    throw;
-  }
-  change.after = readValues(change);
+  write(draft, in, prepared.get(), change, rec);
   lastRegion_ = change.vertices;
   rec.undoBytes = change.bytes();
   rec.totalMs = msSince(start);
@@ -257,46 +131,182 @@ StrokeRecord Editor::apply(const edit::Stroke& stroke, std::size_t index, Stroke
   return rec;
 }
 
+// Poses the stroke's frame, resolves its samples and the key it edits.
+void Editor::resolve(Draft& d, StrokeRecord& rec) {
+  const edit::Stroke& stroke = d.stroke;
+  rec.posed = resolver_.pose(stroke.frame, stroke.expression);
+  d.resolved = resolver_.resolve(stroke, d.index);
+  rec.bvhBuilt = resolver_.builtBvh();
+  const std::size_t instance = d.resolved.instance;
+  rec.instance = static_cast<int>(instance);
+  const PosedFrame& frame = resolver_.posed();
+  d.composed = stroke.key != edit::KeyKind::Time || store_.layered();
+  if (d.composed) d.layers = frameLayersAt(*shot_.scene, frame.state());
+  switch (stroke.key) {
+    case edit::KeyKind::Time:
+      d.key = KeyRef::time(stroke.frame);
+      break;
+    case edit::KeyKind::Light: {
+      const render::LightState& light =
+          frame.state().lights[static_cast<std::size_t>(stroke.light)];
+      if (light.type != render::LightState::Type::Directional)
+        throw Error(field(d.index, "key") +
+                    ": a light key follows the direction of a directional light, and light " +
+                    std::to_string(stroke.light) + " is not directional");
+      rec.lightDirection = light.direction;
+      d.key = KeyRef::lightKey(stroke.light, light.direction, stroke.frame);
+      break;
+    }
+    case edit::KeyKind::Expression: {
+      rec.morphTarget = shot_.expressionTarget(instance, *stroke.expression);
+      if (rec.morphTarget < 0) {
+        const std::string name = resolver_.targetName(instance);
+        throw Error(field(d.index, "expression") + ": the painted primitive (" +
+                    (name.empty() ? "instance " + std::to_string(instance) : "\"" + name + "\"") +
+                    ") has no morph target " + edit::describe(*stroke.expression) +
+                    " (the scene's morph targets: " + shot_.expressionNames() + ")");
+      }
+      d.key = KeyRef::delta(instance, rec.morphTarget);
+      break;
+    }
+  }
+}
+
+// C and D around the stroke's centreline (paper section 3.2).
+edit::Footprint Editor::footprint(const Draft& d, StrokeRecord& rec) const {
+  const edit::Stroke& stroke = d.stroke;
+  const std::size_t instance = d.resolved.instance;
+  const double radius = stroke.radius * shot_.lengthUnit;
+  const double band = edit::isBoundary(stroke.brush) ? stroke.band * shot_.lengthUnit : 0.0;
+  const auto t = Clock::now();
+  edit::Footprint fp =
+      edit::computeFootprint(resolver_.topology(instance), resolver_.positions(instance),
+                             d.resolved.centreline, d.resolved.seeds, radius, radius + band);
+  rec.footprintMs = msSince(t);
+  rec.cVertices = fp.cCount;
+  rec.dVertices = fp.size();
+  if (fp.cCount == 0)
+    throw Error(field(d.index, "radius") + ": the painted area holds no vertex (radius " +
+                std::to_string(radius) +
+                " scene units is smaller than the triangles under the stroke)");
+  return fp;
+}
+
+// The offsets the stroke starts from: its key's (or a new key's seed), or
+// the frame's composed offsets; 0 where its column or instance has none yet.
+void Editor::base(Draft& d) {
+  const std::size_t instance = d.resolved.instance;
+  const std::optional<std::size_t> k = store_.find(d.key);
+  if (!k) d.newKey = store_.prepare(d.key, composer_);
+  const std::optional<std::uint32_t> column = store_.columns().find(d.column);
+  if (!column || !store_.edited(instance)) return;
+  const gpu::Buffer* from = nullptr;
+  if (d.composed) {
+    d.baseBuffer = composer_.compose(instance, d.stroke.frame, d.layers);
+    from = &d.baseBuffer;
+  } else {
+    from = k ? &store_.buffer(instance, d.key) : d.newKey->bufferOf(instance);
+  }
+  d.before = {from->as<const float>().data(), store_.columns().size(), *column};
+}
+
+// Grows what the stroke needs (its key, column, instance) and records the
+// region's values before the stroke.
+StrokeChange Editor::commit(Draft& d, const edit::Footprint& fp) {
+  StrokeChange change;
+  change.key = d.key;
+  change.instance = d.resolved.instance;
+  change.column = d.column;
+  if (d.newKey) {
+    store_.insert(std::move(*d.newKey));
+    change.grew.push_back(StrokeChange::Growth::Key);
+  }
+  if (!store_.columns().find(d.column)) {
+    store_.addColumn(d.column);
+    change.grew.push_back(StrokeChange::Growth::Column);
+  }
+  if (!store_.edited(change.instance)) {
+    store_.addInstance(change.instance);
+    change.grew.push_back(StrokeChange::Growth::Instance);
+  }
+  change.vertices =
+      strokeRegion(fp, resolver_.topology(change.instance), edit::isBoundary(d.stroke.brush));
+  change.before = readValues(change);
+  return change;
+}
+
+// The brush writes its edit; a failure no check foresaw puts back what the
+// stroke wrote and grew.
+void Editor::write(Draft& d, StrokeInputs& in, PreparedStroke* prepared, StrokeChange& change,
+                   StrokeRecord& rec) {
+  const std::size_t instance = change.instance;
+  const auto columns = static_cast<std::uint32_t>(store_.columns().size());
+  const std::uint32_t column = *store_.columns().find(d.column);
+  try {
+    if (prepared && !d.composed) {
+      prepared->write(in, {store_.buffer(instance, d.key), columns, column}, rec);
+    } else if (prepared) {
+      // The brush writes the new offsets into a copy of the frame's (in the
+      // store's layout now); the key gains what the brush changed. `now` is
+      // the base again after the commit, equal but for the last bit where a
+      // new light key's seed was summed on its own (prepare solved against
+      // the base); the difference stays inside the stroke's region, which
+      // undo restores exactly.
+      const gpu::Buffer now = composer_.compose(instance, d.stroke.frame, d.layers);
+      gpu::Buffer written = composer_.copyOf(now, instance);
+      prepared->write(in, {written, columns, column}, rec);
+      composer_.addChange(store_.buffer(instance, d.key), written, now, instance);
+    }
+  } catch (...) {
+    undo(change);
+    throw;
+  }
+  change.after = readValues(change);
+}
+
 void Editor::undo(StrokeChange& change) {
   writeValues(change, change.before);
-  if (change.newDelta) store_.removeDelta(*store_.findDelta({change.instance, change.target}));
-  if (change.newInstance) store_.removeInstance(change.instance);
-  if (change.newColumn) store_.removeLastColumn();
-  if (change.newLightKey)
-    change.removedLightKey =
-        store_.removeLightKey(*store_.findLightKey(change.column.light, change.lightDirection));
-  if (change.newKeyframe)
-    change.removedKeyframe = store_.removeKeyframe(*store_.timeline().find(change.frame));
+  for (auto g = change.grew.rbegin(); g != change.grew.rend(); ++g) {
+    switch (*g) {
+      case StrokeChange::Growth::Key:
+        change.removedKey = store_.remove(change.key);
+        break;
+      case StrokeChange::Growth::Column:
+        store_.removeLastColumn();
+        break;
+      case StrokeChange::Growth::Instance:
+        store_.removeInstance(change.instance);
+        break;
+    }
+  }
 }
 
 void Editor::redo(StrokeChange& change) {
-  if (change.newKeyframe) {
-    store_.insertKeyframe(std::move(*change.removedKeyframe));
-    change.removedKeyframe.reset();
+  for (const StrokeChange::Growth g : change.grew) {
+    switch (g) {
+      case StrokeChange::Growth::Key:
+        store_.insert(std::move(*change.removedKey));
+        change.removedKey.reset();
+        break;
+      case StrokeChange::Growth::Column:
+        store_.addColumn(change.column);
+        break;
+      case StrokeChange::Growth::Instance:
+        store_.addInstance(change.instance);
+        break;
+    }
   }
-  if (change.newLightKey) {
-    store_.insertLightKey(std::move(*change.removedLightKey));
-    change.removedLightKey.reset();
-  }
-  if (change.newColumn) store_.addColumn(change.column);
-  if (change.newInstance) store_.addInstance(change.instance);
-  if (change.newDelta) store_.addDelta({change.instance, change.target});
   writeValues(change, change.after);
 }
 
-std::vector<render::OffsetBinding> Editor::offsetsAt(const render::FrameState& state, int frame,
-                                                     double* blendMs) {
+std::vector<render::OffsetBinding> Editor::offsetsAt(const PosedFrame& frame, double* blendMs) {
   const auto start = Clock::now();
   std::vector<render::OffsetBinding> bindings =
-      store_.layered() ? store_.blendFrame(frame, frameLayersAt(*shot_.scene, state))
-                       : store_.blendFrame(frame);
+      store_.layered()
+          ? composer_.blendFrame(frame.frame(), frameLayersAt(*shot_.scene, frame.state()))
+          : composer_.blendFrame(frame.frame());
   if (blendMs) *blendMs = msSince(start);
   return bindings;
-}
-
-std::vector<render::OffsetBinding> Editor::offsetsAt(int frame, double* blendMs) {
-  const scene::Pose pose = shot_.poseAt(frame);
-  return offsetsAt(shot_.frameState(frame, pose), frame, blendMs);
 }
 
 }  // namespace locshade::session

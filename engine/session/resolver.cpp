@@ -5,6 +5,7 @@
 #include "error.h"
 #include "render/view.h"
 #include "scene/pose.h"
+#include "session/screen.h"
 
 namespace locshade::session {
 namespace {
@@ -14,19 +15,6 @@ std::string field(std::size_t stroke, const std::string& name) {
 }
 
 }  // namespace
-
-std::pair<glm::dvec3, glm::dvec3> screenRay(const render::CameraState& camera, double aspect,
-                                            const scene::Bounds& bounds, glm::dvec2 uv) {
-  const glm::dmat4 viewProj =
-      render::projectionMatrix(camera, aspect, bounds) * render::viewMatrix(camera);
-  const glm::dmat4 inverse = glm::inverse(viewProj);
-  const glm::dvec2 ndc = 2.0 * uv - 1.0;  // Vulkan: y down, so v = 0 is the top
-  glm::dvec4 nearPoint = inverse * glm::dvec4(ndc, 0.0, 1.0);
-  glm::dvec4 farPoint = inverse * glm::dvec4(ndc, 1.0, 1.0);
-  nearPoint /= nearPoint.w;
-  farPoint /= farPoint.w;
-  return {glm::dvec3(nearPoint), glm::dvec3(farPoint) - glm::dvec3(nearPoint)};
-}
 
 SurfaceResolver::SurfaceResolver(const Shot& shot, render::Renderer& renderer)
     : shot_(shot), scene_(*shot.scene), renderer_(renderer) {}
@@ -47,6 +35,10 @@ std::string SurfaceResolver::targetName(std::size_t instance) const {
                                   scene_.meshes[static_cast<std::size_t>(inst.mesh)].name})
     if (!name.empty() && findTarget(name) == int(instance)) return name;
   return {};
+}
+
+bool SurfaceResolver::selectable(std::size_t instance) const {
+  return !targetName(instance).empty() || scene_.instances.size() == 1;
 }
 
 int SurfaceResolver::findTarget(const std::string& name) const {
@@ -116,13 +108,12 @@ void SurfaceResolver::check(const edit::Stroke& stroke, std::size_t index) const
 
 bool SurfaceResolver::pose(int frame, const std::optional<edit::ExpressionRef>& solo) {
   const PoseKey key{frame, solo};
-  if (posed_ == key && renderer_.poseGeneration() == posedGeneration_) return false;
-  const scene::Pose pose = shot_.poseAt(frame, solo);
-  const render::FrameState state = shot_.frameState(frame, pose);
-  renderer_.computePasses(state);
-  posed_ = key;
+  if (posedKey_ == key && renderer_.poseGeneration() == posedGeneration_) return false;
+  if (!(posedKey_ == key)) posed_.emplace(shot_, frame, solo);
+  renderer_.computePasses(posed_->state());
+  posedKey_ = key;
   posedGeneration_ = renderer_.poseGeneration();
-  posedLights_ = state.lights.size();
+  posedLights_ = posed_->state().lights.size();
   ++posesRun_;
   return true;
 }
@@ -145,8 +136,7 @@ const gpu::Buffer& SurfaceResolver::positionBuffer(std::size_t instance) const {
 glm::dmat4 SurfaceResolver::positionModel(std::size_t instance) const {
   const render::InstanceBuffers& b = renderer_.gpuScene().instances()[instance];
   if (b.deforms()) return glm::dmat4(1.0);  // deformed positions are world space
-  const scene::Pose pose = shot_.poseAt(posed_.frame, posed_.solo);
-  return glm::dmat4(scene::instanceMatrix(scene_, pose, scene_.instances[instance]));
+  return glm::dmat4(scene::instanceMatrix(scene_, posed_->pose(), scene_.instances[instance]));
 }
 
 edit::FloatField SurfaceResolver::term(std::size_t instance, edit::ColumnKey column) const {
@@ -158,10 +148,10 @@ edit::FloatField SurfaceResolver::term(std::size_t instance, edit::ColumnKey col
 
 const mesh::Bvh& SurfaceResolver::bvh(std::size_t instance) {
   auto it = std::find_if(bvhs_.begin(), bvhs_.end(),
-                         [&](const auto& entry) { return entry.first == posed_; });
+                         [&](const auto& entry) { return entry.first == posedKey_; });
   if (it == bvhs_.end()) {
     if (bvhs_.size() == kBvhFrames) bvhs_.pop_front();
-    bvhs_.emplace_back(posed_, std::vector<std::unique_ptr<mesh::Bvh>>(scene_.instances.size()));
+    bvhs_.emplace_back(posedKey_, std::vector<std::unique_ptr<mesh::Bvh>>(scene_.instances.size()));
     it = std::prev(bvhs_.end());
   }
   std::unique_ptr<mesh::Bvh>& slot = it->second[instance];
@@ -234,9 +224,8 @@ ResolvedStroke SurfaceResolver::resolve(const edit::Stroke& stroke, std::size_t 
       if (!hit) throw Error(where + ": no surface to snap the point to");
     } else {
       const auto& sc = std::get<edit::ScreenSample>(sample);
-      const scene::Pose pose = shot_.poseAt(stroke.frame, stroke.expression);
-      const auto [origin, direction] = screenRay(shot_.frameState(stroke.frame, pose).camera,
-                                                 shot_.aspect, shot_.bounds0, sc.uv);
+      const auto [origin, direction] =
+          screenRay(posed_->state().camera, shot_.aspect, shot_.bounds0, sc.uv);
       hit = nearest(instance, true, origin, direction);
       if (!hit)
         throw Error(where + ".screen: the ray through (" + std::to_string(sc.uv.x) + ", " +
@@ -254,10 +243,33 @@ ResolvedStroke SurfaceResolver::resolve(const edit::Stroke& stroke, std::size_t 
 std::optional<SurfaceHit> SurfaceResolver::pick(int frame, glm::dvec2 uv,
                                                 const render::CameraState* camera) {
   pose(frame);
-  const scene::Pose pose = shot_.poseAt(frame);
-  const render::CameraState cam = camera ? *camera : shot_.frameState(frame, pose).camera;
+  const render::CameraState& cam = camera ? *camera : posed_->state().camera;
   const auto [origin, direction] = screenRay(cam, shot_.aspect, shot_.bounds0, uv);
   return nearest(-1, true, origin, direction);
+}
+
+ScreenStroke SurfaceResolver::screenStroke(int frame, const std::vector<glm::dvec2>& uvs,
+                                           const render::CameraState* camera,
+                                           const std::string& field) {
+  ScreenStroke out;
+  std::optional<std::size_t> instance;
+  for (const glm::dvec2& uv : uvs) {
+    const auto hit = pick(frame, uv, camera);
+    if (!hit || (instance && hit->instance != *instance)) continue;
+    instance = hit->instance;
+    out.hits.push_back(*hit);
+  }
+  if (!instance)
+    throw Error(field + ": none of the " + std::to_string(uvs.size()) +
+                " points lands on a surface at frame " + std::to_string(frame) +
+                " in this view; nothing changed");
+  if (!selectable(*instance))
+    throw Error(field +
+                ": the painted surface has no name that selects it (a node or mesh name used "
+                "once), so a log cannot name its target; nothing changed");
+  out.instance = *instance;
+  out.target = targetName(*instance);
+  return out;
 }
 
 }  // namespace locshade::session

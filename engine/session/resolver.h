@@ -43,6 +43,14 @@ struct SurfaceHit {
   glm::dvec3 position{0.0};     // world space at the frame
 };
 
+// Screen points resolved as one stroke's samples: the surface points on the
+// primitive the first landing point hits, in order (points off it dropped).
+struct ScreenStroke {
+  std::size_t instance = 0;
+  std::string target;  // the name that selects the instance ("" : the scene's only one)
+  std::vector<SurfaceHit> hits;
+};
+
 // BVHs of this many posed frames are kept (a painter paints on a few).
 inline constexpr std::size_t kBvhFrames = 4;
 
@@ -59,6 +67,9 @@ class SurfaceResolver {
   // A name findTarget maps back to `instance` (its node's, else its mesh's),
   // or "" when none does (unnamed, or the name is shared).
   std::string targetName(std::size_t instance) const;
+  // Whether a log's stroke can select `instance` by a triangle or vertex
+  // sample: it has a target name, or it is the scene's only primitive.
+  bool selectable(std::size_t instance) const;
 
   // Every check of `stroke` (the log's stroke `index`) that needs the scene
   // but no pose: the light exists, the target exists, vertex and triangle
@@ -70,7 +81,8 @@ class SurfaceResolver {
   // camera and lights) unless it is still posed there; with `solo`, the
   // expression alone (Shot::poseAt). Returns true when it ran the passes.
   bool pose(int frame, const std::optional<edit::ExpressionRef>& solo = {});
-  int posedFrame() const { return posed_.frame; }
+  // The frame posed last (pose() must have run).
+  const PosedFrame& posed() const { return *posed_; }
   // The posed frame's fields, read in place from the host-mapped buffers.
   edit::PositionField positions(std::size_t instance) const;
   edit::FloatField term(std::size_t instance, edit::ColumnKey column) const;
@@ -90,6 +102,12 @@ class SurfaceResolver {
   // frame first; nullopt when the ray hits nothing.
   std::optional<SurfaceHit> pick(int frame, glm::dvec2 uv,
                                  const render::CameraState* camera = nullptr);
+  // Screen points (a front end's stroke) at `frame` seen by `camera` as one
+  // stroke's surface points. Throws locshade::Error naming `field` when no
+  // point lands on a surface, or when the primitive hit cannot be selected
+  // by a log (selectable); nothing changes either way.
+  ScreenStroke screenStroke(int frame, const std::vector<glm::dvec2>& uvs,
+                            const render::CameraState* camera, const std::string& field);
 
   // Counters for tests: pose() calls that ran the passes, BVHs built.
   std::uint64_t posesRun() const { return posesRun_; }
@@ -110,7 +128,8 @@ class SurfaceResolver {
     std::optional<edit::ExpressionRef> solo;
     bool operator==(const PoseKey&) const = default;
   };
-  PoseKey posed_;
+  PoseKey posedKey_;
+  std::optional<PosedFrame> posed_;
   std::uint64_t posedGeneration_ = 0;
   std::size_t posedLights_ = 0;
   // BVHs per posed frame (per instance, built on first use), oldest first.
@@ -118,10 +137,5 @@ class SurfaceResolver {
   bool builtBvh_ = false;
   std::uint64_t posesRun_ = 0, bvhBuilds_ = 0;
 };
-
-// A world-space ray (origin on the near plane, direction to the far plane)
-// through screen point uv of `camera` for an image of `aspect`.
-std::pair<glm::dvec3, glm::dvec3> screenRay(const render::CameraState& camera, double aspect,
-                                            const scene::Bounds& bounds, glm::dvec2 uv);
 
 }  // namespace locshade::session

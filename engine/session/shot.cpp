@@ -126,6 +126,47 @@ int Shot::lightCount() const {
   return static_cast<int>(std::max<std::size_t>(render::sceneLights(*scene, pose).size(), 1));
 }
 
+PosedFrame Shot::frame(int frame, const std::optional<edit::ExpressionRef>& solo) const {
+  return PosedFrame(*this, frame, solo);
+}
+
+PosedFrame::PosedFrame(const Shot& shot, int frame, const std::optional<edit::ExpressionRef>& solo)
+    : frame_(frame),
+      solo_(solo),
+      pose_(std::make_unique<scene::Pose>(shot.poseAt(frame, solo))),
+      state_(shot.frameState(frame, *pose_)) {}
+
+int lastKeyFrame(const edit::StrokeLog& log) {
+  int last = 0;
+  if (log.lights)
+    for (const edit::LightSpec& light : *log.lights)
+      for (const edit::LightKey& key : light.keys) last = std::max(last, key.frame);
+  if (log.camera)
+    for (const edit::CameraKey& key : log.camera->keys) last = std::max(last, key.frame);
+  for (const edit::ExpressionTrack& track : log.expressions)
+    for (const edit::WeightKey& key : track.keys) last = std::max(last, key.frame);
+  return last;
+}
+
+int Shot::lastMovingFrame() const {
+  return std::max(frameCount - 1, lastKeyFrame(*log));
+}
+
+std::string Shot::cameraSource() const {
+  return log->camera ? "log" : scene->cameras.empty() ? "default" : "scene";
+}
+
+std::string Shot::lightSource() const {
+  return log->lights ? "log" : render::lightNodes(*scene).empty() ? "default" : "scene";
+}
+
+std::vector<std::pair<edit::ExpressionRef, double>> Shot::expressionWeights(int frame) const {
+  std::vector<std::pair<edit::ExpressionRef, double>> weights;
+  for (const edit::ExpressionTrack& track : log->expressions)
+    weights.emplace_back(track.expression, edit::weightAt(track, frame));
+  return weights;
+}
+
 render::FrameState Shot::frameState(int frame, const scene::Pose& pose) const {
   render::FrameState state;
   state.pose = &pose;
@@ -166,19 +207,9 @@ Shot resolveShot(const edit::StrokeLog& log, const scene::Scene& scene, double a
   } else {
     // A static scene's shot lasts to the last key the log animates (lights,
     // camera, expression weights): a turntable of a static head is a shot.
-    // (It cannot depend on the strokes: a live session's shot is resolved
-    // before any is painted.) Before issue 15 it had one frame, and frames
-    // past it were rendered only when --frames asked for them; the export
-    // then recorded frame 0's lights and camera only.
-    int last = 0;
-    if (log.lights)
-      for (const edit::LightSpec& light : *log.lights)
-        for (const edit::LightKey& key : light.keys) last = std::max(last, key.frame);
-    if (log.camera)
-      for (const edit::CameraKey& key : log.camera->keys) last = std::max(last, key.frame);
-    for (const edit::ExpressionTrack& track : log.expressions)
-      for (const edit::WeightKey& key : track.keys) last = std::max(last, key.frame);
-    shot.frameCount = last + 1;
+    // It cannot depend on the strokes: a live session's shot is resolved
+    // before any is painted.
+    shot.frameCount = lastKeyFrame(log) + 1;
   }
   shot.bounds0 = scene::sceneBounds(scene, shot.poseAt(0));
   shot.up = up ? *up : render::detectUpAxis(shot.bounds0);

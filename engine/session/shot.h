@@ -2,6 +2,7 @@
 // A stroke log resolved against its scene: which animation plays, how many
 // frames it has at the log's fps, the frame-0 bounds (the unit of
 // `units: diagonal`), and per frame the camera, lights and shading.
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -12,6 +13,8 @@
 #include "scene/scene.h"
 
 namespace locshade::session {
+
+class PosedFrame;
 
 struct Shot {
   const scene::Scene* scene = nullptr;
@@ -39,7 +42,21 @@ struct Shot {
   scene::Pose poseAt(int frame, const std::optional<edit::ExpressionRef>& solo = {}) const;
   // Camera, lights and shading of `frame` (pose not set: the caller owns it).
   render::FrameState frameState(int frame, const scene::Pose& pose) const;
+  // `frame` posed (poseAt) with its state (frameState): what every user of a
+  // frame starts from.
+  PosedFrame frame(int frame, const std::optional<edit::ExpressionRef>& solo = {}) const;
   int lightCount() const;
+  // The last frame at which anything moves: the animation's last frame, or a
+  // later light, camera or expression key of the log. Frames after it hold
+  // its pose (legal, but a stroke or a requested frame there is usually a
+  // mistake: the replay warns).
+  int lastMovingFrame() const;
+  // Where the camera and the lights come from: "log", "scene" or "default".
+  std::string cameraSource() const;
+  std::string lightSource() const;
+  // The weight of each of the log's expression tracks at `frame`, in the
+  // log's order (what expression deltas blend by, besides the animation's).
+  std::vector<std::pair<edit::ExpressionRef, double>> expressionWeights(int frame) const;
   // Whether morph target `target` of `mesh` is the one `ref` names.
   static bool names(const scene::Mesh& mesh, std::size_t target, const edit::ExpressionRef& ref);
   // The morph target of instance `instance`'s mesh that `ref` names, or -1.
@@ -53,6 +70,31 @@ struct Shot {
   // shades ("strokes[2].light: 3 is out of range (the shot has 1 light(s))").
   void checkLight(const edit::Stroke& stroke, std::size_t index) const;
 };
+
+// A frame of the shot, posed: the scene's pose at the frame (with an
+// expression posed alone, for an expression key's stroke) and the frame's
+// camera, lights and shading, whose `pose` points at it. It owns its pose, so
+// it can be moved and kept; whoever needs a frame's camera, lights or morph
+// weights reads them here instead of posing the frame again.
+class PosedFrame {
+ public:
+  PosedFrame(const Shot& shot, int frame, const std::optional<edit::ExpressionRef>& solo = {});
+  int frame() const { return frame_; }
+  const std::optional<edit::ExpressionRef>& solo() const { return solo_; }
+  const scene::Pose& pose() const { return *pose_; }
+  // state().pose is &pose().
+  const render::FrameState& state() const { return state_; }
+
+ private:
+  int frame_ = 0;
+  std::optional<edit::ExpressionRef> solo_;
+  std::unique_ptr<scene::Pose> pose_;  // on the heap, so state_.pose survives a move
+  render::FrameState state_;
+};
+
+// The last key frame of the log's light, camera and expression tracks (0
+// without keys): a static scene's shot lasts to it.
+int lastKeyFrame(const edit::StrokeLog& log);
 
 // Resolves `log` against `scene`: the animation exists (a message naming the
 // field and the animations there are otherwise), frame count, bounds, units,
