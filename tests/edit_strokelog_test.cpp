@@ -689,6 +689,39 @@ TEST(StrokeLog, describeSpellsEnumsAsTheFormatDoes) {
   EXPECT_FALSE(isBoundary(Brush::Smooth));
 }
 
+// The front ends' copy of the brush field rules (the painter sends it as
+// state.brushes; tests/paint_protocol_test.cpp checks it against parseStroke).
+TEST(StrokeLog, brushTableJsonGivesEachBrushItsFieldsAndTheirRules) {
+  const std::string table = brushTableJson();
+  EXPECT_EQ(table.substr(0, table.find(R"({"name":"dark")")),
+            R"([{"name":"light","boundary":true,"fields":[)"
+            R"({"name":"band","type":"number","min":0.0,"min_exclusive":false,"max":null,)"
+            R"("max_exclusive":false,"required":false,"default":"radius"},)"
+            R"({"name":"refine","type":"boolean","required":false,"default":"log.refine"}]},)");
+  EXPECT_NE(table.find(R"({"name":"intensity","boundary":false,"fields":[)"
+                       R"({"name":"magnitude","type":"number","min":null,"min_exclusive":false,)"
+                       R"("max":null,"max_exclusive":false,"required":true,"default":null}]})"),
+            std::string::npos)
+      << table;
+  EXPECT_NE(table.find(R"({"name":"smooth","boundary":false,"fields":[)"
+                       R"({"name":"strength","type":"number","min":0.0,"min_exclusive":true,)"
+                       R"("max":1.0,"max_exclusive":false,"required":false,"default":0.5},)"
+                       R"({"name":"iterations","type":"integer","min":1,"min_exclusive":false,)"
+                       R"("max":10000,"max_exclusive":false,"required":false,"default":1}]}])"),
+            std::string::npos)
+      << table;
+}
+
+// A default-constructed Stroke holds the table's defaults, as a parsed one does.
+TEST(StrokeLog, strokeDefaultsAreTheTablesDefaults) {
+  const Stroke parsed =
+      parseStroke(R"({"frame": 0, "brush": "smooth", "radius": 1, "samples": [[0,0,0]]})", 0, "");
+  EXPECT_EQ(parsed.strength, Stroke{}.strength);
+  EXPECT_EQ(parsed.iterations, Stroke{}.iterations);
+  EXPECT_EQ(parsed.strength, 0.5);
+  EXPECT_EQ(parsed.iterations, 1);
+}
+
 }  // namespace
 }  // namespace locshade::edit
 

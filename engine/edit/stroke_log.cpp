@@ -3,6 +3,7 @@
 #include "edit/spelling.h"
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <climits>
 #include <cmath>
@@ -379,9 +380,9 @@ glm::dvec3 nonZero(const Json& value, const std::string& path) {
   return v;
 }
 
-template <typename E>
-E enumeration(const Json& value, const std::string& path,
-              std::initializer_list<std::pair<std::string_view, E>> names) {
+// names: (spelling, enumerator) pairs, a braced list or an array.
+template <typename E, typename Names = std::initializer_list<std::pair<std::string_view, E>>>
+E enumeration(const Json& value, const std::string& path, const Names& names) {
   if (value.is_string()) {
     for (const auto& [name, e] : names)
       if (value.get_ref<const std::string&>() == name) return e;
@@ -610,45 +611,129 @@ std::vector<Sample> readSamples(const Json& value, const std::string& path) {
   return samples;
 }
 
-// band, magnitude, strength, iterations, refine: each for some brushes only.
+// ---- Brush fields (the rules of kBrushFields) ----
+
+// "light and dark strokes": the brushes a field applies to.
+std::string brushesOf(const BrushField& rule) {
+  std::vector<std::string_view> names;
+  for (const BrushName& brush : kBrushes)
+    if (applies(rule, brush.brush)) names.push_back(brush.name);
+  std::string text;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (i > 0) text += i + 1 == names.size() ? " and " : ", ";
+    text += names[i];
+  }
+  return text + " strokes";
+}
+
+// A number field's range as the messages say it: ">= 0", "in (0, 1]".
+std::string rangeText(const BrushField& rule) {
+  const std::optional<Bound>& min = rule.min;
+  const std::optional<Bound>& max = rule.max;
+  if (min && max)
+    return std::string("in ") + (min->exclusive ? "(" : "[") + formatNumber(min->value) + ", " +
+           formatNumber(max->value) + (max->exclusive ? ")" : "]");
+  if (min) return (min->exclusive ? "> " : ">= ") + formatNumber(min->value);
+  if (max) return (max->exclusive ? "< " : "<= ") + formatNumber(max->value);
+  return "a number";
+}
+
+bool inRange(const BrushField& rule, double x) {
+  if (rule.min && !(rule.min->exclusive ? x > rule.min->value : x >= rule.min->value)) return false;
+  return !rule.max || (rule.max->exclusive ? x < rule.max->value : x <= rule.max->value);
+}
+
+// An integer field's bounds, for integer().
+std::int64_t lowest(const BrushField& rule) {
+  if (!rule.min) return INT_MIN;
+  const double lo =
+      rule.min->exclusive ? std::floor(rule.min->value) + 1 : std::ceil(rule.min->value);
+  return static_cast<std::int64_t>(lo);
+}
+std::int64_t highest(const BrushField& rule) {
+  if (!rule.max) return INT_MAX;
+  const double hi =
+      rule.max->exclusive ? std::ceil(rule.max->value) - 1 : std::floor(rule.max->value);
+  return static_cast<std::int64_t>(hi);
+}
+
+// A given field's value checked against its rule (booleans as 0 or 1).
+double brushFieldValue(const BrushField& rule, const Json& value, const std::string& path) {
+  switch (rule.type) {
+    case FieldType::Boolean:
+      return boolean(value, path) ? 1.0 : 0.0;
+    case FieldType::Integer:
+      return static_cast<double>(integer(value, path, lowest(rule), highest(rule)));
+    case FieldType::Number:
+      break;
+  }
+  const double x = number(value, path);
+  if (!inRange(rule, x)) fail(path, "must be " + rangeText(rule) + ", got " + describeValue(value));
+  return x;
+}
+
 void rejectInapplicable(const Json& value, const std::string& path, Brush brush) {
-  struct Rule {
-    std::string_view name;
-    bool applies;
-    std::string_view forWhom;
-  };
-  const Rule rules[] = {
-      {"band", isBoundary(brush), "light and dark strokes"},
-      {"refine", isBoundary(brush), "light and dark strokes"},
-      {"magnitude", brush == Brush::Intensity, "intensity strokes"},
-      {"strength", brush == Brush::Smooth, "smooth strokes"},
-      {"iterations", brush == Brush::Smooth, "smooth strokes"},
-  };
-  for (const Rule& rule : rules) {
-    if (!rule.applies && field(value, rule.name))
+  for (const BrushField& rule : kBrushFields) {
+    if (!applies(rule, brush) && field(value, rule.name))
       fail(child(path, rule.name), "does not apply to " + withArticle(describe(brush)) +
-                                       " stroke (only to " + std::string(rule.forWhom) + ")");
+                                       " stroke (only to " + brushesOf(rule) + ")");
   }
 }
 
-void readBrushFields(const Json& value, const std::string& path, Stroke& stroke) {
-  if (isBoundary(stroke.brush)) {
-    const Json* band = field(value, "band");
-    stroke.band = band ? nonNegative(*band, child(path, "band")) : stroke.radius;
-    if (const Json* v = field(value, "refine")) stroke.refine = boolean(*v, child(path, "refine"));
-  }
-  if (stroke.brush == Brush::Intensity)
-    stroke.magnitude = number(required(value, path, "magnitude"), child(path, "magnitude"));
-  if (stroke.brush == Brush::Smooth) {
-    if (const Json* v = field(value, "strength")) {
-      stroke.strength = number(*v, child(path, "strength"));
-      if (!(stroke.strength > 0.0 && stroke.strength <= 1.0))
-        fail(child(path, "strength"), "must be in (0, 1], got " + describeValue(*v));
-    }
-    if (const Json* v = field(value, "iterations"))
-      stroke.iterations = intIn(*v, child(path, "iterations"), 1, kMaxSmoothIterations);
+// Where a Stroke keeps each field; `value` is the given or default value,
+// none for a refine left to the log.
+void storeBrushField(Stroke& stroke, BrushFieldId id, std::optional<double> value) {
+  switch (id) {
+    case BrushFieldId::Band:
+      stroke.band = *value;
+      return;
+    case BrushFieldId::Refine:
+      if (value) stroke.refine = *value != 0.0;
+      return;
+    case BrushFieldId::Magnitude:
+      stroke.magnitude = *value;
+      return;
+    case BrushFieldId::Strength:
+      stroke.strength = *value;
+      return;
+    case BrushFieldId::Iterations:
+      stroke.iterations = static_cast<int>(*value);
+      return;
   }
 }
+
+// The fields of kBrushFields that apply to the stroke's brush (after radius,
+// which band defaults to).
+void readBrushFields(const Json& value, const std::string& path, Stroke& stroke) {
+  for (const BrushField& rule : kBrushFields) {
+    if (!applies(rule, stroke.brush)) continue;
+    std::optional<double> x;
+    if (const Json* v = field(value, rule.name)) {
+      x = brushFieldValue(rule, *v, child(path, rule.name));
+    } else {
+      switch (rule.fallback) {
+        case FieldDefault::Required:
+          fail(child(path, rule.name), "required field is missing");
+        case FieldDefault::Constant:
+          x = rule.constant;
+          break;
+        case FieldDefault::Radius:
+          x = stroke.radius;
+          break;
+        case FieldDefault::LogRefine:
+          break;  // refines() reads the log's
+      }
+    }
+    storeBrushField(stroke, rule.id, x);
+  }
+}
+
+// The brush names of kBrushes, for enumeration().
+constexpr auto kBrushSpellings = [] {
+  std::array<std::pair<std::string_view, Brush>, kBrushCount> names{};
+  for (std::size_t i = 0; i < kBrushCount; ++i) names[i] = {kBrushes[i].name, kBrushes[i].brush};
+  return names;
+}();
 
 ExpressionRef readExpressionRef(const Json& value, const std::string& path) {
   if (value.is_string()) return nonEmptyString(value, path);
@@ -684,11 +769,8 @@ Stroke readStroke(const Json& value, const std::string& path) {
                  "strength", "iterations", "refine", "key", "expression", "samples"},
                 "a stroke");
   Stroke stroke;
-  stroke.brush = enumeration<Brush>(required(value, path, "brush"), child(path, "brush"),
-                                    {{"light", Brush::Light},
-                                     {"dark", Brush::Dark},
-                                     {"intensity", Brush::Intensity},
-                                     {"smooth", Brush::Smooth}});
+  stroke.brush =
+      enumeration<Brush>(required(value, path, "brush"), child(path, "brush"), kBrushSpellings);
   rejectInapplicable(value, path, stroke.brush);
   stroke.frame = intIn(required(value, path, "frame"), child(path, "frame"), 0, INT_MAX);
   if (const Json* v = field(value, "channel"))
@@ -900,19 +982,6 @@ std::string describe(Channel channel) {
 }
 std::string describe(LightSpec::Type type) {
   return type == LightSpec::Type::Directional ? "directional" : "point";
-}
-std::string describe(Brush brush) {
-  switch (brush) {
-    case Brush::Light:
-      return "light";
-    case Brush::Dark:
-      return "dark";
-    case Brush::Intensity:
-      return "intensity";
-    case Brush::Smooth:
-      return "smooth";
-  }
-  return "unknown";
 }
 
 glm::dvec3 lightValueAt(const LightSpec& light, double frame) {

@@ -23,7 +23,8 @@
 //   (48, 48.0 and 4.8e1 are all 48); 1.5 is "must be an integer".
 // - Resource caps: kMaxStrokeLogBytes per file, kMaxStrokes strokes,
 //   kMaxSamplesPerStroke samples per stroke, kMaxSamples samples in all,
-//   kMaxSmoothIterations passes per smoothing stroke, kMaxObjectFields
+//   kMaxSmoothIterations passes per smoothing stroke (brush_fields.h, with
+//   every rule of the brush-specific fields), kMaxObjectFields
 //   fields per JSON object and kMaxJsonValues JSON values in all (which
 //   bounds memory whatever the file holds).
 // - Barycentric coordinates: each finite and >= -kBarycentricTolerance, and
@@ -54,6 +55,8 @@
 
 #include <glm/glm.hpp>
 
+#include "edit/brush_fields.h"
+
 namespace locshade::edit {
 
 inline constexpr std::uintmax_t kMaxStrokeLogBytes = std::uintmax_t{256} << 20;  // 256 MiB
@@ -61,14 +64,12 @@ inline constexpr int kMaxNestingDepth = 64;
 inline constexpr std::size_t kMaxStrokes = 1'000'000;
 inline constexpr std::size_t kMaxSamplesPerStroke = 100'000;
 inline constexpr std::size_t kMaxSamples = 1'000'000;  // over all strokes
-inline constexpr int kMaxSmoothIterations = 10'000;
 inline constexpr std::size_t kMaxObjectFields = 256;
 inline constexpr std::size_t kMaxJsonValues = std::size_t{1} << 25;
 inline constexpr double kBarycentricTolerance = 1e-6;
 
 enum class Units { World, Diagonal };  // lengths in scene units, or fractions of the diagonal
 enum class Tone { Toon, Continuous };
-enum class Brush { Light, Dark, Intensity, Smooth };
 enum class Channel { Diffuse, Specular };  // L·N or Blinn's H·N
 // What a stroke's edit is keyed to (issue 15, docs/stroke-log.md "Keys beyond
 // time"): the clock (the paper's keyframes), the direction of the stroke's
@@ -76,16 +77,12 @@ enum class Channel { Diffuse, Specular };  // L·N or Blinn's H·N
 // with that target's weight).
 enum class KeyKind { Time, Light, Expression };
 
-// The JSON spelling of each enumerator ("light", "specular", ...), for messages.
+// The JSON spelling of each enumerator ("specular", ...), for messages;
+// describe(Brush) is in brush_fields.h.
 std::string describe(Units units);
 std::string describe(Tone tone);
-std::string describe(Brush brush);
 std::string describe(Channel channel);
 std::string describe(KeyKind key);
-// The light and dark brushes move a light/shade boundary (and take band, refine).
-inline bool isBoundary(Brush brush) {
-  return brush == Brush::Light || brush == Brush::Dark;
-}
 
 struct Shading {
   double threshold = 0.5;          // d0 of eq. 1 (finite)
@@ -191,12 +188,15 @@ struct Stroke {
   int light = 0;                      // >= 0 (range checked against the scene later)
   std::optional<std::string> target;  // node or mesh name; none: the surface under the samples
   double radius = 0.0;                // > 0, in the log's units
+  // The brush-specific fields, with the ranges and defaults of kBrushFields.
   // Boundary brushes: width of D − C, >= 0, default radius. 0 for the others.
   double band = 0.0;
   std::optional<double> magnitude;  // set exactly for intensity strokes (required there)
-  double strength = 0.5;            // smoothing only: in (0, 1]
-  int iterations = 1;               // smoothing only: 1 .. kMaxSmoothIterations
-  std::optional<bool> refine;       // boundary only: overrides StrokeLog::refine
+  // Smoothing only: in (0, 1].
+  double strength = brushField(BrushFieldId::Strength).constant;
+  // Smoothing only: 1 .. kMaxSmoothIterations.
+  int iterations = static_cast<int>(brushField(BrushFieldId::Iterations).constant);
+  std::optional<bool> refine;  // boundary only: overrides StrokeLog::refine
   KeyKind key = KeyKind::Time;
   std::optional<ExpressionRef> expression;  // set exactly when key is Expression
   std::vector<Sample> samples;              // 1 .. kMaxSamplesPerStroke, in painting order

@@ -69,15 +69,13 @@ Json strokeJson(const Stroke& stroke) {
               {"light", stroke.light}};
   if (stroke.target) out["target"] = *stroke.target;
   out["radius"] = stroke.radius;
-  if (isBoundary(stroke.brush)) {
-    out["band"] = stroke.band;
-    if (stroke.refine) out["refine"] = *stroke.refine;
-  }
-  if (stroke.brush == Brush::Intensity) out["magnitude"] = stroke.magnitude.value_or(0.0);
-  if (stroke.brush == Brush::Smooth) {
-    out["strength"] = stroke.strength;
-    out["iterations"] = stroke.iterations;
-  }
+  // The brush fields in kBrushFields order, those that apply to the brush.
+  const Brush brush = stroke.brush;
+  if (applies(BrushFieldId::Band, brush)) out["band"] = stroke.band;
+  if (applies(BrushFieldId::Refine, brush) && stroke.refine) out["refine"] = *stroke.refine;
+  if (applies(BrushFieldId::Magnitude, brush)) out["magnitude"] = stroke.magnitude.value_or(0.0);
+  if (applies(BrushFieldId::Strength, brush)) out["strength"] = stroke.strength;
+  if (applies(BrushFieldId::Iterations, brush)) out["iterations"] = stroke.iterations;
   if (stroke.key != KeyKind::Time) out["key"] = describe(stroke.key);
   if (stroke.expression) out["expression"] = expressionJson(*stroke.expression);
   Json samples = Json::array();
