@@ -9,8 +9,11 @@
 
 #include <fstream>
 #include <iterator>
+#include <optional>
+#include <set>
 
 #include "edit/stroke_log.h"
+#include "error.h"
 #include "paint/guard.h"
 #include "paint/protocol.h"
 #include "scene/load.h"
@@ -365,6 +368,132 @@ TEST_F(PaintProtocolTest, BeforeAfterIsTheUneditedFrameBesideTheEditedOne) {
     ASSERT_EQ(both.compare(y * 2 * row, row, unedited, y * row, row), 0) << "row " << y;
     ASSERT_EQ(both.compare(y * 2 * row + row, row, edited, y * row, row), 0) << "row " << y;
   }
+}
+
+// --- state.brushes against the stroke-log reader ---
+
+// A value the field's rule accepts (not its default, so that reading it back shows).
+json acceptedValue(const json& rule) {
+  if (rule.at("type") == "boolean") return false;
+  const json& min = rule.at("min");
+  const json& max = rule.at("max");
+  if (rule.at("type") == "integer") return min.is_null() ? 2 : min.get<int>() + 1;
+  if (!min.is_null() && !max.is_null())
+    return min.get<double>() + (max.get<double>() - min.get<double>()) / 4;
+  if (!min.is_null()) return min.get<double>() + 0.75;
+  if (!max.is_null()) return max.get<double>() - 0.75;
+  return -0.75;
+}
+
+// The Stroke member a field is kept in; none: a refine left to the log.
+std::optional<double> storedValue(const edit::Stroke& stroke, const std::string& field) {
+  if (field == "band") return stroke.band;
+  if (field == "refine")
+    return stroke.refine ? std::optional<double>(*stroke.refine ? 1.0 : 0.0) : std::nullopt;
+  if (field == "magnitude") return stroke.magnitude;
+  if (field == "strength") return stroke.strength;
+  if (field == "iterations") return stroke.iterations;
+  ADD_FAILURE() << "no such brush field: " << field;
+  return std::nullopt;
+}
+
+// The message parseStroke refuses the stroke with, or "" when it reads it.
+std::string refusal(const json& stroke) {
+  try {
+    edit::parseStroke(stroke.dump(), 0, "");
+    return "";
+  } catch (const Error& e) {
+    return e.what();
+  }
+}
+
+// The page builds its brush fields from state.brushes: every field listed for a
+// brush reads back in range and is refused past each bound and with a wrong
+// type; an omitted one takes the stated default or, when required, is missing;
+// every field not listed is refused for that brush.
+TEST_F(PaintProtocolTest, StateBrushesAgreeWithWhatParseStrokeAccepts) {
+  auto painter = open();
+  const json brushes = stateOf(*painter).at("brushes");
+  ASSERT_EQ(brushes.size(), edit::kBrushCount);
+  const std::set<std::string> allFields = {"band", "refine", "magnitude", "strength", "iterations"};
+  std::set<std::string> listedSomewhere;
+  constexpr double kRadius = 0.25;
+  for (std::size_t b = 0; b < brushes.size(); ++b) {
+    const json& brush = brushes[b];
+    const std::string name = brush.at("name");
+    SCOPED_TRACE("brush " + name);
+    EXPECT_EQ(name, edit::describe(static_cast<edit::Brush>(b)));
+    EXPECT_EQ(brush.at("boundary"), edit::isBoundary(static_cast<edit::Brush>(b)));
+    // A stroke of this brush with its required fields and `extra` (a null member: left out).
+    json required = json::object();
+    for (const json& rule : brush.at("fields"))
+      if (rule.at("required")) required[rule.at("name").get<std::string>()] = acceptedValue(rule);
+    const auto stroke = [&](const json& extra) {
+      json s = {{"frame", 0}, {"brush", name}, {"radius", kRadius}};
+      s.update(required);
+      for (const auto& [key, value] : extra.items())
+        if (value.is_null())
+          s.erase(key);
+        else
+          s[key] = value;
+      s["samples"] = json::array({{{"vertex", 0}}});
+      return s;
+    };
+    std::set<std::string> listed;
+    for (const json& rule : brush.at("fields")) {
+      const std::string field = rule.at("name");
+      SCOPED_TRACE("field " + field);
+      EXPECT_TRUE(allFields.count(field));
+      listed.insert(field);
+      listedSomewhere.insert(field);
+      const std::string at = "strokes[0]." + field + ": ";
+      const json accepted = acceptedValue(rule);
+      const edit::Stroke read = edit::parseStroke(stroke({{field, accepted}}).dump(), 0, "");
+      EXPECT_EQ(storedValue(read, field),
+                accepted.is_boolean() ? double(accepted.get<bool>()) : accepted.get<double>());
+      EXPECT_NE(refusal(stroke({{field, "x"}})).find(at + "must be"), std::string::npos);
+      for (const char* end : {"min", "max"}) {
+        if (!rule.contains(end) || rule.at(end).is_null()) continue;
+        const double bound = rule.at(end).get<double>();
+        const double step = rule.at("type") == "integer" ? 1.0 : 0.5;
+        const bool exclusive = rule.at(std::string(end) + "_exclusive");
+        // Just past the bound: the bound itself when it is out of range.
+        double past = bound;
+        if (!exclusive) past += std::string_view(end) == "min" ? -step : step;
+        EXPECT_NE(refusal(stroke({{field, past}})).find(at + "must be"), std::string::npos)
+            << end << " " << past;
+        if (!exclusive) {
+          EXPECT_EQ(refusal(stroke({{field, bound}})), "") << end << " " << bound;
+        }
+      }
+      if (rule.at("type") == "integer") {
+        EXPECT_NE(refusal(stroke({{field, accepted.get<double>() + 0.5}}))
+                      .find(at + "must be an integer"),
+                  std::string::npos);
+      }
+      const json omitted = stroke({{field, nullptr}});
+      const json& fallback = rule.at("default");
+      if (rule.at("required")) {
+        EXPECT_TRUE(fallback.is_null());
+        EXPECT_EQ(refusal(omitted), at + "required field is missing");
+        continue;
+      }
+      const edit::Stroke defaulted = edit::parseStroke(omitted.dump(), 0, "");
+      if (fallback == "radius")
+        EXPECT_EQ(storedValue(defaulted, field), kRadius);
+      else if (fallback == "log.refine")
+        EXPECT_FALSE(storedValue(defaulted, field).has_value());
+      else
+        EXPECT_EQ(storedValue(defaulted, field), fallback.get<double>());
+    }
+    for (const std::string& field : allFields) {
+      if (listed.count(field)) continue;
+      EXPECT_NE(refusal(stroke({{field, 1}})).find("strokes[0]." + field + ": does not apply to"),
+                std::string::npos)
+          << field;
+    }
+  }
+  EXPECT_EQ(listedSomewhere, allFields);
 }
 
 // --- the request guard ---

@@ -680,6 +680,8 @@ nlohmann::ordered_json Painter::stateJson() const {
                     {"can_redo", s.canRedo()},
                     {"refine", header_.refine},
                     {"units", edit::describe(header_.units)},
+                    // The brushes and their fields' rules (edit/brush_fields.h).
+                    {"brushes", ordered_json::parse(edit::brushTableJson())},
                     {"diagonal", shot.bounds0.diagonal()},
                     {"log", settings_.logPath ? ordered_json(settings_.logPath->string())
                                               : ordered_json(nullptr)},
