@@ -247,7 +247,7 @@ export class LocshadeShot {
       this.meta.lightKeys.forEach((k, j) => {
         if (k.light === l) which.push(j);
       });
-      const w = lightKeyWeights(which.map((j) => this.meta.lightKeys[j].direction), light.direction);
+      const w = lightKeyWeights(which.map((j) => this.meta.lightKeys[j].direction), light.direction, this.meta.lightKeyPower);
       which.forEach((j, i) => (weights[j] = w[i]));
     });
     return weights;
@@ -281,7 +281,7 @@ export class LocshadeShot {
     u.uKeyB.value = key.b;
     u.uBlend.value = Math.fround(key.t);
     if (draw.offsets && draw.extraKeys > 0) {
-      // the weights as the engine passes them: fp32 (OffsetStore::lightKeyColumnWeights)
+      // the weights as the engine passes them: fp32 (OffsetStore::lightKeyWeights)
       const columns = this.meta.columns;
       let e = 0;
       const set = (keyIndex, perColumn) => {

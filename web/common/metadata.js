@@ -140,6 +140,7 @@ export function readMetadata(json, sceneUserData, name) {
     if (light >= lights.length) fail(`${at}.light`, `${light} names no light (${lights.length} given)`);
     return { light, direction: vec3(k.direction, `${at}.direction`) };
   });
+  const lightKeyPower = lightKeys.length === 0 ? null : readLightKeyPower(raw.light_key_blend, `${where}.light_key_blend`);
   const expressions = raw.expressions === undefined ? [] : array(raw.expressions, `${where}.expressions`).map((e, i) => {
     const at = `${where}.expressions[${i}]`;
     const ref = e?.expression;
@@ -158,14 +159,25 @@ export function readMetadata(json, sceneUserData, name) {
     lights,
     shading: readShading(raw.shading, `${where}.shading`),
     lightKeys,
+    lightKeyPower,
     expressions,
   };
 }
 
+// The exponent p of the light keys' blend, from the formula the export states
+// (engine/replay/export_metadata.cpp: "w_k = |d - k|^-p / sum_j |d - k_j|^-p, ...").
+function readLightKeyPower(text, where) {
+  if (typeof text !== 'string') fail(where, `expected the light keys' blend formula (a string), got ${show(text)}`);
+  const match = /\|d - k\|\^-(\d+(?:\.\d+)?)/.exec(text);
+  if (!match) fail(where, `expected a formula with the exponent as "|d - k|^-p", got ${show(text)}`);
+  return number(Number(match[1]), where, { above: 0 });
+}
+
 // The light-key weights at unit direction d (engine/edit/light_keys.h,
-// lightKeyWeights, in the same double arithmetic): w_k = (c_min / c_k)^4
-// normalised, c_k = |d - k_k|; one-hot at a key d equals.
-export function lightKeyWeights(keys, d) {
+// lightKeyWeights, in the same double arithmetic): w_k = (c_min / c_k)^p
+// normalised, c_k = |d - k_k|, p the export's exponent (lightKeyPower); one-hot
+// at a key d equals.
+export function lightKeyWeights(keys, d, power) {
   const w = new Array(keys.length).fill(0);
   if (keys.length === 0) return w;
   const chord = keys.map((k) => {
@@ -180,7 +192,7 @@ export function lightKeyWeights(keys, d) {
   const nearest = Math.min(...chord);
   let sum = 0;
   chord.forEach((c, k) => {
-    w[k] = Math.pow(nearest / c, 4);
+    w[k] = Math.pow(nearest / c, power);
     sum += w[k];
   });
   return w.map((x) => x / sum);
