@@ -513,12 +513,14 @@ TEST(PaintGuardTest, ServesTheTableToTheTokenAndRefusesTheRest) {
   const Guard guard(token, {"127.0.0.1", "localhost", "::1"}, 8123);
   const std::string base = "/" + token + "/";
   EXPECT_EQ(guard.check(get(base)).file->path, "");
-  EXPECT_EQ(guard.check(get(base + "paint.js?v=1")).file->path, "paint.js");
+  EXPECT_EQ(guard.check(get(base + "paint/paint.js?v=1")).file->path, "paint/paint.js");
+  EXPECT_EQ(guard.check(get(base + "common/view.js")).file->contentType,
+            "text/javascript; charset=utf-8");
   EXPECT_EQ(guard.check(get(base + "paint.css", "localhost:8123", "http://localhost:8123")).status,
             200);
   EXPECT_EQ(guard.check(get(base, "[::1]:8123")).status, 200);
   // Request holds views: keep the targets alive while it is used.
-  const std::string wsPath = base + "ws", jsPath = base + "paint.js";
+  const std::string wsPath = base + "ws", jsPath = base + "paint/paint.js";
   Request ws = get(wsPath, "127.0.0.1:8123", "http://127.0.0.1:8123");
   ws.upgrade = true;
   EXPECT_TRUE(guard.check(ws).webSocket);

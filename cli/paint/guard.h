@@ -12,7 +12,7 @@
 namespace locshade::paint {
 
 struct StaticFile {
-  std::string_view path;  // after "/TOKEN/": "" (the page), "paint.js", ...
+  std::string_view path;  // after "/TOKEN/": "" (the page), "paint/paint.js", ...
   std::string_view contentType;
   std::string_view body;
 };
@@ -23,7 +23,7 @@ const std::vector<StaticFile>& staticFiles();
 
 struct Request {
   std::string_view method;  // "GET", ...
-  std::string_view target;  // the request target as sent: "/TOKEN/paint.js?x"
+  std::string_view target;  // the request target as sent: "/TOKEN/paint/paint.js?x"
   std::string_view host;    // the Host header ("" when absent)
   std::string_view origin;  // the Origin header ("" when absent)
   bool upgrade = false;     // a WebSocket upgrade request

@@ -8,7 +8,8 @@
 //     the one after; Ctrl+S writes the log; locshade-replay renders that log to
 //     the page's frame byte for byte; a drag off the mesh shows the session's
 //     error and leaves the frame as it was; a stroke on another frame makes a
-//     second keyframe. The server must report no validation message.
+//     second keyframe; the brush panel is built from state.brushes (each brush
+//     shows its own fields). The server must report no validation message.
 // Usage: node tests/web/paint-test.mjs --paint BIN --replay BIN --out DIR [--images DIR]
 import { spawn, spawnSync } from 'node:child_process';
 import { mkdirSync, readFileSync, rmSync, existsSync, writeFileSync } from 'node:fs';
@@ -140,6 +141,28 @@ async function protocolChecks(url, page) {
   check(after.status === 200, 'the server still serves after every refusal');
 }
 
+// The brush panel is built from the session's table (state.brushes): the brush list is
+// its brushes, each brush shows exactly its own fields (intensity: magnitude, not band),
+// and the controls take the table's ranges.
+async function brushFieldChecks(page) {
+  const brushes = await page.evaluate(() => window.locshadePaint.state.brushes);
+  const options = await page.locator('#brush option').evaluateAll((list) => list.map((o) => o.value));
+  check(options.join(',') === brushes.map((b) => b.name).join(',') && options.length === 4, `the brush list is state.brushes (${options})`);
+  for (const brush of brushes) {
+    await page.selectOption('#brush', brush.name);
+    const shown = await page.locator('#brush-fields .field').evaluateAll((fields) => fields.filter((f) => !f.hidden).map((f) => f.querySelector('input').id));
+    const want = brush.fields.map((f) => f.name);
+    check(shown.join(',') === want.join(','), `the ${brush.name} brush shows its fields of state.brushes: [${shown}] (want [${want}])`);
+  }
+  await page.selectOption('#brush', 'intensity');
+  const intensity = { magnitude: await page.locator('#magnitude').isVisible(), band: await page.locator('#band').isVisible(), refine: await page.locator('#refine').isVisible() };
+  check(intensity.magnitude && !intensity.band && !intensity.refine, `the intensity brush shows magnitude and not band or refine (${JSON.stringify(intensity)})`);
+  const iterations = brushes.find((b) => b.name === 'smooth').fields.find((f) => f.name === 'iterations');
+  const input = await page.locator('#iterations').evaluate((e) => ({ type: e.type, min: e.min, max: e.max, value: e.value }));
+  check(input.type === 'number' && input.min === String(iterations.min) && input.max === String(iterations.max) && input.value === String(iterations.default),
+    `iterations takes the table's range and default (${JSON.stringify(input)}, rule [${iterations.min}, ${iterations.max}] default ${iterations.default})`);
+}
+
 const pixels = (page) => page.evaluate(() => {
   const c = document.getElementById('view');
   const data = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
@@ -195,6 +218,7 @@ async function main() {
     check(true, `first frame shown ${Date.now() - start} ms after start (server start included)`);
 
     await protocolChecks(url, page);
+    await brushFieldChecks(page);
 
     const before = await pixels(page);
     // Dark brush, radius 0.012 of the diagonal (the sample logs' size), across the cheek.

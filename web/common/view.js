@@ -3,28 +3,32 @@
 // for WebGL's clip space (y up, depth -1..1): the image is the engine's read
 // bottom row first.
 
-function sub(a, b) {
-  return [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+// Small 3-vector helpers (arrays of three numbers), shared by the player and
+// the painter's camera controls.
+export const add = (a, b) => [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
+export const sub = (a, b) => [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+export const scale = (a, s) => [a[0] * s, a[1] * s, a[2] * s];
+export const dot = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+export const cross = (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+export const length = (a) => Math.sqrt(dot(a, a));
+
+// a / |a|; the zero vector stays zero.
+export function normalize(v) {
+  const len = length(v);
+  return len > 0 ? [v[0] / len, v[1] / len, v[2] / len] : [0, 0, 0];
 }
 
-function cross(a, b) {
-  return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
-}
-
-function dot(a, b) {
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-function normalize(v) {
-  const len = Math.sqrt(dot(v, v));
-  return [v[0] / len, v[1] / len, v[2] / len];
+// The camera's axes as glm::lookAtRH builds them: s (right), u (up) and f
+// (forward, toward the target), orthonormal.
+export function viewBasis(eye, target, up) {
+  const f = normalize(sub(target, eye));
+  const s = normalize(cross(f, up));
+  return { s, u: cross(s, f), f };
 }
 
 // glm::lookAtRH.
 export function lookAt(eye, target, up) {
-  const f = normalize(sub(target, eye));
-  const s = normalize(cross(f, up));
-  const u = cross(s, f);
+  const { s, u, f } = viewBasis(eye, target, up);
   return [
     s[0], u[0], -f[0], 0,
     s[1], u[1], -f[1], 0,
