@@ -8,8 +8,9 @@
 // createBrushPanel(page, { expression }): expression() is the morph target chosen
 // for an expression key (a name, an index, or null).
 
-// A length field (its default is the stroke's radius): a slider over this many
-// diagonals, 0 standing for the default, as is the radius's range.
+// A length field (its default is the stroke's radius) gets a slider from 0, which stands
+// for that default (the field is left out), to LENGTH_RANGE diagonals; the radius's own
+// slider spans RADIUS, in diagonals too.
 const LENGTH_RANGE = 0.2;
 const RADIUS = { min: 0.005, max: 0.2, value: 0.04 };
 // Number inputs without a range: their step, and the first value of a required one.
@@ -21,16 +22,20 @@ const SLIDER_STEP = 0.01;
 const isLength = (rule) => rule.default === 'radius';
 const bounded = (rule) => rule.min !== null && rule.max !== null;
 
-// "number in (0, 1], default 0.5": the rule as a tooltip.
+// " in (0, 1]", " >= 0", or "" for booleans and unbounded numbers.
+function rangeText(rule) {
+  if (rule.type === 'boolean') return '';
+  if (bounded(rule)) return ` in ${rule.min_exclusive ? '(' : '['}${rule.min}, ${rule.max}${rule.max_exclusive ? ')' : ']'}`;
+  if (rule.min !== null) return ` ${rule.min_exclusive ? '>' : '>='} ${rule.min}`;
+  if (rule.max !== null) return ` ${rule.max_exclusive ? '<' : '<='} ${rule.max}`;
+  return '';
+}
+
+// "strength: number in (0, 1], default 0.5": the rule as a tooltip.
 function describeRule(rule) {
-  const range = rule.type === 'boolean' ? ''
-    : bounded(rule) ? ` in ${rule.min_exclusive ? '(' : '['}${rule.min}, ${rule.max}${rule.max_exclusive ? ')' : ']'}`
-    : rule.min !== null ? ` ${rule.min_exclusive ? '>' : '>='} ${rule.min}`
-    : rule.max !== null ? ` ${rule.max_exclusive ? '<' : '<='} ${rule.max}` : '';
-  const fallback = rule.required ? 'required'
-    : rule.default === 'radius' ? 'default: the radius'
-    : rule.default === 'log.refine' ? 'default: the log’s refine' : `default ${rule.default}`;
-  return `${rule.name}: ${rule.type}${range}, ${fallback}`;
+  const fallbacks = { radius: 'default: the radius', 'log.refine': 'default: the log’s refine' };
+  const fallback = rule.required ? 'required' : fallbacks[rule.default] ?? `default ${rule.default}`;
+  return `${rule.name}: ${rule.type}${rangeText(rule)}, ${fallback}`;
 }
 
 function setRange(input, min, max, value) {

@@ -75,7 +75,8 @@ export function createSessionPanel(page, { client }) {
       showStrokes();
     },
     showUseView,
-    // lastError mirrors #error: the last `error` message while it is shown, else null.
+    // The error shown in #error, and the type of the request it refused (null: none, or
+    // the server broke the protocol); a later success of that request clears it.
     showError(message, requestType = null) {
       $('error').textContent = message;
       errorRequest = requestType;
