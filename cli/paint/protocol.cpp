@@ -4,6 +4,7 @@
 #include <climits>
 
 #include "clock.h"
+#include "edit/brush_fields.h"
 #include "error.h"
 #include "io/atomic_file.h"
 #include "paint/fields.h"
@@ -439,6 +440,8 @@ nlohmann::ordered_json Painter::stateJson() const {
           {"can_redo", s.canRedo()},
           {"refine", s.header().refine},
           {"units", edit::describe(s.header().units)},
+          // The brushes and their fields' rules (edit/brush_fields.h).
+          {"brushes", ordered_json::parse(edit::brushTableJson())},
           {"diagonal", shot.bounds0.diagonal()},
           {"log", path(settings_.logPath)},
           {"export", path(settings_.exportPath)},
