@@ -16,7 +16,10 @@ foreach(src ${test_sources})
   # GPU-level suites compare against images on disk: they get the whole engine.
   # cli_*: the command line run as a user runs it (a real binary, which takes
   # no validation setting: one mode is enough).
-  if(module STREQUAL "paint")
+  if(module STREQUAL "docs")
+    # README.md and docs/*.md read as text: no engine.
+    target_link_libraries(${name} PRIVATE locshade_testing)
+  elseif(module STREQUAL "paint")
     # The painter's protocol and request guard (cli/paint), on the GPU.
     target_link_libraries(${name} PRIVATE locshade_paint locshade_testing)
   elseif(module MATCHES "^(render|replay|session|gpu|cli|bake)$")
