@@ -16,7 +16,7 @@ target_compile_definitions(locshade-bench-strokes PRIVATE
 # The yardstick loop: sqrt without errno, so the compiler vectorises it.
 set_source_files_properties(bench_loop.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 
-# Frame throughput (issue 5: frame replay, scaling, memory); runs locshade-replay as a child.
+# Frame throughput (frame replay, scaling, memory); runs locshade-replay as a child.
 add_executable(locshade-bench-frames frame_bench.cpp bench_meshes.cpp bare_raster.cpp)
 target_link_libraries(locshade-bench-frames PRIVATE locshade_engine locshade_bench_shaders
   CLI11::CLI11)

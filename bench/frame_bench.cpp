@@ -1,4 +1,4 @@
-// locshade-bench-frames: frame throughput at 1280x720 (issues 5 and 14,
+// locshade-bench-frames: frame throughput at 1280x720 (docs/performance.md,
 // "Frame replay", "Scaling", "Memory"). Prints medians next to the targets:
 //   per frame (deform + keyframe blend + shading terms + raster + readback)
 //   <= 1.5x a bare raster of the same triangles in the same run (the yardstick),
@@ -52,11 +52,11 @@ namespace fs = std::filesystem;
 using namespace locshade;
 using nlohmann::json;
 
-// Issue 14: a frame within 1.5x of what lavapipe needs to draw the same
+// Target: a frame within 1.5x of what lavapipe needs to draw the same
 // triangles at all (the bare-raster yardstick measured in the same run).
 constexpr double kFrameTargetRatio = 1.5;
 constexpr double kReplayTargetS = 3.5;
-constexpr double kRssTargetMb = 250.0;  // issue 14
+constexpr double kRssTargetMb = 250.0;
 constexpr int kShotFrames = 120;        // the animation: frames 0..119 at 24 fps
 constexpr double kFps = 24.0;
 
@@ -501,7 +501,7 @@ int main(int argc, char** argv) {
       const FrameStats s = measureFrames(context, c, o, o.frames);
       printFrameRow(c.name, c, s);
       csv.push_back(csvRow("frame", c.name, c, s));
-      if (o.computeSkinning) {  // the A/B: skinning through deform.comp, as before issue 14
+      if (o.computeSkinning) {  // the A/B: skinning through deform.comp, the path the vertex stage replaced
         const FrameStats k = measureFrames(context, c, o, o.frames, false);
         printFrameRow(c.name + " deform.comp", c, k);
         csv.push_back(csvRow("frame-compute-skinning", c.name, c, k));

@@ -12,7 +12,7 @@
 //    transfer, drawing); each stroke is undone before the next;
 //  - scrubbing CesiumMan: frames rendered, received and drawn per second,
 //    one request in flight (as the page's slider does).
-// Targets (issue 11): stroke <= 100 ms, scrub >= 15 frames/s, first frame <= 2 s,
+// Targets: stroke <= 100 ms, scrub >= 15 frames/s, first frame <= 2 s,
 // all at 960x540. Prints medians only; no target is asserted (shared machines).
 // Usage: node bench/paint-bench.mjs [--paint build/cli/locshade-paint] [--reps 15]
 //        [--size 960x540] [--validation off]

@@ -1,6 +1,6 @@
 // locshade-bench-refine: a CPU-only benchmark of the stroke solve and of
-// refinement, global against local (edit/refine.h, the editor's default
-// since issue 14, session::Refinement): reproduces the stroke benchmark's sphere strokes
+// refinement, global against local (edit/refine.h, the editor's default,
+// session::Refinement): reproduces the stroke benchmark's sphere strokes
 // (Table 1 sizes and the full-fidelity stroke, placed as
 // bench/stroke_bench.cpp places them) plus a broad stroke on a dense bust and
 // a long thin band, and times footprint, constraints, the editor's solve rule,

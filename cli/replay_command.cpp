@@ -148,7 +148,7 @@ int runReplayCommand(int argc, char** argv) {
       app.add_option("--bake", bake,
                      "with --export: bake the edits of --bake-frame into the materials for another "
                      "shader. mtoon: VRM 1.0 MToon (VRMC_materials_mtoon), light 0's diffuse "
-                     "offsets as each material's shadingShiftTexture (README, \"Bake to MToon\")");
+                     "offsets as each material's shadingShiftTexture (docs/mtoon.md)");
   app.add_option("--bake-frame", mtoon.frame, "the frame whose blended offsets are baked")
       ->default_val(0)
       ->needs(bakeOption);

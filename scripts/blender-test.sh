@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Blender's glTF importer against locshade's exports (issue 12): replays three
+# Blender's glTF importer against locshade's exports: replays three
 # logs with --export (a static head, a skinned animated figure, and the
 # 20-keyframe log's 80 offset attributes) and checks in Blender 5.0.1's Python
 # module that every _LOCSHADE_OFFSET_<n> arrives under its name, on the POINT

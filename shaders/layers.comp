@@ -1,8 +1,8 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-// The offsets of a frame beyond the time keys (issue 15): the light-key blend
+// The offsets of a frame beyond the time keys: the light-key blend
 // Σ_k w_k·L_k (edit/light_keys.h) and the expression deltas Σ_j w_j·Δ_j, one
-// key buffer per dispatch accumulated into `out` (session::OffsetStore), and
+// key buffer per dispatch accumulated into `out` (session::FrameComposer), and
 // a stroke's change added to a key buffer (out += a − b).
 #include "common.glsl"
 layout(local_size_x = 64) in;

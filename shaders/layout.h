@@ -35,8 +35,8 @@ LOCSHADE_CONST kViewToon = 0;
 LOCSHADE_CONST kViewOffset = 1;
 LOCSHADE_CONST kViewContours = 2;
 LOCSHADE_CONST kViewUnedited = 3;
-// Lit / shade / highlight per light, for comparing renderers (README, "Play
-// it elsewhere"): channel l of lights 0-2 holds 0 (shade), 128/255 (lit) or 1
+// Lit / shade / highlight per light, for comparing renderers
+// (docs/web-player.md): channel l of lights 0-2 holds 0 (shade), 128/255 (lit) or 1
 // (lit with highlight), unencoded.
 LOCSHADE_CONST kViewClasses = 4;
 

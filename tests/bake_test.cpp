@@ -1,4 +1,4 @@
-// The MToon bake (bake/uv_bake.h, bake/mtoon.h, README "Bake to MToon"):
+// The MToon bake (bake/uv_bake.h, bake/mtoon.h, docs/mtoon.md):
 // the UV raster, resolve and dilation passes against fp64 twins, the 8-bit
 // quantisation, and the bake end to end through locshade-replay's engine:
 // the texture gives back the offsets at the vertices, what cannot be baked

@@ -1,6 +1,6 @@
 // The light-key blend's weights (edit/light_keys.h), in fp64: one-hot at
 // every key, in [0, 1] and summing to 1 everywhere, continuous along fine
-// sweeps, and the stress layouts of issue 15 (keys 1e-4 rad apart, opposite
+// sweeps, and the stress layouts (keys 1e-4 rad apart, opposite
 // keys, a direction exactly between three keys, 64 keys).
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// The stroke-log parser against shared/spec/stroke-log.md: the spec's example
+// The stroke-log parser against docs/stroke-log.md: the spec's example
 // parses to the expected typed values, and every broken log is refused with a
 // message naming the file, the stroke and the field.
 #include <fstream>

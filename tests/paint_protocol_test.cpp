@@ -2,7 +2,7 @@
 // sockets: a painted stroke is recorded as triangle samples and the saved log
 // replays to the painter's frame byte for byte; undo and redo give the frames
 // before and after; every bad message gets one error and changes nothing;
-// save, export, set-camera and pick do what README.md, "The painter's protocol", says.
+// save, export, set-camera and pick do what docs/painter-protocol.md says.
 // The request guard (cli/paint/guard.h) is tested at the end.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

@@ -565,7 +565,7 @@ TEST_F(ReplayExport, OffsetsImportFromTheDefaultSceneWithoutRootExtras) {
 namespace locshade::replay {
 namespace {
 
-// Keys beyond time (issue 15): the export carries every light key and
+// Keys beyond time: the export carries every light key and
 // expression delta as offset attributes after the keyframes, the light keys'
 // directions in extras.locshade.light_keys and each primitive's deltas in its
 // extras.locshade_deltas; they read back bit for bit.

@@ -33,7 +33,7 @@ replays from any camera:
 The server listens on 127.0.0.1 only (unless --host says otherwise) and
 answers only requests that carry the random token in the printed URL, with a
 Host and Origin naming this server. It writes only the --log and --export
-paths. The messages are in README.md ("The painter's protocol"), for other
+paths. The messages are in docs/painter-protocol.md, for other
 front ends.
 Ctrl+C stops it (strokes not saved are lost).
 

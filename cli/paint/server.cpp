@@ -278,7 +278,7 @@ void Server::Impl::serveWebSocket(tcp::socket socket, http::request<http::string
   ws.auto_fragment(false);
   // No permessage-deflate: at level 1 Beast takes ~9 ms to deflate a 2 MB
   // frame here, more than the raw frame takes to reach the page on loopback
-  // (README, "Interactive speed").
+  // (docs/performance.md, "Interactive speed").
   // Past this, Beast fails the connection with close code 1009 (too big).
   ws.read_message_max(kMaxMessageBytes);
   ws.set_option(websocket::stream_base::decorator(

@@ -1,5 +1,5 @@
 #pragma once
-// The bake to VRM MToon (VRMC_materials_mtoon 1.0, README "Bake to MToon"):
+// The bake to VRM MToon (VRMC_materials_mtoon 1.0, docs/mtoon.md):
 // the offsets of light 0's diffuse channel, blended at one frame, baked into
 // a shading-shift texture per material, with the factors that put MToon's
 // step where locshade's band is. MToon shades

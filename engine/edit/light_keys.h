@@ -1,5 +1,5 @@
 #pragma once
-// Light-direction keys (issue 15, docs/stroke-log.md "Keys beyond time"): an
+// Light-direction keys (docs/stroke-log.md "Keys beyond time"): an
 // edit keyed to the direction of its light instead of the clock. At render
 // time the keys of one light blend by that light's current direction with
 // normalised inverse-chord weights (Shepard's method on the sphere):

@@ -1,5 +1,5 @@
 #pragma once
-// The stroke log (shared/spec/stroke-log.md, format version 1): a JSON file
+// The stroke log (docs/stroke-log.md, format version 1): a JSON file
 // recording every edit an artist made, in order. This module parses it into
 // plain typed data and checks everything the format fixes without looking at
 // the scene. Checks that need the scene (light index < light count, vertex and
@@ -71,8 +71,7 @@ inline constexpr double kBarycentricTolerance = 1e-6;
 enum class Units { World, Diagonal };  // lengths in scene units, or fractions of the diagonal
 enum class Tone { Toon, Continuous };
 enum class Channel { Diffuse, Specular };  // L·N or Blinn's H·N
-// What a stroke's edit is keyed to (issue 15, docs/stroke-log.md "Keys beyond
-// time"): the clock (the paper's keyframes), the direction of the stroke's
+// What a stroke's edit is keyed to (docs/stroke-log.md "Keys beyond time"): the clock (the paper's keyframes), the direction of the stroke's
 // light at its frame, or a morph target of the painted mesh (a delta added
 // with that target's weight).
 enum class KeyKind { Time, Light, Expression };

@@ -25,7 +25,7 @@ struct ImageView {
 // mostly empty frames (20-23 ms). Toon frames are flat colour over a
 // transparent background, so deflate's fastest level already finds the runs;
 // the extra time of anything stronger buys a smaller file that replays do
-// not need. The same settings through libpng directly (issue 14, the
+// not need. The same settings through libpng directly (the
 // bench's ogre replay, quiet machine, report.json median_frame_write_ms):
 // 4.5-4.6 ms against OpenImageIO's 8.3-8.5 ms, the same 34 KB.
 void writeImage(const std::filesystem::path& path, const ImageView& image);

@@ -34,8 +34,8 @@ struct RenderSettings {
   // opaque (replay::ReplayOptions::background).
   glm::vec4 background{0.0f};
   // Skins of up to kUniformJoints joints (without morph targets) are skinned in
-  // the raster pass's vertex stage. false: through deform.comp first, as before
-  // (for benchmarks and tests that compare the two paths).
+  // the raster pass's vertex stage. false: through deform.comp first (for
+  // benchmarks and tests that compare the two paths).
   bool skinInVertexStage = true;
   // Primitives of one base colour in the toon tone read each pixel's colour
   // from a palette made once per frame (render/palette.h). false: toon.frag

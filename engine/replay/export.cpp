@@ -1,4 +1,4 @@
-// The edited-scene export (README, "Edited scene export"): the input glTF as
+// The edited-scene export (docs/export-metadata.md): the input glTF as
 // written, made self-contained in one .glb, plus one float vertex attribute
 // per (keyframe, column) on every edited primitive and the shot's metadata
 // (replay/export_metadata.h) in the root's and every scene's extras.locshade.

@@ -163,8 +163,8 @@ json exportMetadata(const session::Shot& shot, const session::OffsetStore& store
        "keeps its first and last frame; linear between keys, held outside"},
       {"shading", shadingJson(shot)}};
   if (store.layered()) {
-    // Keys beyond time (issue 15); absent when the log has none, so such an
-    // export is what it was before.
+    // Keys beyond time; absent when the log has none, so an export of a
+    // time-keyed log reads as one without these fields.
     out["attribute_index"] =
         "key * columns.length + column; keys: the keyframes, then light_keys, then the "
         "primitive's expression deltas (its extras.locshade_deltas)";

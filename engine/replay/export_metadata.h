@@ -1,5 +1,5 @@
 #pragma once
-// The metadata of an export (README, "Play it elsewhere"): what the offset
+// The metadata of an export (docs/export-metadata.md): what the offset
 // attributes mean and everything locshade shaded the shot with (keyframes,
 // columns, camera and lights per frame, the toon model), so that another
 // player reproduces the engine's frames. Every export format attaches it the

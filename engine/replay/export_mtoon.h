@@ -1,5 +1,5 @@
 #pragma once
-// The MToon bake's part of the export (README "Bake to MToon"): each baked
+// The MToon bake's part of the export (docs/mtoon.md): each baked
 // material gets VRMC_materials_mtoon (merged into one it already has, so a
 // VRM 1.0 input keeps its own settings but the shading shift), its
 // shading-shift texture as an embedded PNG, and the bake's numbers go into

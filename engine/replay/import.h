@@ -1,5 +1,5 @@
 #pragma once
-// Reading an edited-scene export back (README, "Edited scene export"): the
+// Reading an edited-scene export back (docs/export-metadata.md): the
 // per-keyframe offsets it carries, as the Editor laid them out.
 #include <optional>
 #include <utility>
@@ -16,7 +16,7 @@ struct ImportedOffsets {
   int animation = -1;                    // -1: the rest pose
   std::vector<int> keyframes;            // ascending frames
   std::vector<edit::ColumnKey> columns;  // (light, channel), the store's column order
-  // Light-direction keys (issue 15), in the store's order; empty without.
+  // Light-direction keys, in the store's order; empty without.
   std::vector<session::KeyRef> lightKeys;
   // Per instance of the scene, per key: vertexCount * columns.size() floats
   // laid out [glTF vertex][column] (Editor::keyframeOffsets): the keyframes,

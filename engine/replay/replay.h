@@ -53,8 +53,8 @@ struct ReplayOptions {
   std::string device;              // device name substring, empty: by capability
   session::EditorSettings editor;  // --cpu-reference, --skip-noop-strokes
   // Where no surface is drawn, sRGB and alpha (--background): opaque by
-  // default, so that light meshes show against any viewer's page; alpha 0 is
-  // the transparent background of earlier versions.
+  // default, so that light meshes show against any viewer's page; alpha 0
+  // (--background transparent) leaves the background out.
   glm::vec4 background = kDefaultBackground;
   // The default camera's up axis (no camera in the log or the scene):
   // nullopt detects it from the scene's bounds (render::detectUpAxis).

@@ -12,7 +12,7 @@
 
 namespace locshade::replay {
 
-// The report as JSON text (documented in README.md, "report.json").
+// The report as JSON text (docs/report-json.md).
 std::string reportJson(const ReplayResult& result, const ReplayOptions& options);
 
 // Whether an --export path asks for the JSON form (.gltf + .bin).
@@ -31,8 +31,7 @@ std::string describeFrames(const FrameSelection& frames);
 // painter sends the same object).
 nlohmann::json strokeJson(const session::StrokeRecord& record);
 
-// The input scene plus the edits as vertex attributes and extras (README,
-// "Edited scene export"), written atomically: one .glb, or, when `path`
+// The input scene plus the edits as vertex attributes and extras (docs/export-metadata.md), written atomically: one .glb, or, when `path`
 // ends in .gltf (any case), the JSON with its buffer in a .bin of the same
 // name beside it (images embedded in that buffer either way).
 // With `mtoon`, the baked materials too (replay/export_mtoon.h).

@@ -1,6 +1,6 @@
 #pragma once
 // What applying one stroke did and cost: the paper's Table 1 columns and
-// more (README, "report.json"). Returned by Editor::apply and Session::apply.
+// more (docs/report-json.md, "strokes"). Returned by Editor::apply and Session::apply.
 #include <cstddef>
 #include <string>
 
@@ -17,7 +17,7 @@ struct StrokeRecord {
   edit::Channel channel = edit::Channel::Diffuse;
   int light = 0;
   int instance = 0;
-  // What the edit is keyed to (issue 15): time, the light's direction at the
+  // What the edit is keyed to: time, the light's direction at the
   // frame (lightDirection), or morph target morphTarget of the instance.
   edit::KeyKind key = edit::KeyKind::Time;
   glm::dvec3 lightDirection{0.0};

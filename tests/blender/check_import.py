@@ -1,4 +1,4 @@
-"""Blender's glTF importer against a locshade export (issue 12, item 5).
+"""Blender's glTF importer against a locshade export (docs/export-metadata.md, readers).
 
 Run with the Python that has `bpy` (scripts/blender-test.sh makes one):
     python check_import.py EXPORT.glb [EXPORT.glb ...]

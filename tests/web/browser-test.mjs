@@ -1,4 +1,4 @@
-// The web player against the engine (README, "Play it elsewhere"): every
+// The web player against the engine (docs/web-player.md): every
 // sample log is replayed by locshade-replay (toon frames, --view classes
 // frames, --export), the export is played by web/player in headless
 // Chromium at the same size, and the frames are compared:
@@ -24,7 +24,7 @@ const WIDTH = 1280;
 const HEIGHT = 720;
 const VIEW_TOON = 0;
 const VIEW_CLASSES = 4;
-// The issue's bars (issue 12): classes on >= 99.5 % of covered pixels, the
+// The bars: classes on >= 99.5 % of covered pixels, the
 // image on >= 99 % within the tolerance.
 const CLASS_AGREEMENT = 0.995;
 const IMAGE_AGREEMENT = 0.99;
@@ -51,7 +51,7 @@ const SAMPLES = [
   { log: 'strokes/lee-light-region.json', scene: 'assets/LeePerrySmith/LeePerrySmith.glb', frames: '0', list: [0] },
   { log: 'strokes/lee-smooth-boundary.json', scene: 'assets/LeePerrySmith/LeePerrySmith.glb', frames: '0', list: [0] },
   { log: 'strokes/cesiumman-animated.json', scene: 'assets/CesiumMan/CesiumMan.gltf', frames: '0-48:12', list: [0, 12, 24, 36, 48], readme: 12 },
-  // Keys beyond time (issue 15): four light keys blended by the orbiting
+  // Keys beyond time: four light keys blended by the orbiting
   // light's direction; an expression delta under the log's Angry track.
   { log: 'strokes/lee-light-orbit.json', scene: 'assets/LeePerrySmith/LeePerrySmith.glb', frames: '0-96:12', list: [0, 12, 24, 36, 48, 60, 72, 84, 96] },
   { log: 'strokes/robot-angry-brow.json', scene: 'assets/RobotExpressive/RobotExpressive.glb', frames: '0-48:6', list: [0, 6, 12, 18, 24, 30, 36, 42, 48] },
@@ -133,7 +133,7 @@ async function compareSample(page, server, sample, args, log) {
   const info = await page.evaluate(() => window.locshadePlayer.info());
   const attributes = Math.max(...info.attributes);
   if (attributes > info.maxVertexAttribs) failures.push(`the player binds ${attributes} vertex attributes, beyond MAX_VERTEX_ATTRIBS ${info.maxVertexAttribs}`);
-  // The README says three.js lowercases the attribute names; keep it true.
+  // docs/export-metadata.md says three.js lowercases the attribute names; keep it true.
   if (info.offsetNames.join() !== '_locshade_offset_0') failures.push(`three.js named the first offset attribute ${info.offsetNames.join(', ')}, not _locshade_offset_0`);
   const frames = [];
   for (const frame of sample.list) {

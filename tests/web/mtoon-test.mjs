@@ -1,10 +1,10 @@
-// The MToon bake against the engine (README, "Bake to MToon"): sample logs
+// The MToon bake against the engine (docs/mtoon.md): sample logs
 // are replayed by locshade-replay with --export --bake mtoon --bake-frame F
 // (once per texture encoding) and --view classes at frame F; three-vrm's
 // MToon (vendored, web/vendor/three-vrm-*) renders each baked .glb in
 // headless Chromium with the export's camera and light 0, and the lit /
 // shade classification of the two frames must agree on >= 98 % of covered
-// pixels (issue 12). The linear file (the specification's encoding) is read
+// pixels. The linear file (the specification's encoding) is read
 // with its texture's colour space set to none, as the specification says; the
 // srgb file is read by three-vrm as it is.
 // Images (engine toon | MToon | classes: white both lit, dark both shade,
@@ -25,7 +25,7 @@ import { startServer } from './server.mjs';
 const ROOT = fileURLToPath(new URL('../..', import.meta.url));
 const WIDTH = 1280;
 const HEIGHT = 720;
-// The issue's bar (issue 12, item 4): lit / shade agree on >= 98 % of
+// The bar: lit / shade agree on >= 98 % of
 // covered pixels. MToon shades per pixel (N.L of the interpolated normal),
 // the engine per vertex (L.N interpolated, as the paper's offsets are), so
 // on a coarse mesh they differ at the terminator before anything is baked:

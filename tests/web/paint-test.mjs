@@ -287,7 +287,7 @@ async function main() {
     const markers = await page.locator('#keyframes .keyframe').count();
     check(keyframes.join(',') === '0,12' && markers === 2, `painting on frame 12 adds a keyframe: [${keyframes}] with ${markers} markers`);
 
-    // The light gizmo (issue 15): with the strokes undone, a drag sets the light's direction at
+    // The light gizmo: with the strokes undone, a drag sets the light's direction at
     // frame 12 (a key of the log's light); a stroke keyed to the light then makes a light key.
     for (let i = 0; i < 2; i += 1) {
       n = await framesShown(page);
@@ -347,7 +347,7 @@ async function main() {
   process.exit(failures === 0 ? 0 : 1);
 }
 
-// The expression slider and an expression key (issue 15), on RobotExpressive: the slider
+// The expression slider and an expression key, on RobotExpressive: the slider
 // sets the Angry weight at frame 12 (a key of the log's expression track), a stroke keyed to
 // Angry makes a delta, and with the weight back at 0 the frame is the unedited one byte for
 // byte (a delta at weight 0 adds nothing).

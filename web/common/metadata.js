@@ -1,4 +1,4 @@
-// extras.locshade of an export (README, "Play it elsewhere"): read, checked,
+// extras.locshade of an export (docs/export-metadata.md): read, checked,
 // and sampled per frame. Plain data in, plain data out; no three.js.
 
 const CHANNELS = ['diffuse', 'specular'];

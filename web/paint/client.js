@@ -1,4 +1,4 @@
-// The page's side of the painter's protocol (README.md, "The painter's protocol",
+// The page's side of the painter's protocol (docs/painter-protocol.md,
 // version 1): one WebSocket beside the page, requests with ids, and their replies
 // matched back to them. It knows which reply ends which request and pairs each
 // `frame` message with the binary message of its pixels; what a reply means to

@@ -2,7 +2,7 @@
 // the strokes and the shading, and renders every frame; this page shows the
 // frames it sends 1:1, turns the mouse into strokes, picks and camera moves,
 // and lists what the session holds. It owns no shading logic. Everything goes
-// through one WebSocket in the messages of README.md, "The painter's protocol" (version 1),
+// through one WebSocket in the messages of docs/painter-protocol.md (version 1),
 // so what the page does, any other client can do.
 //
 // This module wires the parts: the protocol client (client.js), the stage with
