@@ -1,5 +1,6 @@
 // locshade-replay: replays a stroke log against a glTF animation
-// (replay_command.cpp), or finds where to paint (`pick`, pick_command.cpp).
+// (replay_command.cpp), finds where to paint (`pick`, pick_command.cpp), or
+// assembles the chunks of a render-farm split (`assemble`, assemble_command.cpp).
 // cli/ only parses arguments, prints, and picks the exit code: 0 success, 2
 // invalid input or usage, 1 any other failure; the engine does the work.
 #include <cstring>
@@ -13,5 +14,7 @@ int main(int argc, char** argv) {
   locshade::gpu::tuneHostAllocator();
   if (argc > 1 && std::strcmp(argv[1], "pick") == 0)
     return locshade::cli::runPickCommand(argc - 1, argv + 1);
+  if (argc > 1 && std::strcmp(argv[1], "assemble") == 0)
+    return locshade::cli::runAssembleCommand(argc - 1, argv + 1);
   return locshade::cli::runReplayCommand(argc, argv);
 }

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <string>
 
+#include "bake_options.h"
 #include "commands.h"
 #include "common.h"
 #include "edit/stroke_log.h"
@@ -24,8 +25,11 @@ const char* kExamples = R"(Examples (from a clone of the repository):
     locshade-replay strokes/cesiumman-animated.json assets/CesiumMan/CesiumMan.gltf
   Only the keyframes, at 640x360, with the per-stroke profile:
     locshade-replay strokes/cesiumman-animated.json assets/CesiumMan/CesiumMan.gltf --frames keys --size 640x360 --profile -o keys-out
-  One chunk of a render-farm split (frames 0-23 here, 24-48 elsewhere into the same folder):
-    locshade-replay strokes/cesiumman-animated.json assets/CesiumMan/CesiumMan.gltf --frames 0-23 -o shot
+  A render-farm split: two chunks (on two machines, into one shared folder), then the assemble
+  step that checks and merges them (see 'locshade-replay assemble --help', docs/farm.md):
+    locshade-replay strokes/cesiumman-animated.json assets/CesiumMan/CesiumMan.gltf --frames 0-11 --chunk -o shot
+    locshade-replay strokes/cesiumman-animated.json assets/CesiumMan/CesiumMan.gltf --frames 12-23 --chunk -o shot
+    locshade-replay assemble shot --frames 0-23
   Unedited and edited shading side by side:
     locshade-replay strokes/lee-remove-dark.json assets/LeePerrySmith/LeePerrySmith.glb --view before-after -o compare
   Export the edits for other tools (the web player, Blender, three.js):
@@ -35,7 +39,7 @@ const char* kExamples = R"(Examples (from a clone of the repository):
   Find where to paint: what lies under the image's centre at frame 0 (see 'locshade-replay pick --help'):
     locshade-replay pick assets/static/spot.glb --frame 0 --screen 0.5,0.5
 
-Outputs: DIR/frame.NNNN.png (or .exr) per frame, DIR/report.json.
+Outputs: DIR/frame.NNNN.png (or .exr) per frame, DIR/report.json (DIR/report.A-B.json with --chunk).
 Exit codes: 0 success, 2 invalid input or usage (or a warning with --strict), 1 other failure.)";
 
 replay::View viewOf(const std::string& name) {
@@ -106,15 +110,15 @@ int runReplayCommand(int argc, char** argv) {
   CLI::App app{
       "locshade-replay: replays a stroke log (locally controllable stylized shading, Todo et al. "
       "2007)\nagainst a glTF animation and writes toon-shaded frames, a report and optionally the "
-      "edited scene.\nSubcommand: locshade-replay pick SCENE ... finds where to paint.",
+      "edited scene.\nSubcommands: locshade-replay pick SCENE ... finds where to paint; "
+      "locshade-replay assemble DIR ... checks and merges the chunks of a render-farm split.",
       "locshade-replay"};
   app.footer(kExamples);
   ReplayOptions options;
   std::string strokes, scene, frames = "all", size = "1280x720", format = "png", view = "toon",
-                              background = "#333333", up = "auto", device, exportPath, bake,
-                              bakeEncoding = "linear";
+                              background = "#333333", up = "auto", device, exportPath;
   bool profile = false, quiet = false;
-  bake::MToonOptions mtoon;
+  BakeArguments bakeArguments;
   app.add_option("STROKES", strokes, "stroke log (JSON, docs/stroke-log.md)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -152,27 +156,7 @@ int runReplayCommand(int argc, char** argv) {
                "print the per-stroke timing table (the paper's Table 1 columns), also with -q");
   app.add_option("--export", exportPath,
                  "write the edited scene: .glb (one file) or .gltf (JSON with a .bin beside it)");
-  CLI::Option* bakeOption =
-      app.add_option("--bake", bake,
-                     "with --export: bake the edits of --bake-frame into the materials for another "
-                     "shader. mtoon: VRM 1.0 MToon (VRMC_materials_mtoon), light 0's diffuse "
-                     "offsets as each material's shadingShiftTexture (README, \"Bake to MToon\")");
-  app.add_option("--bake-frame", mtoon.frame, "the frame whose blended offsets are baked")
-      ->default_val(0)
-      ->needs(bakeOption);
-  app.add_option("--bake-size", mtoon.texture.size,
-                 "shading-shift texture size in texels per side (1..8192)")
-      ->default_val(1024)
-      ->needs(bakeOption);
-  app.add_option("--bake-dilation", mtoon.texture.dilation,
-                 "texels the texture grows past each UV island's edge (seams, filtering)")
-      ->default_val(4)
-      ->needs(bakeOption);
-  app.add_option("--bake-encoding", bakeEncoding,
-                 "linear (the MToon specification) or srgb (for readers that decode the "
-                 "texture as sRGB, as three-vrm 3.5 does)")
-      ->default_str("linear")
-      ->needs(bakeOption);
+  addBakeOptions(app, bakeArguments);
   app.add_option("--device", device,
                  "Vulkan device name substring (default: a GPU if present, else lavapipe)");
   app.add_flag("--cpu-reference", options.editor.cpuReference,
@@ -184,6 +168,11 @@ int runReplayCommand(int argc, char** argv) {
                "make every warning an error (exit 2), e.g. a stroke past the animation's end");
   app.add_flag("--overwrite", options.overwrite,
                "remove frames of another run from the output folder instead of refusing");
+  app.add_flag("--chunk", options.chunk,
+               "one chunk of a render-farm split (docs/farm.md): needs --frames A-B; writes its "
+               "frames and DIR/report.A-B.json (not report.json), leaves other frames to "
+               "'locshade-replay assemble DIR', which checks and merges them and writes the "
+               "export once");
   app.add_flag("-q,--quiet", quiet,
                "no progress and no summary (errors, warnings and --profile still print)");
   app.set_version_flag("--version", std::string("locshade-replay ") + replay::kVersion);
@@ -208,13 +197,7 @@ int runReplayCommand(int argc, char** argv) {
     if (axis != "auto") options.up = axis == "z" ? render::UpAxis::Z : render::UpAxis::Y;
     options.device = device;
     if (!exportPath.empty()) options.exportPath = exportPath;
-    if (!bake.empty()) {
-      chooseFrom("--bake", bake, {"mtoon"});
-      mtoon.encoding = chooseFrom("--bake-encoding", bakeEncoding, {"linear", "srgb"}) == "srgb"
-                           ? bake::TextureEncoding::Srgb
-                           : bake::TextureEncoding::Linear;
-      options.mtoon = mtoon;
-    }
+    options.mtoon = bakeFrom(bakeArguments);
     if (!quiet)
       options.onDevice = [](const gpu::DeviceInfo& d) {
         std::printf("device: %s\n", d.describe().c_str());

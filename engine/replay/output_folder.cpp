@@ -1,6 +1,7 @@
 #include "replay/output_folder.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <system_error>
 
@@ -35,6 +36,43 @@ bool isFrameFileName(std::string_view name) {
     return false;
   const std::string_view digits = name.substr(6, name.size() - 10);
   return !digits.empty() && digits.find_first_not_of("0123456789") == std::string_view::npos;
+}
+
+std::string chunkReportFileName(int first, int last, int step) {
+  char name[96];
+  if (first == last)
+    std::snprintf(name, sizeof name, "report.%04d.json", first);
+  else if (step == 1)
+    std::snprintf(name, sizeof name, "report.%04d-%04d.json", first, last);
+  else
+    std::snprintf(name, sizeof name, "report.%04d-%04d-step%d.json", first, last, step);
+  return name;
+}
+
+bool isChunkReportFileName(std::string_view name) {
+  constexpr std::string_view kPrefix = "report.", kSuffix = ".json";
+  if (!name.starts_with(kPrefix) || !name.ends_with(kSuffix)) return false;
+  std::string_view rest =
+      name.substr(kPrefix.size(), name.size() - kPrefix.size() - kSuffix.size());
+  // digits ["-" digits ["-step" digits]]
+  const auto digits = [&rest] {
+    const std::size_t n = std::min(rest.find_first_not_of("0123456789"), rest.size());
+    rest.remove_prefix(n);
+    return n > 0;
+  };
+  if (!digits()) return false;
+  if (rest.empty()) return true;
+  if (!rest.starts_with("-")) return false;
+  rest.remove_prefix(1);
+  if (!digits()) return false;
+  if (rest.empty()) return true;
+  if (!rest.starts_with("-step")) return false;
+  rest.remove_prefix(5);
+  return digits() && rest.empty();
+}
+
+bool isReportFileName(std::string_view name) {
+  return name == "report.json" || isChunkReportFileName(name);
 }
 
 FolderCheck checkOutputFolder(const fs::path& dir, const std::set<std::string>& willWrite,

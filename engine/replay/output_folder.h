@@ -18,6 +18,16 @@ namespace locshade::replay {
 // "frame.0042.png" / "frame.12345.exr": a frame this tool writes.
 bool isFrameFileName(std::string_view name);
 
+// The report of a chunk of a render-farm split (--chunk) is named by its
+// range, so chunks writing one folder on shared storage never write the same
+// file: "report.0000-0049.json" (frames 0-49; 4 digits, more when needed),
+// "report.0007.json" (one frame), "report.0000-0098-step2.json" (A-B:2).
+std::string chunkReportFileName(int first, int last, int step);
+// Whether `name` is such a chunk report's name.
+bool isChunkReportFileName(std::string_view name);
+// report.json or a chunk report: a report this tool writes.
+bool isReportFileName(std::string_view name);
+
 struct FolderCheck {
   std::vector<std::filesystem::path> kept;     // frames of the same shot, left in place
   std::vector<std::filesystem::path> removed;  // frames of another shot, removed (overwrite)

@@ -47,6 +47,15 @@ void checkOptions(const ReplayOptions& o) {
   if (o.mtoon && o.mtoon->frame < 0)
     throw Error("--bake-frame: expected a frame >= 0, got " + std::to_string(o.mtoon->frame));
   if (o.mtoon) bake::checkBakeSize(o.mtoon->texture.size);
+  if (o.chunk && o.frames.kind != FrameSelection::Kind::Range)
+    throw Error("--chunk: expected --frames A-B (or A), the chunk's range, got --frames " +
+                describeFrames(o.frames));
+  if (o.chunk && (o.exportPath || o.mtoon))
+    throw Error(
+        "--chunk: a chunk writes no --export or --bake (every chunk would write it); pass them "
+        "to the assemble step: locshade-replay assemble DIR --export PATH");
+  if (o.chunk && o.overwrite)
+    throw Error("--chunk: not with --overwrite (a chunk leaves other frames to the assemble step)");
   if (o.format == ImageFormat::Png && o.view == View::BeforeAfter && o.width > 8192)
     throw Error("--size: before-after doubles the width; at most 8192 wide");
 }
@@ -174,6 +183,12 @@ void warnAboutFrames(const session::Shot& shot, const edit::StrokeLog& log,
 
 void prepareOutputFolder(const ReplayOptions& options, const std::vector<int>& frames,
                          ReplayResult& result) {
+  // A chunk's neighbours may be mid-write (no report yet, temporaries of a
+  // live process on another host): the assemble step checks the folder.
+  if (options.chunk) {
+    std::filesystem::create_directories(options.outDir);
+    return;
+  }
   std::set<std::string> names;
   for (int f : frames) names.insert(frameFileName(f, options.format));
   const FolderCheck check =
@@ -183,7 +198,7 @@ void prepareOutputFolder(const ReplayOptions& options, const std::vector<int>& f
   std::filesystem::create_directories(options.outDir);
   // Temporaries of frames and reports that a killed run left (io/atomic_file.h).
   io::removeStaleTemporaries(options.outDir, [](std::string_view name) {
-    return name == "report.json" || isFrameFileName(name);
+    return isReportFileName(name) || isFrameFileName(name);
   });
 }
 
@@ -256,6 +271,10 @@ void renderFrames(session::Session& session, const ReplayOptions& options,
     if (options.progress) options.progress({i + 1, frames.size(), msSince(start) / 1000.0});
   }
   queue.finish();
+  // What the assemble step compares each frame on disk with.
+  if (options.chunk)
+    for (FrameRecord& record : result.frames)
+      record.sha256 = io::sha256File(options.outDir / frameFileName(record.frame, options.format));
   result.framesMs = msSince(framesStart);
 }
 
@@ -319,8 +338,10 @@ ReplayResult runReplay(const ReplayOptions& options) {
     for (const std::string& note : result.mtoon->notes) result.notes.push_back(note);
   }
   const std::vector<int> frames = selectFrames(options.frames, shot.frameCount, result.keyframes);
-  if (options.writeFrames) prepareOutputFolder(options, frames, result);
-  renderFrames(session, options, frames, start, result);
+  if (options.writeFrames) {
+    prepareOutputFolder(options, frames, result);
+    renderFrames(session, options, frames, start, result);
+  }
   result.validationMessages = context.validationMessages();
 
   if (options.exportPath) {
@@ -329,9 +350,13 @@ ReplayResult runReplay(const ReplayOptions& options) {
     result.outputs.push_back(*options.exportPath);
   }
   result.totalMs = msSince(start);
-  if (options.writeFrames || options.exportPath) {
+  if (options.writeReport && (options.writeFrames || options.exportPath)) {
     std::filesystem::create_directories(options.outDir);
-    const auto reportPath = options.outDir / "report.json";
+    const auto reportPath =
+        options.outDir /
+        (options.chunk
+             ? chunkReportFileName(options.frames.first, options.frames.last, options.frames.step)
+             : "report.json");
     result.outputs.push_back(reportPath);  // listed in itself
     io::writeFileAtomically(reportPath, reportJson(result, options));
   }

@@ -59,7 +59,15 @@ struct ReplayOptions {
   std::optional<render::UpAxis> up;
   bool strict = false;     // every warning is an error (Kind::InvalidInput)
   bool overwrite = false;  // remove frames of another run from outDir (see runReplay)
-  bool writeFrames = true;
+  // One chunk of a render-farm split (--chunk, docs/farm.md): the report is
+  // named by the range (chunkReportFileName in replay/output_folder.h) and
+  // records each frame's SHA-256; frames of other chunks in outDir are left
+  // for the assemble step (replay/assemble.h) to check, as are temporaries
+  // (their writer may be alive on another host); no export, which the
+  // assemble step writes once. Needs a Range of frames.
+  bool chunk = false;
+  bool writeFrames = true;  // false: no frame rendered or written (an export-only run)
+  bool writeReport = true;  // false: no report (the assemble step writes the merged one)
   gpu::Validation validation = gpu::Validation::Off;
   std::function<void(const gpu::DeviceInfo&)> onDevice;  // once the device is open
   std::function<void(const std::string&)> onWarning;     // each warning as it is found
@@ -76,6 +84,7 @@ struct FrameRecord {
   double renderMs = 0.0;  // CPU wall time of pose + blend + render + readback
   double writeMs = 0.0;   // image encoding + write (on a writer thread)
   bool reused = false;    // identical to the previous frame: not re-rendered
+  std::string sha256;     // of the file written; chunks only (the assemble step checks it)
 };
 
 // Consecutive rendered frames that share a camera and lights, as resolved
@@ -117,7 +126,8 @@ struct ReplayResult {
 // same shot (log, scene, size, view, format and background: another chunk of
 // a render-farm split), removed with `overwrite`, and refused otherwise (an
 // error naming --overwrite), so a report never sits beside frames it does
-// not describe.
+// not describe. A chunk (options.chunk) leaves that check to the assemble
+// step, since other chunks may be writing the folder at the same time.
 ReplayResult runReplay(const ReplayOptions& options);
 
 // Name of frame f's image: "frame.0042.png" (4 digits, more when needed).

@@ -55,21 +55,23 @@ json strokeJson(const StrokeRecord& s) {
 namespace {
 
 json frameJson(const FrameRecord& f) {
-  return {{"frame", f.frame},
-          {"reused", f.reused},
-          // CPU walls (report "clocks"; no GPU timestamps: lavapipe writes
-          // them when its rasterizer thread reaches them).
-          {"ms",
-           {{"blend", f.blendMs},
-            {"deform", f.gpu.deformMs},
-            {"raster", f.gpu.rasterMs},
-            {"readback", f.gpu.readbackMs},
-            {"renderer", f.gpu.submitWaitMs},
-            {"render", f.renderMs},
-            {"write", f.writeMs}}},
-          {"deform_dispatches", f.gpu.deformDispatches},
-          {"passes_skipped", f.gpu.passesSkipped},
-          {"uploaded_bytes", f.gpu.uploadedBytes}};
+  json out = {{"frame", f.frame},
+              {"reused", f.reused},
+              // CPU walls (report "clocks"; no GPU timestamps: lavapipe writes
+              // them when its rasterizer thread reaches them).
+              {"ms",
+               {{"blend", f.blendMs},
+                {"deform", f.gpu.deformMs},
+                {"raster", f.gpu.rasterMs},
+                {"readback", f.gpu.readbackMs},
+                {"renderer", f.gpu.submitWaitMs},
+                {"render", f.renderMs},
+                {"write", f.writeMs}}},
+              {"deform_dispatches", f.gpu.deformDispatches},
+              {"passes_skipped", f.gpu.passesSkipped},
+              {"uploaded_bytes", f.gpu.uploadedBytes}};
+  if (!f.sha256.empty()) out["sha256"] = f.sha256;  // chunks: what the assemble step checks
+  return out;
 }
 
 double median(std::vector<double> v) {
@@ -221,6 +223,7 @@ std::string reportJson(const ReplayResult& r, const ReplayOptions& o) {
                    {"up", o.up ? json(*o.up == render::UpAxis::Z ? "z" : "y") : json("auto")},
                    {"strict", o.strict},
                    {"overwrite", o.overwrite},
+                   {"chunk", o.chunk},
                    {"skip_noop_strokes", o.editor.skipNoopStrokes},
                    {"cpu_reference", o.editor.cpuReference}}},
                  {"identity", frameIdentity(o, r)},
