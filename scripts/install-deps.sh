@@ -10,6 +10,9 @@ packages=(
   libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev libeigen3-dev
   libcli11-dev libopenimageio-dev openimageio-tools libpng-dev libgtest-dev libopenblas-dev
   libboost-dev chromium python3-venv
+  # The render-farm stage (scripts/slurm-test.sh): a one-node Slurm cluster,
+  # 3.5 MB of packages; their services are not started (the stage starts them).
+  slurm-wlm munge
 )
 # Node.js and npm drive the browser test (and gltf-validator): Debian's,
 # unless the machine already has them (a Node.js from elsewhere brings its

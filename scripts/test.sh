@@ -5,7 +5,10 @@
 #     core, synchronization and GPU-assisted modes), then the browser test:
 #     the web player's frames against the engine's in headless Chromium
 #     (scripts/browser-test.sh), and Blender's glTF importer against the
-#     exports (scripts/blender-test.sh; bpy from PyPI, skipped without it);
+#     exports (scripts/blender-test.sh; bpy from PyPI, skipped without it),
+#     and the render farm: the OpenJD job template under openjd-cli
+#     (scripts/openjd-test.sh) and farm/slurm/submit.sh on a one-node Slurm
+#     cluster started for it (scripts/slurm-test.sh), each against one run;
 #  2. the same suite built with AddressSanitizer + UBSan (scripts/sanitize.sh,
 #     CMake preset `asan`, into ./build-asan);
 #  3. fuzzing, time-boxed: replays the saved corpus and every past crash, then
@@ -31,6 +34,10 @@ echo "== test.sh: the web player against the engine in headless Chromium"
 bash scripts/browser-test.sh
 echo "== test.sh: Blender's glTF importer against the exports (skipped where bpy cannot be installed)"
 bash scripts/blender-test.sh
+echo "== test.sh: the OpenJD job template: openjd check, openjd run in chunks (skipped where openjd-cli cannot be installed)"
+bash scripts/openjd-test.sh
+echo "== test.sh: Slurm: a job array of chunks and the assemble job on a local cluster (skipped where Slurm cannot run)"
+bash scripts/slurm-test.sh
 if [ "$quick" = 1 ]; then exit 0; fi
 unset GLIBC_TUNABLES
 echo "== test.sh: the suite under AddressSanitizer + UBSan"
