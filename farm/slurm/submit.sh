@@ -22,7 +22,7 @@
 # Output: "render_job=ID chunks=N" and "assemble_job=ID", one per line.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
-usage() { sed -n '9,24p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+usage() { sed -n '8,22p' "$0" | sed 's/^# \{0,1\}//'; exit 0; }
 fail() { echo "submit.sh: $*" >&2; exit 2; }
 
 log="" scene="" out="" frames="" chunk=12 size=1280x720 export_file="" tasks="" logs="" replay=""
