@@ -55,10 +55,10 @@ parameterDefinitions:
   - name: ChunkSize
     type: INT
     minValue: 1
-    default: 12
+    default: 60
     userInterface:
       label: Frames per chunk
-    description: Frames per task. 12 by default keeps a chunk's start-up (load, strokes, shader compile) near a tenth of its time at 1280x720 on a CPU worker (docs/farm.md, "Chunk size").
+    description: Frames per task. 60 by default keeps a chunk's start-up (load, strokes, shader compile; about 0.15 s on a worker whose shader cache is warm) near a tenth of its time at 1280x720 on a CPU worker (docs/farm.md, "Chunk size").
   - name: Size
     type: STRING
     minLength: 3

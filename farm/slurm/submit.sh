@@ -11,7 +11,7 @@
 #   --log, --scene   the stroke log and the glTF scene, on storage every node sees
 #   --out            the shot's folder on shared storage (frames, report.A-B.json, report.json)
 #   --frames A-B     the shot's frames (or one frame A)
-#   --chunk-size N   frames per chunk (default 12: docs/farm.md, "Chunk size")
+#   --chunk-size N   frames per chunk (default 60: docs/farm.md, "Chunk size")
 #   --size WxH       image size (default 1280x720)
 #   --export FILE    the edited scene, written once by the assemble job
 #   --tasks LIST     only these array tasks (chunk indices, e.g. 3 or 0,5-6): retry
@@ -25,7 +25,7 @@ here="$(cd "$(dirname "$0")" && pwd)"
 usage() { sed -n '8,22p' "$0" | sed 's/^# \{0,1\}//'; exit 0; }
 fail() { echo "submit.sh: $*" >&2; exit 2; }
 
-log="" scene="" out="" frames="" chunk=12 size=1280x720 export_file="" tasks="" logs="" replay=""
+log="" scene="" out="" frames="" chunk=60 size=1280x720 export_file="" tasks="" logs="" replay=""
 extra=()
 while [ $# -gt 0 ]; do
   case "$1" in
