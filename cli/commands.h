@@ -6,5 +6,7 @@ namespace locshade::cli {
 int runReplayCommand(int argc, char** argv);
 // locshade-replay pick SCENE --frame F --screen U,V [options]; argv[0] is "pick".
 int runPickCommand(int argc, char** argv);
+// locshade-replay compare GOLDEN_DIR RUN_DIR [options]; argv[0] is "compare".
+int runCompareCommand(int argc, char** argv);
 
 }  // namespace locshade::cli

@@ -2,7 +2,7 @@
 # scene <- mesh <- edit; gpu (no glTF, no JSON); render uses gpu, edit, scene;
 # io uses scene and edit; session (strokes applied live, undone exactly) uses
 # render; bake (MToon textures) uses session and io; replay (the batch
-# runner, report, export) uses them all.
+# runner, report, export) uses them all; compare reads what replays wrote.
 locshade_module(scene DEPS glm::glm TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json stb)
 locshade_module(mesh DEPS locshade_scene)
 locshade_module(edit DEPS locshade_mesh Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
@@ -33,7 +33,9 @@ locshade_module(session DEPS locshade_render)
 # The MToon bake: offsets baked into shading-shift textures in UV space (bake/mtoon.h).
 locshade_module(bake DEPS locshade_session locshade_io)
 locshade_module(replay DEPS locshade_session locshade_io locshade_bake)
+# Runs checked against goldens: a reader of replay output folders (compare/compare.h).
+locshade_module(compare DEPS locshade_replay locshade_io nlohmann_json::nlohmann_json Threads::Threads)
 
 # The engine's public face: everything the CLI and the tests link.
 add_library(locshade_engine INTERFACE)
-target_link_libraries(locshade_engine INTERFACE locshade_replay)
+target_link_libraries(locshade_engine INTERFACE locshade_replay locshade_compare)

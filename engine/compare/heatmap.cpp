@@ -1,0 +1,130 @@
+#include "compare/heatmap.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cstdlib>
+
+namespace locshade::compare {
+namespace {
+
+constexpr std::uint8_t kGutter = 96;  // grey between and behind panels
+
+void put(std::uint8_t* p, const std::array<std::uint8_t, 3>& c) {
+  p[0] = c[0];
+  p[1] = c[1];
+  p[2] = c[2];
+  p[3] = 255;
+}
+
+// The golden's pixel as dimmed grey context (Rec. 709 luma of the sRGB
+// values, a quarter of it; alpha-weighted so a transparent background is
+// black).
+void putContext(std::uint8_t* out, const std::uint8_t* g) {
+  const int luma = (2126 * g[0] + 7152 * g[1] + 722 * g[2]) / 10000;
+  const auto v = std::uint8_t(luma * g[3] / 255 / 4);
+  put(out, {v, v, v});
+}
+
+io::Rgba8Image blank(std::uint32_t width, std::uint32_t height) {
+  io::Rgba8Image image;
+  image.width = width;
+  image.height = height;
+  image.pixels.assign(std::size_t{width} * height * 4, 0);
+  return image;
+}
+
+}  // namespace
+
+io::Rgba8Image differenceHeat(const io::ImageView& golden, const io::ImageView& run,
+                              int tolerance) {
+  assert(golden.width == run.width && golden.height == run.height);
+  io::Rgba8Image out = blank(golden.width, golden.height);
+  const std::size_t pixels = std::size_t{golden.width} * golden.height;
+  for (std::size_t i = 0; i < pixels; ++i) {
+    const std::uint8_t* g = golden.pixels.data() + i * 4;
+    const std::uint8_t* r = run.pixels.data() + i * 4;
+    std::uint8_t* o = out.pixels.data() + i * 4;
+    int d = 0;
+    for (int c = 0; c < 4; ++c) d = std::max(d, std::abs(int(g[c]) - int(r[c])));
+    if (d == 0) {
+      putContext(o, g);
+    } else if (d <= tolerance) {
+      put(o, heat::kWithinTolerance);
+    } else {
+      const double t =
+          std::clamp(double(d - tolerance) / double(heat::kSaturation - tolerance), 0.0, 1.0);
+      std::array<std::uint8_t, 3> c{};
+      for (std::size_t k = 0; k < 3; ++k)
+        c[k] = std::uint8_t(heat::kBeyondLow[k] + t * (heat::kBeyondHigh[k] - heat::kBeyondLow[k]));
+      put(o, c);
+    }
+  }
+  return out;
+}
+
+io::Rgba8Image classChanges(const io::ImageView& golden, const io::ImageView& run,
+                            const Background& background) {
+  assert(golden.width == run.width && golden.height == run.height);
+  io::Rgba8Image out = blank(golden.width, golden.height);
+  const std::size_t pixels = std::size_t{golden.width} * golden.height;
+  for (std::size_t i = 0; i < pixels; ++i) {
+    const std::uint8_t* g = golden.pixels.data() + i * 4;
+    const std::uint8_t* r = run.pixels.data() + i * 4;
+    std::uint8_t* o = out.pixels.data() + i * 4;
+    switch (classChange(g, r, background)) {
+      case ClassChange::Coverage:
+        put(o, heat::kCoverage);
+        break;
+      case ClassChange::ShadeToLit:
+        put(o, heat::kShadeToLit);
+        break;
+      case ClassChange::LitToShade:
+        put(o, heat::kLitToShade);
+        break;
+      case ClassChange::Highlight:
+        put(o, heat::kHighlight);
+        break;
+      case ClassChange::None:
+        putContext(o, g);
+        break;
+    }
+  }
+  return out;
+}
+
+io::Rgba8Image tile(std::span<const std::span<const io::ImageView>> rows) {
+  constexpr std::uint32_t gap = 4;
+  std::uint32_t width = 0, height = gap;
+  for (const auto& row : rows) {
+    std::uint32_t w = gap, h = 0;
+    for (const io::ImageView& panel : row) {
+      w += panel.width + gap;
+      h = std::max(h, panel.height);
+    }
+    width = std::max(width, w);
+    height += h + gap;
+  }
+  io::Rgba8Image out = blank(width, height);
+  for (std::size_t i = 0; i < out.pixels.size(); i += 4)
+    put(&out.pixels[i], {kGutter, kGutter, kGutter});
+  std::uint32_t y0 = gap;
+  for (const auto& row : rows) {
+    std::uint32_t x0 = gap, h = 0;
+    for (const io::ImageView& panel : row) {
+      for (std::uint32_t y = 0; y < panel.height; ++y)
+        for (std::uint32_t x = 0; x < panel.width; ++x) {
+          const std::uint8_t* p = panel.pixels.data() + (std::size_t{y} * panel.width + x) * 4;
+          std::uint8_t* o = out.pixels.data() + (std::size_t{y0 + y} * width + x0 + x) * 4;
+          // Straight alpha over the gutter grey.
+          for (int c = 0; c < 3; ++c)
+            o[c] = std::uint8_t((p[c] * p[3] + kGutter * (255 - p[3])) / 255);
+        }
+      x0 += panel.width + gap;
+      h = std::max(h, panel.height);
+    }
+    y0 += h + gap;
+  }
+  return out;
+}
+
+}  // namespace locshade::compare

@@ -1,0 +1,36 @@
+#include "compare/thresholds.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace locshade::compare {
+
+std::string percent(double share) {
+  char text[32];
+  const double p = share * 100.0;
+  if (p == 0.0 || p >= 1.0)
+    std::snprintf(text, sizeof text, "%.2f %%", p);
+  else
+    std::snprintf(text, sizeof text, "%.2g %%", p);
+  return text;
+}
+
+Verdict judge(const PixelMeasures& pixels, const ClassMeasures* classes, const Thresholds& t) {
+  Verdict v;
+  const double beyond = pixels.shareBeyond(t.tolerance);
+  if (beyond > t.maxBeyondShare) {
+    v.pass = false;
+    v.reasons.push_back(percent(beyond) + " of covered pixels differ by more than " +
+                        std::to_string(t.tolerance) + "/255 (limit " + percent(t.maxBeyondShare) +
+                        "; largest difference " + std::to_string(pixels.maxDifference) + "/255)");
+  }
+  if (classes && classes->share() > t.maxClassShare) {
+    v.pass = false;
+    v.reasons.push_back(percent(classes->share()) +
+                        " of covered pixels changed between lit, shade and highlight (limit " +
+                        percent(t.maxClassShare) + ")");
+  }
+  return v;
+}
+
+}  // namespace locshade::compare
