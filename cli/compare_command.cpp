@@ -34,8 +34,8 @@ Folders: GOLDEN_DIR and RUN_DIR are replay output folders (frame.NNNN.png + repo
 trees of them paired by path (goldens/sh010 with run/sh010); a shot's --view classes frames
 are a replay into its classes/ subfolder. Outputs: OUT/junit.xml (a test case per frame),
 OUT/summary.json, OUT/SHOT/diff.NNNN.png per failing frame (golden | run | difference).
-Thresholds: same driver as the goldens' report.json: --tolerance 2, --max-changed 0.05,
---max-class-changed 0.05; another driver: 5, 1, 0.5 (docs/ci.md: what they were measured from).
+Thresholds: on the goldens' driver (report.json device): --tolerance 1, --max-changed 0.005,
+--max-class-changed 0.005; on another driver: 2, 1, 0.5 (docs/ci.md: the noise they come from).
 Exit codes: 0 every frame passes, 3 some frame differs, 2 invalid input (a missing or foreign
 frame, a size mismatch, golden and run of different shots, another driver with --strict),
 1 other failure.)";
@@ -148,13 +148,13 @@ int runCompareCommand(int argc, char** argv) {
       ->default_str("./locshade-compare");
   app.add_option("--tolerance", tolerance,
                  "levels of 255 a covered pixel's largest channel may differ by and still count "
-                 "as unchanged (default 2; another driver: 5)");
+                 "as unchanged (default 1; another driver: 2)");
   app.add_option("--max-changed", maxChanged,
-                 "percent of covered pixels allowed beyond --tolerance (default 0.05; another "
+                 "percent of covered pixels allowed beyond --tolerance (default 0.005; another "
                  "driver: 1)");
   app.add_option("--max-class-changed", maxClassChanged,
                  "percent of covered pixels allowed to change between lit, shade and highlight "
-                 "(default 0.05; another driver: 0.5)");
+                 "(default 0.005; another driver: 0.5)");
   app.add_flag("--classes", options.requireClasses,
                "require the classes comparison: every shot's goldens must keep --view classes "
                "frames in SHOT/classes/");

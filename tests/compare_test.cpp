@@ -313,6 +313,22 @@ TEST(CompareTest, HeatMapColoursEachPixelByItsDifference) {
   EXPECT_EQ(tiled.width, 4 + 3 * (64 + 4u));
   EXPECT_EQ(tiled.height, 4 + 2 * (48 + 4u));
   EXPECT_EQ(at(tiled, 4 + 68 + 22, 4 + 20), (Rgba{100, 255, 255, 255}));  // the run panel
+
+  const Background grey = compare::parseBackground("#333333");
+  const std::vector<io::ImageView> both{golden.view(), run.view()};
+  const compare::Box box = compare::coveredBox(both, grey, 8);
+  EXPECT_EQ(box.x, 8u);  // the 32x24 block at (16, 12), 8 pixels around
+  EXPECT_EQ(box.y, 4u);
+  EXPECT_EQ(box.width, 48u);
+  EXPECT_EQ(box.height, 40u);
+  const compare::Box edge = compare::coveredBox(both, grey, 100);  // kept inside the image
+  EXPECT_EQ(edge.x + edge.width, 64u);
+  EXPECT_EQ(edge.y + edge.height, 48u);
+  const Rgba8Image cropped = compare::crop(run.view(), box);
+  EXPECT_EQ(at(cropped, 22 - 8, 20 - 4), (Rgba{100, 255, 255, 255}));
+  const Rgba8Image empty = solid(10, 10, kGrey);
+  const std::vector<io::ImageView> none{empty.view()};
+  EXPECT_EQ(compare::coveredBox(none, grey, 8).width, 10u);  // nothing covered: all of it
 }
 
 // ---- pairing folders -----------------------------------------------------------
@@ -398,14 +414,16 @@ struct Folders {
 };
 
 // Goldens of 4 frames with classes; the run a copy the test then changes.
-Folders goldensAndRun() {
+Folders goldensAndRun(std::uint32_t w = 64, std::uint32_t h = 48) {
   Folders s;
   s.dir = testing::tempDir();
-  FolderSpec classes;
+  FolderSpec toon, classes;
+  toon.width = classes.width = w;
+  toon.height = classes.height = h;
   classes.view = "classes";
   for (const char* root : {"golden", "run"}) {
-    writeFolder(s.dir / root, sameFrames({0, 1, 2, 3}, toonFrame(64, 48)));
-    writeFolder(s.dir / root / "classes", sameFrames({0, 1, 2, 3}, classesFrame(64, 48)), classes);
+    writeFolder(s.dir / root, sameFrames({0, 1, 2, 3}, toonFrame(w, h)), toon);
+    writeFolder(s.dir / root / "classes", sameFrames({0, 1, 2, 3}, classesFrame(w, h)), classes);
   }
   s.options.golden = s.dir / "golden";
   s.options.run = s.dir / "run";
@@ -438,32 +456,42 @@ TEST(CompareTest, TheSameRunTwicePasses) {
   EXPECT_CONTAINS(validateJunit(r.junit), "valid: ");
 }
 
-// What a driver's last-bit noise does to a toon frame: many covered pixels
-// one level off (textures, sRGB rounding), a scattered few flipped at band
-// edges (a term at the threshold), as measured in docs/ci.md.
+// What a driver's last-bit noise does to a toon frame, as measured across
+// llvmpipe's vector widths (thresholds.h): many covered pixels one level
+// off (texture rounding), a scattered two flipped at band edges (a term at
+// the threshold; 2 of 57,600 covered pixels, under the 0.005 % limit).
 TEST(CompareTest, DriverNoiseWithinTolerancePasses) {
-  Folders s = goldensAndRun();
-  Rgba8Image noisy = toonFrame(64, 48), noisyClasses = classesFrame(64, 48);
+  Folders s = goldensAndRun(640, 360);
+  Rgba8Image noisy = toonFrame(640, 360), noisyClasses = classesFrame(640, 360);
   std::uint32_t k = 0;
-  for (std::uint32_t y = 12; y < 36; ++y)
-    for (std::uint32_t x = 16; x < 48; ++x, ++k) {
+  for (std::uint32_t y = 90; y < 270; ++y)
+    for (std::uint32_t x = 160; x < 480; ++x, ++k) {
       Rgba c = at(noisy, x, y);
       if (k % 3 == 0) c[k % 2] = std::uint8_t(c[k % 2] - 1);  // a third of the surface, 1 level
       set(noisy, x, y, c);
     }
-  writeFolder(s.dir / "run", sameFrames({0, 1, 2, 3}, noisy));
-  writeFolder(s.dir / "run" / "classes", sameFrames({0, 1, 2, 3}, noisyClasses), [] {
-    FolderSpec c;
-    c.view = "classes";
-    return c;
-  }());
+  for (std::uint32_t y : {100u, 200u}) {  // two pixels at the band edge go to shade
+    set(noisy, 319, y, {168, 168, 168, 255});
+    set(noisyClasses, 319, y, {0, 0, 0, 255});
+  }
+  FolderSpec toon, classes;
+  toon.width = classes.width = 640;
+  toon.height = classes.height = 360;
+  classes.view = "classes";
+  writeFolder(s.dir / "run", sameFrames({0, 1, 2, 3}, noisy), toon);
+  writeFolder(s.dir / "run" / "classes", sameFrames({0, 1, 2, 3}, noisyClasses), classes);
   const compare::CompareResult r = compare::compareRuns(s.options);
   EXPECT_EQ(r.failed(), 0u);
   for (const compare::FrameResult& f : r.shots[0].frames) {
     EXPECT_FALSE(f.identical);
-    EXPECT_EQ(f.pixels.maxDifference, 1);
-    EXPECT_EQ(f.pixels.histogram[1], 256u);
+    EXPECT_EQ(f.pixels.maxDifference, 87);
+    EXPECT_EQ(f.pixels.beyond(1), 2u);
+    EXPECT_EQ(f.classes->litToShade, 2u);
   }
+  // A third flipped pixel is beyond 0.005 % of 57,600 (2.88 pixels).
+  set(noisy, 319, 150, {168, 168, 168, 255});
+  writeFolder(s.dir / "run", sameFrames({0, 1, 2, 3}, noisy), toon);
+  EXPECT_EQ(compare::compareRuns(s.options).failed(), 4u);
 }
 
 TEST(CompareTest, ARealChangeFailsWithItsFramesNamedAndADiffImage) {
@@ -500,8 +528,10 @@ TEST(CompareTest, ARealChangeFailsWithItsFramesNamedAndADiffImage) {
     EXPECT_EQ(f.pixels.maxDifference, 87);
     ASSERT_FALSE(f.diffImage.empty());
     const Rgba8Image diff = io::readPng(f.diffImage);
-    EXPECT_EQ(diff.width, 4 + 3 * (64 + 4u));   // golden | run | difference
-    EXPECT_EQ(diff.height, 4 + 2 * (48 + 4u));  // toon, then classes
+    // golden | run | difference over toon, then classes; each panel the
+    // covered 32x24 block and 8 pixels around it.
+    EXPECT_EQ(diff.width, 4 + 3 * (48 + 4u));
+    EXPECT_EQ(diff.height, 4 + 2 * (40 + 4u));
   }
   EXPECT_EQ(frames[2].diffImage, s.options.out / "diff.0002.png");
   const json summary = summaryOf(r);

@@ -130,27 +130,51 @@ FrameResult measureFrame(const Shot& shot, int frame, const Thresholds& threshol
   return f;
 }
 
-// golden | run | difference, and the same of the classes where compared.
+// golden | run | difference, and the same of the classes where compared,
+// cropped to what is covered in any of them (heatmap.h, coveredBox).
 void writeDiffImage(const Shot& shot, const FrameResult& f, const Thresholds& thresholds) {
-  const io::Rgba8Image golden = decodeFrame(readBytes(f.golden), shot.golden, f.golden);
-  const io::Rgba8Image run = decodeFrame(readBytes(f.run), shot.run, f.run);
+  constexpr std::uint32_t kPad = 8;
   const bool classesView = shot.golden.view == "classes";
-  const io::Rgba8Image heat =
-      classesView ? classChanges(golden.view(), run.view(), parseBackground(shot.golden.background))
-                  : differenceHeat(golden.view(), run.view(), thresholds.tolerance);
-  std::vector<io::ImageView> top{golden.view(), run.view(), heat.view()}, bottom;
-  io::Rgba8Image gc, rc, changes;
+  const Background background = parseBackground(shot.golden.background);
+  std::vector<io::Rgba8Image> full;  // golden, run, then golden and run classes
+  full.push_back(decodeFrame(readBytes(f.golden), shot.golden, f.golden));
+  full.push_back(decodeFrame(readBytes(f.run), shot.run, f.run));
   const FrameFolder* goldenClasses = goldenClassesOf(shot);
-  if (!classesView && goldenClasses && goldenClasses->frames.count(f.frame)) {
+  const bool withClasses = !classesView && goldenClasses && goldenClasses->frames.count(f.frame);
+  if (withClasses) {
     const FrameFolder& runClasses = *runClassesOf(shot);
     const fs::path gp = goldenClasses->frames.at(f.frame), rp = runClasses.frames.at(f.frame);
-    gc = decodeFrame(readBytes(gp), *goldenClasses, gp);
-    rc = decodeFrame(readBytes(rp), runClasses, rp);
-    changes = classChanges(gc.view(), rc.view(), parseBackground(goldenClasses->background));
-    bottom = {gc.view(), rc.view(), changes.view()};
+    full.push_back(decodeFrame(readBytes(gp), *goldenClasses, gp));
+    full.push_back(decodeFrame(readBytes(rp), runClasses, rp));
+  }
+  // Each image's covered pixels by its own background, boxed together.
+  Box box =
+      coveredBox(std::vector<io::ImageView>{full[0].view(), full[1].view()}, background, kPad);
+  if (withClasses) {
+    const Box c = coveredBox(std::vector<io::ImageView>{full[2].view(), full[3].view()},
+                             parseBackground(goldenClasses->background), kPad);
+    const std::uint32_t x1 = std::max(box.x + box.width, c.x + c.width);
+    const std::uint32_t y1 = std::max(box.y + box.height, c.y + c.height);
+    box.x = std::min(box.x, c.x);
+    box.y = std::min(box.y, c.y);
+    box.width = x1 - box.x;
+    box.height = y1 - box.y;
+  }
+  std::vector<io::Rgba8Image> panels;
+  for (const io::Rgba8Image& image : full) panels.push_back(crop(image.view(), box));
+  const io::Rgba8Image heat =
+      classesView ? classChanges(panels[0].view(), panels[1].view(), background)
+                  : differenceHeat(panels[0].view(), panels[1].view(), thresholds.tolerance);
+  const std::vector<io::ImageView> top{panels[0].view(), panels[1].view(), heat.view()};
+  io::Rgba8Image changes;
+  std::vector<io::ImageView> bottom;
+  if (withClasses) {
+    changes = classChanges(panels[2].view(), panels[3].view(),
+                           parseBackground(goldenClasses->background));
+    bottom = {panels[2].view(), panels[3].view(), changes.view()};
   }
   std::vector<std::span<const io::ImageView>> rows{top};
-  if (!bottom.empty()) rows.push_back(bottom);
+  if (withClasses) rows.push_back(bottom);
   const io::Rgba8Image image = tile(rows);
   fs::create_directories(f.diffImage.parent_path());
   io::writeImage(f.diffImage, image.view());

@@ -25,6 +25,13 @@ void putContext(std::uint8_t* out, const std::uint8_t* g) {
   put(out, {v, v, v});
 }
 
+// A classes pixel as dimmed context: its brightest level over three, so
+// shade stays black and lit and highlight show as two greys.
+void putClassContext(std::uint8_t* out, const std::uint8_t* g) {
+  const auto v = std::uint8_t(std::max({g[0], g[1], g[2]}) * g[3] / 255 / 3);
+  put(out, {v, v, v});
+}
+
 io::Rgba8Image blank(std::uint32_t width, std::uint32_t height) {
   io::Rgba8Image image;
   image.width = width;
@@ -85,10 +92,44 @@ io::Rgba8Image classChanges(const io::ImageView& golden, const io::ImageView& ru
         put(o, heat::kHighlight);
         break;
       case ClassChange::None:
-        putContext(o, g);
+        putClassContext(o, g);
         break;
     }
   }
+  return out;
+}
+
+Box coveredBox(std::span<const io::ImageView> images, const Background& background,
+               std::uint32_t pad) {
+  assert(!images.empty());
+  const std::uint32_t width = images[0].width, height = images[0].height;
+  std::uint32_t x0 = width, y0 = height, x1 = 0, y1 = 0;
+  for (const io::ImageView& image : images) {
+    assert(image.width == width && image.height == height);
+    for (std::uint32_t y = 0; y < height; ++y)
+      for (std::uint32_t x = 0; x < width; ++x)
+        if (isCovered(image.pixels.data() + (std::size_t{y} * width + x) * 4, background)) {
+          x0 = std::min(x0, x);
+          y0 = std::min(y0, y);
+          x1 = std::max(x1, x + 1);
+          y1 = std::max(y1, y + 1);
+        }
+  }
+  if (x0 >= x1) return {0, 0, width, height};
+  x0 = x0 > pad ? x0 - pad : 0;
+  y0 = y0 > pad ? y0 - pad : 0;
+  x1 = std::min(width, x1 + pad);
+  y1 = std::min(height, y1 + pad);
+  return {x0, y0, x1 - x0, y1 - y0};
+}
+
+io::Rgba8Image crop(const io::ImageView& image, const Box& box) {
+  assert(box.x + box.width <= image.width && box.y + box.height <= image.height);
+  io::Rgba8Image out = blank(box.width, box.height);
+  const std::size_t row = std::size_t{box.width} * 4;
+  for (std::uint32_t y = 0; y < box.height; ++y)
+    std::copy_n(image.pixels.data() + ((std::size_t{box.y} + y) * image.width + box.x) * 4, row,
+                out.pixels.data() + std::size_t{y} * row);
   return out;
 }
 

@@ -30,11 +30,27 @@ inline constexpr int kSaturation = 64;
 // Opaque; same size as the inputs (asserted equal).
 io::Rgba8Image differenceHeat(const io::ImageView& golden, const io::ImageView& run, int tolerance);
 
-// Per pixel of two --view classes frames: unchanged pixels dimmed as above;
-// changed ones coloured by their ClassChange
-// (kCoverage, kShadeToLit, kLitToShade, kHighlight). Same size (asserted).
+// Per pixel of two --view classes frames: unchanged pixels grey (the
+// golden's brightest level over three: shade black, lit and highlight two
+// greys); changed ones coloured by their ClassChange (kCoverage,
+// kShadeToLit, kLitToShade, kHighlight). Same size (asserted).
 io::Rgba8Image classChanges(const io::ImageView& golden, const io::ImageView& run,
                             const Background& background);
+
+// A rectangle of pixels: x, y of its top-left corner, width, height.
+struct Box {
+  std::uint32_t x = 0, y = 0, width = 0, height = 0;
+};
+
+// The smallest box holding every pixel covered in any of `images` (all of
+// one size, asserted), grown by `pad` pixels and kept inside the image; the
+// whole image when nothing is covered. Diff images show only this box: a
+// figure covers a tenth of a frame, and the rest is background in both.
+Box coveredBox(std::span<const io::ImageView> images, const Background& background,
+               std::uint32_t pad);
+
+// The pixels of `box` (inside `image`, asserted) as an image of their own.
+io::Rgba8Image crop(const io::ImageView& image, const Box& box);
 
 // Images laid out in rows (each row left to right, rows top to bottom) with
 // a 4-pixel grey gutter, over opaque grey; panels of a row need not share a

@@ -17,18 +17,18 @@ std::string percent(double share) {
 
 Verdict judge(const PixelMeasures& pixels, const ClassMeasures* classes, const Thresholds& t) {
   Verdict v;
+  if (classes && classes->share() > t.maxClassShare) {
+    v.pass = false;
+    v.reasons.push_back(percent(classes->share()) +
+                        " of covered pixels changed between lit, shade and highlight (limit " +
+                        percent(t.maxClassShare) + ")");
+  }
   const double beyond = pixels.shareBeyond(t.tolerance);
   if (beyond > t.maxBeyondShare) {
     v.pass = false;
     v.reasons.push_back(percent(beyond) + " of covered pixels differ by more than " +
                         std::to_string(t.tolerance) + "/255 (limit " + percent(t.maxBeyondShare) +
                         "; largest difference " + std::to_string(pixels.maxDifference) + "/255)");
-  }
-  if (classes && classes->share() > t.maxClassShare) {
-    v.pass = false;
-    v.reasons.push_back(percent(classes->share()) +
-                        " of covered pixels changed between lit, shade and highlight (limit " +
-                        percent(t.maxClassShare) + ")");
   }
   return v;
 }
