@@ -9,7 +9,7 @@ packages=(
   libvulkan-dev vulkan-validationlayers mesa-vulkan-drivers glslang-tools
   libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev libeigen3-dev
   libcli11-dev libopenimageio-dev openimageio-tools libpng-dev libgtest-dev libopenblas-dev
-  libboost-dev chromium python3-venv
+  libboost-dev chromium python3-venv libxml2-utils
 )
 # Node.js and npm drive the browser test (and gltf-validator): Debian's,
 # unless the machine already has them (a Node.js from elsewhere brings its

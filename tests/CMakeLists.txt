@@ -48,3 +48,11 @@ locshade_add_shaders(locshade_test_shaders shaders/test_copy.comp shaders/test_r
   shaders/capture_toon.vert shaders/capture_toon.frag)
 target_link_libraries(gpu_validation_test PRIVATE locshade_test_shaders)
 target_link_libraries(render_test PRIVATE locshade_test_shaders)
+
+# docs/ci.md's CI job on a bundled sample: goldens made by this build, the
+# same log (passes), then a changed log (fails with its frames named, a diff
+# image each, JUnit that validates): scripts/ci-example.sh.
+add_test(NAME ci_example
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/ci-example.sh ${CMAKE_CURRENT_BINARY_DIR}/ci-example)
+set_tests_properties(ci_example PROPERTIES TIMEOUT 300 ENVIRONMENT
+  "LOCSHADE_REPLAY=$<TARGET_FILE:locshade-replay>;MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-cache")

@@ -8,10 +8,10 @@ namespace locshade::compare {
 std::string percent(double share) {
   char text[32];
   const double p = share * 100.0;
-  if (p == 0.0 || p >= 1.0)
-    std::snprintf(text, sizeof text, "%.2f %%", p);
-  else
-    std::snprintf(text, sizeof text, "%.2g %%", p);
+  if (p == 0.0) return "0 %";
+  // Two decimals down to 0.01 %, two significant digits below (a limit of
+  // 0.005 % and a share of 0.0016 % must read as different).
+  std::snprintf(text, sizeof text, p >= 0.01 ? "%.2f %%" : "%.2g %%", p);
   return text;
 }
 
