@@ -106,7 +106,8 @@ int runReplayCommand(int argc, char** argv) {
   CLI::App app{
       "locshade-replay: replays a stroke log (locally controllable stylized shading, Todo et al. "
       "2007)\nagainst a glTF animation and writes toon-shaded frames, a report and optionally the "
-      "edited scene.\nSubcommand: locshade-replay pick SCENE ... finds where to paint.",
+      "edited scene.\nSubcommand: locshade-replay pick SCENE ... finds where to paint.\n"
+      "Subcommand: locshade-replay compare GOLDEN_DIR RUN_DIR checks frames against goldens.",
       "locshade-replay"};
   app.footer(kExamples);
   ReplayOptions options;
