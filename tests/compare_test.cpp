@@ -552,10 +552,15 @@ TEST(CompareTest, ARealChangeFailsWithItsFramesNamedAndADiffImage) {
   writeFolder(s.dir / "run", sameFrames({0, 1, 2, 3}, toonFrame(64, 48)));
   writeFolder(s.dir / "run" / "classes", sameFrames({0, 1, 2, 3}, classesFrame(64, 48)),
               classesSpec);
+  // A killed compare's staging folder (its process gone) goes too.
+  fs::create_directories(s.options.out / ".tmp-compare-999999999");
   const compare::CompareResult again = compare::compareRuns(s.options);
   EXPECT_EQ(again.failed(), 0u);
   EXPECT_EQ(again.removedStale, 2u);
   EXPECT_FALSE(fs::exists(s.options.out / "diff.0002.png"));
+  EXPECT_FALSE(fs::exists(s.options.out / ".tmp-compare-999999999"));
+  for (const auto& entry : fs::directory_iterator(s.options.out))
+    EXPECT_FALSE(entry.path().filename().string().starts_with(".tmp-")) << entry.path();
 }
 
 TEST(CompareTest, AnotherDriverGetsTheCrossDriverThresholdsOrIsRefusedWhenStrict) {

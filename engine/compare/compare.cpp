@@ -1,12 +1,15 @@
 #include "compare/compare.h"
 
+#include <signal.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <exception>
 #include <fstream>
-#include <iterator>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -46,12 +49,7 @@ double msSince(Clock::time_point start) {
 }
 
 std::vector<std::uint8_t> readBytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("cannot read " + path.string(), Error::Kind::Runtime);
-  std::vector<std::uint8_t> bytes{std::istreambuf_iterator<char>(in),
-                                  std::istreambuf_iterator<char>()};
-  if (in.bad()) throw Error("cannot read " + path.string(), Error::Kind::Runtime);
-  return bytes;
+  return io::readFileBytes(path);
 }
 
 void checkSize(std::uint32_t width, std::uint32_t height, const FrameFolder& folder,
@@ -69,29 +67,38 @@ io::Rgba8Image decodeFrame(const std::vector<std::uint8_t>& bytes, const FrameFo
   return image;
 }
 
-// One frame pair's files: byte-identical (headers checked) or decoded.
+// One frame pair: its files, byte-identical (headers checked, not decoded)
+// or decoded.
 struct Pair {
+  const FrameFolder* goldenFolder = nullptr;
+  const FrameFolder* runFolder = nullptr;
+  fs::path goldenFile, runFile;
   bool identical = false;
   io::Rgba8Image golden, run;
+
+  // Decodes an identical pair too (its diff image needs the pixels).
+  void decode() {
+    if (!golden.pixels.empty()) return;
+    golden = decodeFrame(readBytes(goldenFile), *goldenFolder, goldenFile);
+    run = decodeFrame(readBytes(runFile), *runFolder, runFile);
+  }
 };
 
-Pair readPair(const FrameFolder& goldenFolder, const fs::path& goldenFile,
-              const FrameFolder& runFolder, const fs::path& runFile) {
-  const std::vector<std::uint8_t> g = readBytes(goldenFile), r = readBytes(runFile);
-  Pair pair;
+Pair readPair(const FrameFolder& goldenFolder, const FrameFolder& runFolder, int frame) {
+  Pair pair{&goldenFolder, &runFolder, goldenFolder.frames.at(frame), runFolder.frames.at(frame)};
+  const std::vector<std::uint8_t> g = readBytes(pair.goldenFile), r = readBytes(pair.runFile);
   if (g == r) {
-    const io::PngSize size = io::pngSize(g, goldenFile.string());
-    checkSize(size.width, size.height, goldenFolder, goldenFile);
+    const io::PngSize size = io::pngSize(g, pair.goldenFile.string());
+    checkSize(size.width, size.height, goldenFolder, pair.goldenFile);
     pair.identical = true;
     return pair;
   }
-  pair.golden = decodeFrame(g, goldenFolder, goldenFile);
-  pair.run = decodeFrame(r, runFolder, runFile);
+  pair.golden = decodeFrame(g, goldenFolder, pair.goldenFile);
+  pair.run = decodeFrame(r, runFolder, pair.runFile);
   return pair;
 }
 
-// The shot's toon and classes folders: a shot of --view classes is its own
-// classes.
+// The shot's classes folders: a shot of --view classes is its own classes.
 const FrameFolder* goldenClassesOf(const Shot& shot) {
   if (shot.golden.view == "classes") return &shot.golden;
   return shot.goldenClasses ? &*shot.goldenClasses : nullptr;
@@ -101,58 +108,23 @@ const FrameFolder* runClassesOf(const Shot& shot) {
   return shot.runClasses ? &*shot.runClasses : nullptr;
 }
 
-FrameResult measureFrame(const Shot& shot, int frame, const Thresholds& thresholds) {
-  const Clock::time_point start = Clock::now();
-  FrameResult f;
-  f.frame = frame;
-  f.golden = shot.golden.frames.at(frame);
-  f.run = shot.run.frames.at(frame);
-  const bool classesView = shot.golden.view == "classes";
-  const Pair pair = readPair(shot.golden, f.golden, shot.run, f.run);
-  f.identical = pair.identical;
-  f.pixels.pixels = std::uint64_t{shot.golden.width} * shot.golden.height;
-  const Background background = parseBackground(shot.golden.background);
-  if (!pair.identical) f.pixels = measurePixels(pair.golden.view(), pair.run.view(), background);
-  if (classesView) {
-    f.classes = pair.identical ? ClassMeasures{}
-                               : measureClasses(pair.golden.view(), pair.run.view(), background);
-    f.classesIdentical = pair.identical;
-  } else if (const FrameFolder* gc = goldenClassesOf(shot); gc && gc->frames.count(frame)) {
-    const FrameFolder& rc = *runClassesOf(shot);
-    const Pair classes = readPair(*gc, gc->frames.at(frame), rc, rc.frames.at(frame));
-    f.classesIdentical = classes.identical;
-    f.classes = classes.identical ? ClassMeasures{}
-                                  : measureClasses(classes.golden.view(), classes.run.view(),
-                                                   parseBackground(gc->background));
-  }
-  f.verdict = judge(f.pixels, f.classes ? &*f.classes : nullptr, thresholds);
-  f.ms = msSince(start);
-  return f;
-}
-
-// golden | run | difference, and the same of the classes where compared,
-// cropped to what is covered in any of them (heatmap.h, coveredBox).
-void writeDiffImage(const Shot& shot, const FrameResult& f, const Thresholds& thresholds) {
+// golden | run | difference, and below the same of the classes where they
+// are a separate pair, cropped to what is covered in any of them
+// (heatmap.h, coveredBox), written to `path`.
+void writeDiffImage(Pair& toon, Pair* classes, bool classesView, const Thresholds& thresholds,
+                    const fs::path& path) {
   constexpr std::uint32_t kPad = 8;
-  const bool classesView = shot.golden.view == "classes";
-  const Background background = parseBackground(shot.golden.background);
-  std::vector<io::Rgba8Image> full;  // golden, run, then golden and run classes
-  full.push_back(decodeFrame(readBytes(f.golden), shot.golden, f.golden));
-  full.push_back(decodeFrame(readBytes(f.run), shot.run, f.run));
-  const FrameFolder* goldenClasses = goldenClassesOf(shot);
-  const bool withClasses = !classesView && goldenClasses && goldenClasses->frames.count(f.frame);
-  if (withClasses) {
-    const FrameFolder& runClasses = *runClassesOf(shot);
-    const fs::path gp = goldenClasses->frames.at(f.frame), rp = runClasses.frames.at(f.frame);
-    full.push_back(decodeFrame(readBytes(gp), *goldenClasses, gp));
-    full.push_back(decodeFrame(readBytes(rp), runClasses, rp));
-  }
-  // Each image's covered pixels by its own background, boxed together.
+  toon.decode();
+  const Background background = parseBackground(toon.goldenFolder->background);
   Box box =
-      coveredBox(std::vector<io::ImageView>{full[0].view(), full[1].view()}, background, kPad);
-  if (withClasses) {
-    const Box c = coveredBox(std::vector<io::ImageView>{full[2].view(), full[3].view()},
-                             parseBackground(goldenClasses->background), kPad);
+      coveredBox(std::vector<io::ImageView>{toon.golden.view(), toon.run.view()}, background, kPad);
+  Background classesBackground;
+  if (classes) {
+    classes->decode();
+    classesBackground = parseBackground(classes->goldenFolder->background);
+    const Box c =
+        coveredBox(std::vector<io::ImageView>{classes->golden.view(), classes->run.view()},
+                   classesBackground, kPad);
     const std::uint32_t x1 = std::max(box.x + box.width, c.x + c.width);
     const std::uint32_t y1 = std::max(box.y + box.height, c.y + c.height);
     box.x = std::min(box.x, c.x);
@@ -160,24 +132,58 @@ void writeDiffImage(const Shot& shot, const FrameResult& f, const Thresholds& th
     box.width = x1 - box.x;
     box.height = y1 - box.y;
   }
-  std::vector<io::Rgba8Image> panels;
-  for (const io::Rgba8Image& image : full) panels.push_back(crop(image.view(), box));
-  const io::Rgba8Image heat =
-      classesView ? classChanges(panels[0].view(), panels[1].view(), background)
-                  : differenceHeat(panels[0].view(), panels[1].view(), thresholds.tolerance);
-  const std::vector<io::ImageView> top{panels[0].view(), panels[1].view(), heat.view()};
-  io::Rgba8Image changes;
-  std::vector<io::ImageView> bottom;
-  if (withClasses) {
-    changes = classChanges(panels[2].view(), panels[3].view(),
-                           parseBackground(goldenClasses->background));
-    bottom = {panels[2].view(), panels[3].view(), changes.view()};
-  }
+  const io::Rgba8Image g = crop(toon.golden.view(), box), r = crop(toon.run.view(), box);
+  const io::Rgba8Image heat = classesView
+                                  ? classChanges(g.view(), r.view(), background)
+                                  : differenceHeat(g.view(), r.view(), thresholds.tolerance);
+  const std::vector<io::ImageView> top{g.view(), r.view(), heat.view()};
   std::vector<std::span<const io::ImageView>> rows{top};
-  if (withClasses) rows.push_back(bottom);
+  io::Rgba8Image gc, rc, changes;
+  std::vector<io::ImageView> bottom;
+  if (classes) {
+    gc = crop(classes->golden.view(), box);
+    rc = crop(classes->run.view(), box);
+    changes = classChanges(gc.view(), rc.view(), classesBackground);
+    bottom = {gc.view(), rc.view(), changes.view()};
+    rows.push_back(bottom);
+  }
   const io::Rgba8Image image = tile(rows);
-  fs::create_directories(f.diffImage.parent_path());
-  io::writeImage(f.diffImage, image.view());
+  fs::create_directories(path.parent_path());
+  io::writeImage(path, image.view());
+}
+
+// Reads and measures one frame (toon, and its classes where kept), judges
+// it, and for a failing frame writes its diff image to `staged`.
+FrameResult compareFrame(const Shot& shot, int frame, const Thresholds& thresholds,
+                         const fs::path& staged) {
+  const Clock::time_point start = Clock::now();
+  FrameResult f;
+  f.frame = frame;
+  const bool classesView = shot.golden.view == "classes";
+  Pair toon = readPair(shot.golden, shot.run, frame);
+  f.golden = toon.goldenFile;
+  f.run = toon.runFile;
+  f.identical = toon.identical;
+  f.pixels.pixels = std::uint64_t{shot.golden.width} * shot.golden.height;
+  const Background background = parseBackground(shot.golden.background);
+  if (!toon.identical) f.pixels = measurePixels(toon.golden.view(), toon.run.view(), background);
+  std::optional<Pair> classes;
+  if (classesView) {
+    f.classes = toon.identical ? ClassMeasures{}
+                               : measureClasses(toon.golden.view(), toon.run.view(), background);
+    f.classesIdentical = toon.identical;
+  } else if (const FrameFolder* gc = goldenClassesOf(shot); gc && gc->frames.count(frame)) {
+    classes = readPair(*gc, *runClassesOf(shot), frame);
+    f.classesIdentical = classes->identical;
+    f.classes = classes->identical ? ClassMeasures{}
+                                   : measureClasses(classes->golden.view(), classes->run.view(),
+                                                    parseBackground(gc->background));
+  }
+  f.verdict = judge(f.pixels, f.classes ? &*f.classes : nullptr, thresholds);
+  f.ms = msSince(start);
+  if (!f.verdict.pass)
+    writeDiffImage(toon, classes ? &*classes : nullptr, classesView, thresholds, staged);
+  return f;
 }
 
 // Runs job(i) for i in [0, n) on up to `threads` threads; rethrows the
@@ -298,6 +304,27 @@ std::size_t removeStaleDiffImages(const fs::path& out) {
   return removed;
 }
 
+// Staging folders of compares that were killed: ".tmp-compare-PID" whose
+// process is gone (another compare running into the same folder keeps its).
+constexpr const char* kStagingPrefix = ".tmp-compare-";
+
+void removeStaleStaging(const fs::path& out) {
+  std::error_code ec;
+  for (const fs::directory_entry& entry : fs::directory_iterator(out, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (!name.starts_with(kStagingPrefix)) continue;
+    const std::string digits = name.substr(std::string_view(kStagingPrefix).size());
+    if (digits.empty() || digits.size() > 9 ||
+        digits.find_first_not_of("0123456789") != std::string::npos)
+      continue;
+    const pid_t pid = static_cast<pid_t>(std::stol(digits));
+    if (pid != ::getpid() && ::kill(pid, 0) != 0 && errno == ESRCH) {
+      std::error_code ignored;
+      fs::remove_all(entry.path(), ignored);
+    }
+  }
+}
+
 }  // namespace
 
 CompareResult compareRuns(const CompareOptions& options) {
@@ -306,44 +333,53 @@ CompareResult compareRuns(const CompareOptions& options) {
   const std::vector<Shot> shots = pairShots(options.golden, options.run, options.requireClasses);
   CompareResult result;
   struct Job {
-    std::size_t shot;
+    std::size_t shot, slot;
     int frame;
   };
   std::vector<Job> jobs;
   for (std::size_t i = 0; i < shots.size(); ++i) {
     result.shots.push_back(startShot(shots[i], options));
-    for (const auto& [frame, path] : shots[i].golden.frames) jobs.push_back({i, frame});
+    for (const auto& [frame, path] : shots[i].golden.frames) jobs.push_back({i, 0, frame});
     result.shots.back().frames.resize(shots[i].golden.frames.size());
   }
-  // Measure every frame before writing anything: bad input is refused
-  // with nothing written.
-  std::vector<std::size_t> slot(jobs.size());
   for (std::size_t j = 0, k = 0; j < jobs.size(); ++j, ++k) {
     if (j && jobs[j].shot != jobs[j - 1].shot) k = 0;
-    slot[j] = k;
+    jobs[j].slot = k;
   }
-  const unsigned threads = threadCount(options);
-  parallelFor(jobs.size(), threads, [&](std::size_t j) {
-    ShotResult& s = result.shots[jobs[j].shot];
-    s.frames[slot[j]] = measureFrame(shots[jobs[j].shot], jobs[j].frame, s.thresholds);
-  });
+  // Diff images go to a staging folder inside `out` as frames are
+  // measured, and into place only once every frame has been read: bad input
+  // found on the way leaves nothing behind.
+  const bool outExisted = fs::exists(options.out);
+  removeStaleStaging(options.out);
+  const fs::path staging = options.out / (kStagingPrefix + std::to_string(::getpid()));
+  const auto staged = [&](const Job& job) {
+    return diffImagePath(staging, shots[job.shot], job.frame);
+  };
+  try {
+    parallelFor(jobs.size(), threadCount(options), [&](std::size_t j) {
+      ShotResult& s = result.shots[jobs[j].shot];
+      s.frames[jobs[j].slot] =
+          compareFrame(shots[jobs[j].shot], jobs[j].frame, s.thresholds, staged(jobs[j]));
+    });
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(staging, ec);
+    if (!outExisted) fs::remove(options.out, ec);  // only if empty
+    throw;
+  }
 
   fs::create_directories(options.out);
   result.removedStale = removeStaleDiffImages(options.out);
-  std::vector<std::pair<std::size_t, std::size_t>> failing;
-  for (std::size_t i = 0; i < result.shots.size(); ++i)
-    for (std::size_t k = 0; k < result.shots[i].frames.size(); ++k)
-      if (!result.shots[i].frames[k].verdict.pass) {
-        FrameResult& f = result.shots[i].frames[k];
-        f.diffImage = diffImagePath(options.out, shots[i], f.frame);
-        failing.emplace_back(i, k);
-      }
-  parallelFor(failing.size(), threads, [&](std::size_t j) {
-    const auto [i, k] = failing[j];
-    writeDiffImage(shots[i], result.shots[i].frames[k], result.shots[i].thresholds);
-  });
-  for (const auto& [i, k] : failing) result.outputs.push_back(result.shots[i].frames[k].diffImage);
-
+  for (const Job& job : jobs) {
+    FrameResult& f = result.shots[job.shot].frames[job.slot];
+    if (f.verdict.pass) continue;
+    f.diffImage = diffImagePath(options.out, shots[job.shot], job.frame);
+    fs::create_directories(f.diffImage.parent_path());
+    fs::rename(staged(job), f.diffImage);
+    result.outputs.push_back(f.diffImage);
+  }
+  std::error_code ec;
+  fs::remove_all(staging, ec);
   result.junit = options.out / "junit.xml";
   result.summary = options.out / "summary.json";
   result.outputs.push_back(result.junit);

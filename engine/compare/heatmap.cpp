@@ -106,14 +106,23 @@ Box coveredBox(std::span<const io::ImageView> images, const Background& backgrou
   std::uint32_t x0 = width, y0 = height, x1 = 0, y1 = 0;
   for (const io::ImageView& image : images) {
     assert(image.width == width && image.height == height);
-    for (std::uint32_t y = 0; y < height; ++y)
-      for (std::uint32_t x = 0; x < width; ++x)
-        if (isCovered(image.pixels.data() + (std::size_t{y} * width + x) * 4, background)) {
-          x0 = std::min(x0, x);
-          y0 = std::min(y0, y);
-          x1 = std::max(x1, x + 1);
-          y1 = std::max(y1, y + 1);
-        }
+    for (std::uint32_t y = 0; y < height; ++y) {
+      const std::uint8_t* row = image.pixels.data() + std::size_t{y} * width * 4;
+      // The first covered pixel from the left, then the last from the right
+      // down to the box found so far: a row of the figure is read only at its
+      // two margins.
+      std::uint32_t left = 0;
+      while (left < width && !isCovered(row + std::size_t{left} * 4, background)) ++left;
+      if (left == width) continue;
+      x0 = std::min(x0, left);
+      y0 = std::min(y0, y);
+      y1 = std::max(y1, y + 1);
+      std::uint32_t right = width;
+      while (right > std::max(x1, left + 1) &&
+             !isCovered(row + std::size_t{right - 1} * 4, background))
+        --right;
+      x1 = std::max(x1, right);
+    }
   }
   if (x0 >= x1) return {0, 0, width, height};
   x0 = x0 > pad ? x0 - pad : 0;
@@ -156,7 +165,11 @@ io::Rgba8Image tile(std::span<const std::span<const io::ImageView>> rows) {
         for (std::uint32_t x = 0; x < panel.width; ++x) {
           const std::uint8_t* p = panel.pixels.data() + (std::size_t{y} * panel.width + x) * 4;
           std::uint8_t* o = out.pixels.data() + (std::size_t{y0 + y} * width + x0 + x) * 4;
-          // Straight alpha over the gutter grey.
+          // Straight alpha over the gutter grey (most pixels are opaque).
+          if (p[3] == 255) {
+            std::copy_n(p, 3, o);
+            continue;
+          }
           for (int c = 0; c < 3; ++c)
             o[c] = std::uint8_t((p[c] * p[3] + kGutter * (255 - p[3])) / 255);
         }

@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <iterator>
 
 #include "error.h"
 
@@ -52,6 +51,10 @@ bool readHeader(Decoder& d, PngInput& input, std::uint32_t& width, std::uint32_t
   d.info = png_create_info_struct(d.png);
   if (!d.info || setjmp(png_jmpbuf(d.png))) return false;
   png_set_user_limits(d.png, kMaxPngSide, kMaxPngSide);
+  // zlib's Adler-32 of the pixel data took a quarter of a comparison's
+  // time (it is not vectorised in Debian's zlib 1.2.13); every chunk's
+  // CRC-32 is still checked, so a damaged file is still refused.
+  png_set_option(d.png, PNG_IGNORE_ADLER32, PNG_OPTION_ON);
   png_set_read_fn(d.png, &input, readBytes);
   png_read_info(d.png, d.info);
   const png_byte type = png_get_color_type(d.png, d.info);
@@ -110,13 +113,19 @@ PngSize pngSize(std::span<const std::uint8_t> bytes, const std::string& name) {
   return {be32(16), be32(20)};
 }
 
-Rgba8Image readPng(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
+std::vector<std::uint8_t> readFileBytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw Error("cannot read " + path.string(), Error::Kind::Runtime);
-  const std::vector<std::uint8_t> bytes{std::istreambuf_iterator<char>(in),
-                                        std::istreambuf_iterator<char>()};
-  if (in.bad()) throw Error("cannot read " + path.string(), Error::Kind::Runtime);
-  return decodePng(bytes, path.string());
+  const std::streamoff size = in.tellg();
+  std::vector<std::uint8_t> bytes(size > 0 ? std::size_t(size) : 0);
+  in.seekg(0);
+  if (!in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size())))
+    throw Error("cannot read " + path.string(), Error::Kind::Runtime);
+  return bytes;
+}
+
+Rgba8Image readPng(const std::filesystem::path& path) {
+  return decodePng(readFileBytes(path), path.string());
 }
 
 }  // namespace locshade::io

@@ -39,6 +39,10 @@ struct PngSize {
 };
 PngSize pngSize(std::span<const std::uint8_t> bytes, const std::string& name);
 
+// The whole file. Throws locshade::Error (Kind::Runtime) naming it when it
+// cannot be read.
+std::vector<std::uint8_t> readFileBytes(const std::filesystem::path& path);
+
 // Reads and decodes `path`. Throws locshade::Error: Kind::Runtime when the
 // file cannot be read, Kind::InvalidInput as decodePng.
 Rgba8Image readPng(const std::filesystem::path& path);
