@@ -3,7 +3,8 @@
 include(GoogleTest)
 add_library(locshade_testing STATIC testing/test_main.cpp testing/assets.cpp)
 target_include_directories(locshade_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# The golden comparisons read PNGs with OpenImageIO (testing/golden.h).
+# Suites that read frames and textures with OpenImageIO get it here (the
+# golden comparisons, testing/golden.h, use the engine's io/png_read.h).
 target_link_libraries(locshade_testing PUBLIC locshade_options locshade_oiio GTest::gtest)
 target_compile_definitions(locshade_testing PUBLIC
   LOCSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -68,13 +68,10 @@ TEST(ReplayTest, SampleLogsMatchGoldens) {
     ASSERT_FALSE(r.strokes.empty()) << s.log;
     for (const FrameRecord& f : r.frames) {
       const auto path = out / frameFileName(f.frame, ImageFormat::Png);
-      OIIO::ImageBuf image(path.string());
-      ASSERT_TRUE(image.read(0, 0, true, OIIO::TypeDesc::UINT8)) << path;
-      std::vector<std::uint8_t> pixels(std::size_t{o.width} * o.height * 4);
-      image.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::UINT8, pixels.data());
+      const io::Rgba8Image image = io::readPng(path);
       const std::string name =
           "replay-" + s.log.substr(0, s.log.size() - 5) + "-" + std::to_string(f.frame);
-      testing::compareGolden(name, io::ImageView{o.width, o.height, false, pixels}, driverOf(r));
+      testing::compareGolden(name, image.view(), driverOf(r));
     }
     EXPECT_TRUE(std::filesystem::exists(out / "report.json"));
   }

@@ -19,6 +19,9 @@ namespace locshade::compare {
 struct Background {
   std::array<std::uint8_t, 4> rgba{0, 0, 0, 0};
   bool transparent = true;
+  // No background: every pixel counts as covered (shares then are of the
+  // whole image, as the project's own golden checks take them).
+  bool none = false;
 };
 
 // "transparent", "#rrggbb" or "#rrggbbaa", as report.json writes it
@@ -28,6 +31,7 @@ Background parseBackground(std::string_view text);
 
 // Whether the RGBA8 pixel at `p` shows a surface.
 inline bool isCovered(const std::uint8_t* p, const Background& b) {
+  if (b.none) return true;
   if (b.transparent) return p[3] != 0;
   return p[0] != b.rgba[0] || p[1] != b.rgba[1] || p[2] != b.rgba[2] || p[3] != b.rgba[3];
 }
