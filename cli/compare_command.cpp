@@ -32,8 +32,9 @@ const char* kCompareExamples = R"(Examples (from a clone of the repository, in t
 
 Folders: GOLDEN_DIR and RUN_DIR are replay output folders (frame.NNNN.png + report.json), or
 trees of them paired by path (goldens/sh010 with run/sh010); a shot's --view classes frames
-are a replay into its classes/ subfolder. Outputs: OUT/junit.xml (a test case per frame),
-OUT/summary.json, OUT/SHOT/diff.NNNN.png per failing frame (golden | run | difference).
+are a replay into its classes/ subfolder (scripts/replay-shots.sh makes both). Outputs:
+OUT/junit.xml (a test case per frame), OUT/summary.json, and per failing frame
+OUT/SHOT/diff.NNNN.png (golden | run | difference | class changes).
 Thresholds: on the goldens' driver (report.json device): --tolerance 1, --max-changed 0.005,
 --max-class-changed 0.005; on another driver: 2, 1, 0.5 (docs/ci.md: the noise they come from).
 Exit codes: 0 every frame passes, 3 some frame differs, 2 invalid input (a missing or foreign

@@ -164,7 +164,7 @@ TEST_F(CliCompare, ARealChangeFailsWithItsFramesNamedAndDiffImages) {
     const fs::path diff = dir / "out" / frame["diff_image"].get<std::string>();
     EXPECT_TRUE(fs::exists(diff)) << diff;
     const io::Rgba8Image image = io::readPng(diff);
-    EXPECT_GT(image.width, image.height / 2);  // three panels side by side, two rows
+    EXPECT_GT(image.width, image.height);  // four panels side by side
     EXPECT_GT(frame["classes"]["changed_share"].get<double>(), 0.0005);
   }
   const std::string junit = testing::readFile(dir / "out" / "junit.xml");

@@ -316,19 +316,31 @@ TEST(CompareTest, HeatMapColoursEachPixelByItsDifference) {
 
   const Background grey = compare::parseBackground("#333333");
   const std::vector<io::ImageView> both{golden.view(), run.view()};
-  const compare::Box box = compare::coveredBox(both, grey, 8);
-  EXPECT_EQ(box.x, 8u);  // the 32x24 block at (16, 12), 8 pixels around
+  const compare::Box found = compare::coveredBox(both, grey);
+  EXPECT_EQ(found.x, 16u);  // the 32x24 block at (16, 12)
+  EXPECT_EQ(found.y, 12u);
+  EXPECT_EQ(found.width, 32u);
+  EXPECT_EQ(found.height, 24u);
+  // The measures find the same box on their way.
+  const compare::PixelMeasures measured = compare::measurePixels(golden.view(), run.view(), grey);
+  EXPECT_EQ(measured.coveredBox.x, found.x);
+  EXPECT_EQ(measured.coveredBox.y, found.y);
+  EXPECT_EQ(measured.coveredBox.width, found.width);
+  EXPECT_EQ(measured.coveredBox.height, found.height);
+  const compare::Box box = compare::grow(found, 8, 64, 48);
+  EXPECT_EQ(box.x, 8u);
   EXPECT_EQ(box.y, 4u);
   EXPECT_EQ(box.width, 48u);
   EXPECT_EQ(box.height, 40u);
-  const compare::Box edge = compare::coveredBox(both, grey, 100);  // kept inside the image
+  const compare::Box edge = compare::grow(found, 100, 64, 48);  // kept inside the image
   EXPECT_EQ(edge.x + edge.width, 64u);
   EXPECT_EQ(edge.y + edge.height, 48u);
   const Rgba8Image cropped = compare::crop(run.view(), box);
   EXPECT_EQ(at(cropped, 22 - 8, 20 - 4), (Rgba{100, 255, 255, 255}));
   const Rgba8Image empty = solid(10, 10, kGrey);
   const std::vector<io::ImageView> none{empty.view()};
-  EXPECT_EQ(compare::coveredBox(none, grey, 8).width, 10u);  // nothing covered: all of it
+  EXPECT_TRUE(compare::coveredBox(none, grey).empty());
+  EXPECT_EQ(compare::grow(compare::coveredBox(none, grey), 8, 10, 10).width, 10u);  // all of it
 }
 
 // ---- pairing folders -----------------------------------------------------------
@@ -528,10 +540,15 @@ TEST(CompareTest, ARealChangeFailsWithItsFramesNamedAndADiffImage) {
     EXPECT_EQ(f.pixels.maxDifference, 87);
     ASSERT_FALSE(f.diffImage.empty());
     const Rgba8Image diff = io::readPng(f.diffImage);
-    // golden | run | difference over toon, then classes; each panel the
-    // covered 32x24 block and 8 pixels around it.
-    EXPECT_EQ(diff.width, 4 + 3 * (48 + 4u));
-    EXPECT_EQ(diff.height, 4 + 2 * (40 + 4u));
+    // golden | run | difference | class changes, each the covered 32x24
+    // block and 8 pixels around it.
+    EXPECT_EQ(diff.width, 4 + 4 * (48 + 4u));
+    EXPECT_EQ(diff.height, 4 + 40 + 4u);
+    // The class-change panel: the patch went from lit to shade.
+    const std::uint32_t panel = 4 + 3 * 52;
+    EXPECT_EQ(at(diff, panel + 22 - 8, 4 + 22 - 4),
+              (Rgba{compare::heat::kLitToShade[0], compare::heat::kLitToShade[1],
+                    compare::heat::kLitToShade[2], 255}));
   }
   EXPECT_EQ(frames[2].diffImage, s.options.out / "diff.0002.png");
   const json summary = summaryOf(r);

@@ -108,45 +108,40 @@ const FrameFolder* runClassesOf(const Shot& shot) {
   return shot.runClasses ? &*shot.runClasses : nullptr;
 }
 
-// golden | run | difference, and below the same of the classes where they
-// are a separate pair, cropped to what is covered in any of them
-// (heatmap.h, coveredBox), written to `path`.
-void writeDiffImage(Pair& toon, Pair* classes, bool classesView, const Thresholds& thresholds,
-                    const fs::path& path) {
+// golden | run | difference, and the class changes where the classes are a
+// separate pair, cropped to what is covered in any of them (heatmap.h,
+// grow), written to `path`.
+void writeDiffImage(Pair& toon, Pair* classes, const FrameResult& f, bool classesView,
+                    const Thresholds& thresholds, const fs::path& path) {
   constexpr std::uint32_t kPad = 8;
-  toon.decode();
+  // The covered boxes the measures found; an identical pair was not
+  // measured, so its box is looked for here.
+  const auto boxOf = [](Pair& pair, const Box& measured) {
+    if (!pair.identical) return measured;
+    pair.decode();
+    return coveredBox(std::vector<io::ImageView>{pair.golden.view(), pair.run.view()},
+                      parseBackground(pair.goldenFolder->background));
+  };
+  Box box = boxOf(toon, classesView && f.classes ? f.classes->coveredBox : f.pixels.coveredBox);
   const Background background = parseBackground(toon.goldenFolder->background);
-  Box box =
-      coveredBox(std::vector<io::ImageView>{toon.golden.view(), toon.run.view()}, background, kPad);
   Background classesBackground;
   if (classes) {
-    classes->decode();
+    box = unite(box, boxOf(*classes, f.classes->coveredBox));
     classesBackground = parseBackground(classes->goldenFolder->background);
-    const Box c =
-        coveredBox(std::vector<io::ImageView>{classes->golden.view(), classes->run.view()},
-                   classesBackground, kPad);
-    const std::uint32_t x1 = std::max(box.x + box.width, c.x + c.width);
-    const std::uint32_t y1 = std::max(box.y + box.height, c.y + c.height);
-    box.x = std::min(box.x, c.x);
-    box.y = std::min(box.y, c.y);
-    box.width = x1 - box.x;
-    box.height = y1 - box.y;
   }
+  box = grow(box, kPad, toon.golden.width, toon.golden.height);
   const io::Rgba8Image g = crop(toon.golden.view(), box), r = crop(toon.run.view(), box);
   const io::Rgba8Image heat = classesView
                                   ? classChanges(g.view(), r.view(), background)
                                   : differenceHeat(g.view(), r.view(), thresholds.tolerance);
-  const std::vector<io::ImageView> top{g.view(), r.view(), heat.view()};
-  std::vector<std::span<const io::ImageView>> rows{top};
-  io::Rgba8Image gc, rc, changes;
-  std::vector<io::ImageView> bottom;
+  std::vector<io::ImageView> row{g.view(), r.view(), heat.view()};
+  io::Rgba8Image changes;
   if (classes) {
-    gc = crop(classes->golden.view(), box);
-    rc = crop(classes->run.view(), box);
-    changes = classChanges(gc.view(), rc.view(), classesBackground);
-    bottom = {gc.view(), rc.view(), changes.view()};
-    rows.push_back(bottom);
+    changes = classChanges(crop(classes->golden.view(), box).view(),
+                           crop(classes->run.view(), box).view(), classesBackground);
+    row.push_back(changes.view());
   }
+  const std::vector<std::span<const io::ImageView>> rows{row};
   const io::Rgba8Image image = tile(rows);
   fs::create_directories(path.parent_path());
   io::writeImage(path, image.view());
@@ -182,7 +177,7 @@ FrameResult compareFrame(const Shot& shot, int frame, const Thresholds& threshol
   f.verdict = judge(f.pixels, f.classes ? &*f.classes : nullptr, thresholds);
   f.ms = msSince(start);
   if (!f.verdict.pass)
-    writeDiffImage(toon, classes ? &*classes : nullptr, classesView, thresholds, staged);
+    writeDiffImage(toon, classes ? &*classes : nullptr, f, classesView, thresholds, staged);
   return f;
 }
 

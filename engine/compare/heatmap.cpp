@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cstdlib>
+#include <cstring>
 
 namespace locshade::compare {
 namespace {
@@ -99,8 +100,7 @@ io::Rgba8Image classChanges(const io::ImageView& golden, const io::ImageView& ru
   return out;
 }
 
-Box coveredBox(std::span<const io::ImageView> images, const Background& background,
-               std::uint32_t pad) {
+Box coveredBox(std::span<const io::ImageView> images, const Background& background) {
   assert(!images.empty());
   const std::uint32_t width = images[0].width, height = images[0].height;
   std::uint32_t x0 = width, y0 = height, x1 = 0, y1 = 0;
@@ -124,11 +124,16 @@ Box coveredBox(std::span<const io::ImageView> images, const Background& backgrou
       x1 = std::max(x1, right);
     }
   }
-  if (x0 >= x1) return {0, 0, width, height};
-  x0 = x0 > pad ? x0 - pad : 0;
-  y0 = y0 > pad ? y0 - pad : 0;
-  x1 = std::min(width, x1 + pad);
-  y1 = std::min(height, y1 + pad);
+  if (x0 >= x1) return {};
+  return {x0, y0, x1 - x0, y1 - y0};
+}
+
+Box grow(const Box& box, std::uint32_t pad, std::uint32_t width, std::uint32_t height) {
+  if (box.empty()) return {0, 0, width, height};
+  const std::uint32_t x0 = box.x > pad ? box.x - pad : 0;
+  const std::uint32_t y0 = box.y > pad ? box.y - pad : 0;
+  const std::uint32_t x1 = std::min(width, box.x + box.width + pad);
+  const std::uint32_t y1 = std::min(height, box.y + box.height + pad);
   return {x0, y0, x1 - x0, y1 - y0};
 }
 
@@ -161,18 +166,22 @@ io::Rgba8Image tile(std::span<const std::span<const io::ImageView>> rows) {
   for (const auto& row : rows) {
     std::uint32_t x0 = gap, h = 0;
     for (const io::ImageView& panel : row) {
-      for (std::uint32_t y = 0; y < panel.height; ++y)
-        for (std::uint32_t x = 0; x < panel.width; ++x) {
-          const std::uint8_t* p = panel.pixels.data() + (std::size_t{y} * panel.width + x) * 4;
-          std::uint8_t* o = out.pixels.data() + (std::size_t{y0 + y} * width + x0 + x) * 4;
-          // Straight alpha over the gutter grey (most pixels are opaque).
-          if (p[3] == 255) {
-            std::copy_n(p, 3, o);
-            continue;
-          }
-          for (int c = 0; c < 3; ++c)
-            o[c] = std::uint8_t((p[c] * p[3] + kGutter * (255 - p[3])) / 255);
+      for (std::uint32_t y = 0; y < panel.height; ++y) {
+        const std::uint8_t* in = panel.pixels.data() + std::size_t{y} * panel.width * 4;
+        std::uint8_t* o = out.pixels.data() + (std::size_t{y0 + y} * width + x0) * 4;
+        bool opaque = true;
+        for (std::uint32_t x = 0; x < panel.width && opaque; ++x) opaque = in[x * 4 + 3] == 255;
+        if (opaque) {  // most rows: copied as they are
+          std::memcpy(o, in, std::size_t{panel.width} * 4);
+          continue;
         }
+        // Straight alpha over the gutter grey.
+        for (std::uint32_t x = 0; x < panel.width; ++x)
+          for (std::size_t c = 0; c < 3; ++c) {
+            const std::uint32_t a = in[x * 4 + 3];
+            o[x * 4 + c] = std::uint8_t((in[x * 4 + c] * a + kGutter * (255 - a)) / 255);
+          }
+      }
       x0 += panel.width + gap;
       h = std::max(h, panel.height);
     }

@@ -37,17 +37,15 @@ io::Rgba8Image differenceHeat(const io::ImageView& golden, const io::ImageView& 
 io::Rgba8Image classChanges(const io::ImageView& golden, const io::ImageView& run,
                             const Background& background);
 
-// A rectangle of pixels: x, y of its top-left corner, width, height.
-struct Box {
-  std::uint32_t x = 0, y = 0, width = 0, height = 0;
-};
-
 // The smallest box holding every pixel covered in any of `images` (all of
-// one size, asserted), grown by `pad` pixels and kept inside the image; the
-// whole image when nothing is covered. Diff images show only this box: a
-// figure covers a tenth of a frame, and the rest is background in both.
-Box coveredBox(std::span<const io::ImageView> images, const Background& background,
-               std::uint32_t pad);
+// one size, asserted); empty when nothing is. (The measures find the same
+// box on their way: PixelMeasures::coveredBox.)
+Box coveredBox(std::span<const io::ImageView> images, const Background& background);
+
+// `box` grown by `pad` pixels on every side, kept inside a width x height
+// image; the whole image when `box` is empty. Diff images show only this:
+// a figure covers a tenth of a frame, the rest is background in both.
+Box grow(const Box& box, std::uint32_t pad, std::uint32_t width, std::uint32_t height);
 
 // The pixels of `box` (inside `image`, asserted) as an image of their own.
 io::Rgba8Image crop(const io::ImageView& image, const Box& box);

@@ -29,6 +29,31 @@ Background parseBackground(std::string_view text) {
   return out;
 }
 
+Box unite(const Box& a, const Box& b) {
+  if (a.empty()) return b;
+  if (b.empty()) return a;
+  const std::uint32_t x1 = std::max(a.x + a.width, b.x + b.width);
+  const std::uint32_t y1 = std::max(a.y + a.height, b.y + b.height);
+  const std::uint32_t x0 = std::min(a.x, b.x), y0 = std::min(a.y, b.y);
+  return {x0, y0, x1 - x0, y1 - y0};
+}
+
+namespace {
+
+// Grows a box pixel by pixel, rows in order (so y0 is the first row seen).
+struct BoxBuilder {
+  std::uint32_t x0 = ~0u, y0 = ~0u, x1 = 0, y1 = 0;
+  void add(std::uint32_t x, std::uint32_t y) {
+    x0 = std::min(x0, x);
+    x1 = std::max(x1, x + 1);
+    if (y0 == ~0u) y0 = y;
+    y1 = y + 1;
+  }
+  Box box() const { return x1 == 0 ? Box{} : Box{x0, y0, x1 - x0, y1 - y0}; }
+};
+
+}  // namespace
+
 std::uint64_t PixelMeasures::beyond(int tolerance) const {
   std::uint64_t n = 0;
   for (int d = std::max(tolerance + 1, 0); d < 256; ++d) n += histogram[std::size_t(d)];
@@ -51,24 +76,29 @@ PixelMeasures measurePixels(const io::ImageView& golden, const io::ImageView& ru
   assert(golden.pixels.size() == run.pixels.size());
   PixelMeasures m;
   m.pixels = std::uint64_t{golden.width} * golden.height;
+  BoxBuilder box;
   // Each pixel adds an integer of at most 4 * 255^2: the double total stays
   // exact up to 2^53, i.e. past 3e9 pixels all at the largest difference.
-  for (std::uint64_t i = 0; i < m.pixels; ++i) {
-    const std::uint8_t* g = golden.pixels.data() + i * 4;
-    const std::uint8_t* r = run.pixels.data() + i * 4;
-    if (!isCovered(g, background) && !isCovered(r, background)) continue;
-    ++m.covered;
-    int largest = 0;
-    std::uint64_t squared = 0;
-    for (int c = 0; c < 4; ++c) {
-      const int d = std::abs(int(g[c]) - int(r[c]));
-      largest = std::max(largest, d);
-      squared += std::uint64_t(d * d);
+  for (std::uint32_t y = 0; y < golden.height; ++y)
+    for (std::uint32_t x = 0; x < golden.width; ++x) {
+      const std::size_t i = (std::size_t{y} * golden.width + x) * 4;
+      const std::uint8_t* g = golden.pixels.data() + i;
+      const std::uint8_t* r = run.pixels.data() + i;
+      if (!isCovered(g, background) && !isCovered(r, background)) continue;
+      ++m.covered;
+      box.add(x, y);
+      int largest = 0;
+      std::uint64_t squared = 0;
+      for (int c = 0; c < 4; ++c) {
+        const int d = std::abs(int(g[c]) - int(r[c]));
+        largest = std::max(largest, d);
+        squared += std::uint64_t(d * d);
+      }
+      ++m.histogram[std::size_t(largest)];
+      m.maxDifference = std::max(m.maxDifference, largest);
+      m.sumSquared += double(squared);
     }
-    ++m.histogram[std::size_t(largest)];
-    m.maxDifference = std::max(m.maxDifference, largest);
-    m.sumSquared += double(squared);
-  }
+  m.coveredBox = box.box();
   return m;
 }
 
@@ -76,56 +106,38 @@ double ClassMeasures::share() const {
   return covered ? double(changed()) / double(covered) : 0.0;
 }
 
-ClassChange classChange(const std::uint8_t* g, const std::uint8_t* r,
-                        const Background& background) {
-  const bool inGolden = isCovered(g, background), inRun = isCovered(r, background);
-  if (inGolden != inRun) return ClassChange::Coverage;
-  if (!inGolden) return ClassChange::None;
-  bool gained = false, lost = false, highlight = false;
-  for (int light = 0; light < 3; ++light) {
-    const ToonClass before = classOfLevel(g[light]), after = classOfLevel(r[light]);
-    if (before == after) continue;
-    if (before == ToonClass::Shade)
-      gained = true;
-    else if (after == ToonClass::Shade)
-      lost = true;
-    else
-      highlight = true;
-  }
-  return gained      ? ClassChange::ShadeToLit
-         : lost      ? ClassChange::LitToShade
-         : highlight ? ClassChange::Highlight
-                     : ClassChange::None;
-}
-
 ClassMeasures measureClasses(const io::ImageView& golden, const io::ImageView& run,
                              const Background& background) {
   assert(golden.width == run.width && golden.height == run.height);
   assert(golden.pixels.size() == run.pixels.size());
   ClassMeasures m;
-  const std::uint64_t pixels = std::uint64_t{golden.width} * golden.height;
-  for (std::uint64_t i = 0; i < pixels; ++i) {
-    const std::uint8_t* g = golden.pixels.data() + i * 4;
-    const std::uint8_t* r = run.pixels.data() + i * 4;
-    if (!isCovered(g, background) && !isCovered(r, background)) continue;
-    ++m.covered;
-    switch (classChange(g, r, background)) {
-      case ClassChange::Coverage:
-        ++m.coverage;
-        break;
-      case ClassChange::ShadeToLit:
-        ++m.shadeToLit;
-        break;
-      case ClassChange::LitToShade:
-        ++m.litToShade;
-        break;
-      case ClassChange::Highlight:
-        ++m.highlight;
-        break;
-      case ClassChange::None:
-        break;
+  BoxBuilder box;
+  for (std::uint32_t y = 0; y < golden.height; ++y)
+    for (std::uint32_t x = 0; x < golden.width; ++x) {
+      const std::size_t i = (std::size_t{y} * golden.width + x) * 4;
+      const std::uint8_t* g = golden.pixels.data() + i;
+      const std::uint8_t* r = run.pixels.data() + i;
+      if (!isCovered(g, background) && !isCovered(r, background)) continue;
+      ++m.covered;
+      box.add(x, y);
+      switch (classChange(g, r, background)) {
+        case ClassChange::Coverage:
+          ++m.coverage;
+          break;
+        case ClassChange::ShadeToLit:
+          ++m.shadeToLit;
+          break;
+        case ClassChange::LitToShade:
+          ++m.litToShade;
+          break;
+        case ClassChange::Highlight:
+          ++m.highlight;
+          break;
+        case ClassChange::None:
+          break;
+      }
     }
-  }
+  m.coveredBox = box.box();
   return m;
 }
 

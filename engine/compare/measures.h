@@ -36,6 +36,15 @@ inline bool isCovered(const std::uint8_t* p, const Background& b) {
   return p[0] != b.rgba[0] || p[1] != b.rgba[1] || p[2] != b.rgba[2] || p[3] != b.rgba[3];
 }
 
+// A rectangle of pixels: x, y of its top-left corner, width, height
+// (empty: width or height 0).
+struct Box {
+  std::uint32_t x = 0, y = 0, width = 0, height = 0;
+  bool empty() const { return width == 0 || height == 0; }
+};
+// The smallest box holding both.
+Box unite(const Box& a, const Box& b);
+
 struct PixelMeasures {
   std::uint64_t pixels = 0;   // width * height
   std::uint64_t covered = 0;  // pixels covered in either image
@@ -48,6 +57,7 @@ struct PixelMeasures {
   std::array<std::uint64_t, 256> histogram{};
   // Sum over every channel of every covered pixel of (golden - run)^2.
   double sumSquared = 0.0;
+  Box coveredBox;  // around every pixel covered in either image
 
   // Covered pixels whose largest channel difference exceeds `tolerance`.
   std::uint64_t beyond(int tolerance) const;
@@ -81,8 +91,29 @@ enum class ClassChange : std::uint8_t {
   LitToShade,  // some light lit it in the golden and not in the run
   Highlight,   // only a highlight appeared or went
 };
-// g, r: RGBA8 pixels of two --view classes frames.
-ClassChange classChange(const std::uint8_t* g, const std::uint8_t* r, const Background& background);
+// g, r: RGBA8 pixels of two --view classes frames (inline: the measures
+// and the heat map call it for every pixel).
+inline ClassChange classChange(const std::uint8_t* g, const std::uint8_t* r,
+                               const Background& background) {
+  const bool inGolden = isCovered(g, background), inRun = isCovered(r, background);
+  if (inGolden != inRun) return ClassChange::Coverage;
+  if (!inGolden) return ClassChange::None;
+  bool gained = false, lost = false, highlight = false;
+  for (int light = 0; light < 3; ++light) {
+    const ToonClass before = classOfLevel(g[light]), after = classOfLevel(r[light]);
+    if (before == after) continue;
+    if (before == ToonClass::Shade)
+      gained = true;
+    else if (after == ToonClass::Shade)
+      lost = true;
+    else
+      highlight = true;
+  }
+  return gained      ? ClassChange::ShadeToLit
+         : lost      ? ClassChange::LitToShade
+         : highlight ? ClassChange::Highlight
+                     : ClassChange::None;
+}
 
 struct ClassMeasures {
   std::uint64_t covered = 0;  // pixels covered in either image
@@ -92,6 +123,7 @@ struct ClassMeasures {
   std::uint64_t shadeToLit = 0;
   std::uint64_t litToShade = 0;
   std::uint64_t highlight = 0;
+  Box coveredBox;  // around every pixel covered in either image
   std::uint64_t changed() const { return coverage + shadeToLit + litToShade + highlight; }
   // changed() / covered; 0 when nothing is covered.
   double share() const;
