@@ -48,10 +48,6 @@ double msSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-std::vector<std::uint8_t> readBytes(const fs::path& path) {
-  return io::readFileBytes(path);
-}
-
 void checkSize(std::uint32_t width, std::uint32_t height, const FrameFolder& folder,
                const fs::path& file) {
   if (width != folder.width || height != folder.height)
@@ -79,14 +75,14 @@ struct Pair {
   // Decodes an identical pair too (its diff image needs the pixels).
   void decode() {
     if (!golden.pixels.empty()) return;
-    golden = decodeFrame(readBytes(goldenFile), *goldenFolder, goldenFile);
-    run = decodeFrame(readBytes(runFile), *runFolder, runFile);
+    golden = decodeFrame(io::readFileBytes(goldenFile), *goldenFolder, goldenFile);
+    run = decodeFrame(io::readFileBytes(runFile), *runFolder, runFile);
   }
 };
 
 Pair readPair(const FrameFolder& goldenFolder, const FrameFolder& runFolder, int frame) {
   Pair pair{&goldenFolder, &runFolder, goldenFolder.frames.at(frame), runFolder.frames.at(frame)};
-  const std::vector<std::uint8_t> g = readBytes(pair.goldenFile), r = readBytes(pair.runFile);
+  const std::vector<std::uint8_t> g = io::readFileBytes(pair.goldenFile), r = io::readFileBytes(pair.runFile);
   if (g == r) {
     const io::PngSize size = io::pngSize(g, pair.goldenFile.string());
     checkSize(size.width, size.height, goldenFolder, pair.goldenFile);

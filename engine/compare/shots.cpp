@@ -250,11 +250,6 @@ std::vector<Shot> pairShots(const fs::path& goldenRoot, const fs::path& runRoot,
     throw Error(goldenRoot.string() +
                 ": no report.json in it or below: expected the output folder of a replay "
                 "(locshade-replay LOG SCENE -o DIR) or a tree of them");
-  for (const auto& [relative, run] : runs.shots)
-    if (!goldens.shots.count(relative))
-      throw Error(run.dir.string() + ": a shot with no goldens (no " +
-                  (goldenRoot / relative / "report.json").lexically_normal().string() +
-                  "): make its goldens (docs/ci.md) or render it elsewhere");
   std::vector<Shot> shots;
   for (const auto& [relative, golden] : goldens.shots) {
     const auto run = runs.shots.find(relative);
@@ -294,6 +289,13 @@ std::vector<Shot> pairShots(const fs::path& goldenRoot, const fs::path& runRoot,
     }
     shots.push_back(std::move(shot));
   }
+  // Run shots the goldens lack, once every golden shot has its run (a run
+  // whose toon replay is missing shows as its classes folder alone here).
+  for (const auto& [relative, run] : runs.shots)
+    if (!goldens.shots.count(relative))
+      throw Error(run.dir.string() + ": a shot with no goldens (no " +
+                  (goldenRoot / relative / "report.json").lexically_normal().string() +
+                  "): make its goldens (docs/ci.md) or render it elsewhere");
   return shots;
 }
 
