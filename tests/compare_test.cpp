@@ -79,6 +79,7 @@ struct FolderSpec {
   std::string device = "llvmpipe (LLVM 15.0.6, 256 bits)";
   std::string view = "toon";
   std::string background = "#333333";
+  std::string format = "png";
   std::uint32_t width = 64, height = 48;
 };
 
@@ -103,7 +104,7 @@ void writeFolder(const fs::path& dir, const std::map<int, Rgba8Image>& frames,
                          {"width", spec.width},
                          {"height", spec.height},
                          {"view", spec.view},
-                         {"format", "png"},
+                         {"format", spec.format},
                          {"background", spec.background},
                          {"up", "y"},
                          {"cpu_reference", false},
@@ -383,6 +384,13 @@ TEST(CompareTest, RefusesFoldersThatCannotBeCompared) {
   EXPECT_CONTAINS(errorOf([&] { compare::compareRuns(o); }),
                   "frame.0001.png: size mismatch: the image is 32x48, its report.json says 64x48");
   EXPECT_FALSE(fs::exists(o.out)) << "a refused comparison wrote its folder";
+  // EXR goldens (half-float linear) are not read.
+  FolderSpec exr;
+  exr.format = "exr";
+  writeFolder(dir / "exr-golden", sameFrames({0}, frame), exr);
+  writeFolder(dir / "exr-run", sameFrames({0}, frame), exr);
+  EXPECT_CONTAINS(errorOf([&] { compare::pairShots(dir / "exr-golden", dir / "exr-run", false); }),
+                  "compare reads PNG frames; these are exr (make goldens with --format png)");
   // A broken report names the file and the field.
   writeFolder(dir / "broken", sameFrames({0}, frame));
   std::ofstream(dir / "broken" / "report.json") << R"({"device": {"name": 3}})";
