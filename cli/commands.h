@@ -8,5 +8,7 @@ int runReplayCommand(int argc, char** argv);
 int runPickCommand(int argc, char** argv);
 // locshade-replay assemble DIR [options]; argv[0] is "assemble".
 int runAssembleCommand(int argc, char** argv);
+// locshade-replay compare GOLDEN_DIR RUN_DIR [options]; argv[0] is "compare".
+int runCompareCommand(int argc, char** argv);
 
 }  // namespace locshade::cli

@@ -1,8 +1,10 @@
 // locshade-replay: replays a stroke log against a glTF animation
-// (replay_command.cpp), finds where to paint (`pick`, pick_command.cpp), or
-// assembles the chunks of a render-farm split (`assemble`, assemble_command.cpp).
+// (replay_command.cpp), or runs a subcommand: finds where to paint (`pick`),
+// assembles the chunks of a render-farm split (`assemble`), checks a run
+// against goldens (`compare`).
 // cli/ only parses arguments, prints, and picks the exit code: 0 success, 2
-// invalid input or usage, 1 any other failure; the engine does the work.
+// invalid input or usage, 1 any other failure (and for compare, 3: frames
+// differ from the goldens); the engine does the work.
 #include <cstring>
 
 #include "commands.h"
@@ -12,9 +14,16 @@ int main(int argc, char** argv) {
   // glibc's trim and mmap thresholds for llvmpipe's per-frame memory and the
   // RBF solves' matrices (the measured reasons: gpu/host_allocator.h).
   locshade::gpu::tuneHostAllocator();
-  if (argc > 1 && std::strcmp(argv[1], "pick") == 0)
-    return locshade::cli::runPickCommand(argc - 1, argv + 1);
-  if (argc > 1 && std::strcmp(argv[1], "assemble") == 0)
-    return locshade::cli::runAssembleCommand(argc - 1, argv + 1);
+  using Command = int (*)(int, char**);
+  const struct {
+    const char* name;
+    Command run;
+  } subcommands[] = {
+      {"pick", locshade::cli::runPickCommand},
+      {"assemble", locshade::cli::runAssembleCommand},
+      {"compare", locshade::cli::runCompareCommand},
+  };
+  for (const auto& sub : subcommands)
+    if (argc > 1 && std::strcmp(argv[1], sub.name) == 0) return sub.run(argc - 1, argv + 1);
   return locshade::cli::runReplayCommand(argc, argv);
 }

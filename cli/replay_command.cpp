@@ -103,7 +103,8 @@ int runReplayCommand(int argc, char** argv) {
       "locshade-replay: replays a stroke log (locally controllable stylized shading, Todo et al. "
       "2007)\nagainst a glTF animation and writes toon-shaded frames, a report and optionally the "
       "edited scene.\nSubcommands: locshade-replay pick SCENE ... finds where to paint; "
-      "locshade-replay assemble DIR ... checks and merges the chunks of a render-farm split.",
+      "locshade-replay assemble DIR ... checks and merges the chunks of a render-farm split; "
+      "locshade-replay compare GOLDEN_DIR RUN_DIR ... checks frames against goldens.",
       "locshade-replay"};
   app.footer(kExamples);
   ReplayOptions options;

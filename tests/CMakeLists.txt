@@ -3,7 +3,8 @@
 include(GoogleTest)
 add_library(locshade_testing STATIC testing/test_main.cpp testing/assets.cpp)
 target_include_directories(locshade_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# The golden comparisons read PNGs with OpenImageIO (testing/golden.h).
+# Suites that read frames and textures with OpenImageIO get it here (the
+# golden comparisons, testing/golden.h, use the engine's io/png_read.h).
 target_link_libraries(locshade_testing PUBLIC locshade_options locshade_oiio GTest::gtest)
 target_compile_definitions(locshade_testing PUBLIC
   LOCSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -51,3 +52,11 @@ locshade_add_shaders(locshade_test_shaders shaders/test_copy.comp shaders/test_r
   shaders/capture_toon.vert shaders/capture_toon.frag)
 target_link_libraries(gpu_validation_test PRIVATE locshade_test_shaders)
 target_link_libraries(render_test PRIVATE locshade_test_shaders)
+
+# docs/ci.md's CI job on a bundled sample: goldens made by this build, the
+# same log (passes), then a changed log (fails with its frames named, a diff
+# image each, JUnit that validates): scripts/ci-example.sh.
+add_test(NAME ci_example
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/ci-example.sh ${CMAKE_CURRENT_BINARY_DIR}/ci-example)
+set_tests_properties(ci_example PROPERTIES TIMEOUT 300 ENVIRONMENT
+  "LOCSHADE_REPLAY=$<TARGET_FILE:locshade-replay>;MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-cache")
