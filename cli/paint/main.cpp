@@ -39,6 +39,107 @@ Ctrl+C stops it (strokes not saved are lost).
 
 Exit codes: 0 stopped cleanly, 2 invalid input or usage, 1 other failure.)";
 
+// The command line, as given.
+struct Arguments {
+  std::string scenePath, logPath, exportPath, size = "960x540", host = "127.0.0.1",
+                                              validation = "off", device, up = "auto";
+  int port = 0, frames = 0;
+};
+
+void addOptions(CLI::App& app, Arguments& a) {
+  app.add_option("scene", a.scenePath, "the scene to paint on (.gltf or .glb)")->required();
+  app.add_option("--log", a.logPath,
+                 "the stroke log: loaded and shown if it exists, written by Save (atomically); "
+                 "without it the page cannot save");
+  app.add_option("--export", a.exportPath,
+                 "where Export writes the edited scene (.glb, or .gltf + .bin), as "
+                 "locshade-replay --export writes it");
+  app.add_option("--port", a.port, "the port to listen on; 0 (the default): any free port")
+      ->check(CLI::Range(0, 65535));
+  app.add_option("--host", a.host,
+                 "the address to listen on (default 127.0.0.1: this machine only; another "
+                 "address lets other machines in, token still required)");
+  app.add_option("--size", a.size,
+                 "frame size WIDTHxHEIGHT (also the aspect strokes are painted in)")
+      ->capture_default_str();
+  app.add_option("--frames", a.frames,
+                 "frames on the timeline (default: the animation's; 48 for a scene without "
+                 "animation, so shading can still be keyframed; always enough for the log)")
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--up", a.up,
+                 "the default camera's up axis when neither the log nor the scene has a camera: "
+                 "auto (from the scene's bounds), y or z")
+      ->capture_default_str();
+  app.add_option("--device", a.device, "a substring of the Vulkan device name to use");
+  app.add_option("--validation", a.validation,
+                 "run under the Khronos validation layer: off, core, sync or gpuav (messages "
+                 "are printed, and counted in the protocol's state)")
+      ->capture_default_str();
+}
+
+gpu::ContextOptions contextOptionsOf(const Arguments& a) {
+  const std::string mode =
+      cli::chooseFrom("--validation", a.validation, {"off", "core", "sync", "gpuav"});
+  gpu::ContextOptions options;
+  options.deviceName = a.device;
+  options.validation = mode == "core"    ? gpu::Validation::Core
+                       : mode == "sync"  ? gpu::Validation::Synchronization
+                       : mode == "gpuav" ? gpu::Validation::GpuAssisted
+                                         : gpu::Validation::Off;
+  return options;
+}
+
+// The painter's settings; refuses what would only fail later, at the first
+// save or export.
+paint::PainterSettings painterSettingsOf(const Arguments& a) {
+  paint::PainterSettings settings;
+  settings.scenePath = a.scenePath;
+  if (a.frames > 0) settings.session.timeline = a.frames;
+  // locshade-replay's default background, so a saved log replays to the
+  // page's frames byte for byte.
+  settings.session.render.background = replay::kDefaultBackground;
+  cli::parseSize(a.size, settings.session.render.width, settings.session.render.height);
+  settings.session.up = cli::parseUpAxis(a.up);
+  for (const auto& [option, path] : {std::pair{"--log", a.logPath}, {"--export", a.exportPath}}) {
+    if (path.empty()) continue;
+    const fs::path parent = fs::absolute(path).parent_path();
+    if (!fs::is_directory(parent))
+      throw Error(std::string(option) + " " + path + ": the folder " + parent.string() +
+                  " does not exist");
+  }
+  if (!a.logPath.empty()) settings.logPath = a.logPath;
+  if (!a.exportPath.empty()) settings.exportPath = a.exportPath;
+  settings.onValidationMessage = [](const std::string& m) {
+    cli::printWarning("validation: " + m);
+  };
+  return settings;
+}
+
+int serve(const Arguments& a) {
+  paint::PainterSettings settings = painterSettingsOf(a);
+  const gpu::ContextOptions contextOptions = contextOptionsOf(a);
+  edit::StrokeLog log;
+  if (settings.logPath && fs::exists(*settings.logPath)) log = edit::loadStrokeLog(a.logPath);
+  const scene::Scene scene = scene::load(a.scenePath);
+  gpu::Context context(contextOptions);
+  paint::Painter painter(context, scene, log, std::move(settings));
+
+  paint::ServerOptions serverOptions;
+  serverOptions.host = a.host;
+  serverOptions.port = static_cast<std::uint16_t>(a.port);
+  serverOptions.token = paint::randomToken();
+  paint::Server server(
+      serverOptions, [&](std::string_view message) { return painter.handle(message); },
+      [](const std::string& line) { std::fprintf(stderr, "locshade-paint: %s\n", line.c_str()); });
+  std::printf("locshade-paint: %s on %s, %zu stroke(s) applied\n", a.scenePath.c_str(),
+              context.info().name.c_str(), painter.session().strokeCount());
+  std::printf("locshade-paint: open %s in a browser (Ctrl+C stops the server)\n",
+              server.url().c_str());
+  std::fflush(stdout);
+  server.run();
+  return cli::kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -48,95 +149,12 @@ int main(int argc, char** argv) {
       "(Todo et al. 2007), on the same engine as locshade-replay",
       "locshade-paint"};
   app.footer(kFooter);
-  std::string scenePath, logPath, exportPath, size = "960x540", host = "127.0.0.1",
-                                              validation = "off", device, up = "auto";
-  int port = 0, frames = 0;
-  app.add_option("scene", scenePath, "the scene to paint on (.gltf or .glb)")->required();
-  app.add_option("--log", logPath,
-                 "the stroke log: loaded and shown if it exists, written by Save (atomically); "
-                 "without it the page cannot save");
-  app.add_option("--export", exportPath,
-                 "where Export writes the edited scene (.glb, or .gltf + .bin), as "
-                 "locshade-replay --export writes it");
-  app.add_option("--port", port, "the port to listen on; 0 (the default): any free port")
-      ->check(CLI::Range(0, 65535));
-  app.add_option("--host", host,
-                 "the address to listen on (default 127.0.0.1: this machine only; another "
-                 "address lets other machines in, token still required)");
-  app.add_option("--size", size, "frame size WIDTHxHEIGHT (also the aspect strokes are painted in)")
-      ->capture_default_str();
-  app.add_option("--frames", frames,
-                 "frames on the timeline (default: the animation's; 48 for a scene without "
-                 "animation, so shading can still be keyframed; always enough for the log)")
-      ->check(CLI::Range(1, 1000000));
-  app.add_option("--up", up,
-                 "the default camera's up axis when neither the log nor the scene has a camera: "
-                 "auto (from the scene's bounds), y or z")
-      ->capture_default_str();
-  app.add_option("--device", device, "a substring of the Vulkan device name to use");
-  app.add_option("--validation", validation,
-                 "run under the Khronos validation layer: off, core, sync or gpuav (messages "
-                 "are printed, and counted in the protocol's state)")
-      ->capture_default_str();
+  Arguments arguments;
+  addOptions(app, arguments);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return cli::handleParseError(app, e);
   }
-
-  return cli::guarded([&] {
-    paint::PainterSettings settings;
-    settings.scenePath = scenePath;
-    if (frames > 0) settings.session.timeline = frames;
-    // locshade-replay's default background, so a saved log replays to the
-    // page's frames byte for byte.
-    settings.session.render.background = replay::kDefaultBackground;
-    cli::parseSize(size, settings.session.render.width, settings.session.render.height);
-    settings.session.up = cli::parseUpAxis(up);
-    const std::string mode =
-        cli::chooseFrom("--validation", validation, {"off", "core", "sync", "gpuav"});
-    gpu::ContextOptions contextOptions;
-    contextOptions.deviceName = device;
-    contextOptions.validation = mode == "core"    ? gpu::Validation::Core
-                                : mode == "sync"  ? gpu::Validation::Synchronization
-                                : mode == "gpuav" ? gpu::Validation::GpuAssisted
-                                                  : gpu::Validation::Off;
-    // Refuse what would only fail later, at the first save or export.
-    for (const auto& [option, path] : {std::pair{"--log", logPath}, {"--export", exportPath}}) {
-      if (path.empty()) continue;
-      const fs::path parent = fs::absolute(path).parent_path();
-      if (!fs::is_directory(parent))
-        throw Error(std::string(option) + " " + path + ": the folder " + parent.string() +
-                    " does not exist");
-    }
-    edit::StrokeLog log;
-    if (!logPath.empty()) {
-      settings.logPath = logPath;
-      if (fs::exists(logPath)) log = edit::loadStrokeLog(logPath);
-    }
-    if (!exportPath.empty()) settings.exportPath = exportPath;
-    const scene::Scene scene = scene::load(scenePath);
-    gpu::Context context(contextOptions);
-    settings.onValidationMessage = [](const std::string& m) {
-      cli::printWarning("validation: " + m);
-    };
-    paint::Painter painter(context, scene, log, std::move(settings));
-
-    paint::ServerOptions serverOptions;
-    serverOptions.host = host;
-    serverOptions.port = static_cast<std::uint16_t>(port);
-    serverOptions.token = paint::randomToken();
-    paint::Server server(
-        serverOptions, [&](std::string_view message) { return painter.handle(message); },
-        [](const std::string& line) {
-          std::fprintf(stderr, "locshade-paint: %s\n", line.c_str());
-        });
-    std::printf("locshade-paint: %s on %s, %zu stroke(s) applied\n", scenePath.c_str(),
-                context.info().name.c_str(), painter.session().strokeCount());
-    std::printf("locshade-paint: open %s in a browser (Ctrl+C stops the server)\n",
-                server.url().c_str());
-    std::fflush(stdout);
-    server.run();
-    return cli::kExitOk;
-  });
+  return cli::guarded([&] { return serve(arguments); });
 }

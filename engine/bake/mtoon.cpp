@@ -57,6 +57,128 @@ double dequantise(std::uint8_t q, double base, double step, TextureEncoding enco
   return base + r * 255.0 * step;
 }
 
+namespace {
+
+// What MToon cannot carry: every edited column but light 0's diffuse one.
+std::vector<std::string> unbakedNotes(const std::vector<edit::ColumnKey>& columns) {
+  std::vector<std::string> notes;
+  for (const edit::ColumnKey key : columns) {
+    if (key.light == 0 && key.channel == edit::Channel::Diffuse) continue;
+    const std::string what = key.channel == edit::Channel::Specular
+                                 ? "specular offsets of light " + std::to_string(key.light) +
+                                       " are not baked: MToon has no highlight band"
+                                 : "diffuse offsets of light " + std::to_string(key.light) +
+                                       " are not baked: MToon shifts every light by the same "
+                                       "texture, so the bake carries light 0's";
+    if (std::find(notes.begin(), notes.end(), "--bake mtoon: " + what) == notes.end())
+      notes.push_back("--bake mtoon: " + what);
+  }
+  return notes;
+}
+
+// The column of light 0's diffuse offsets in instance i's binding, or -1
+// (slot 0 is light 0's diffuse offset: FrameComposer::blendFrame).
+std::int32_t editedColumn(const std::vector<render::OffsetBinding>& bindings, std::size_t i) {
+  if (bindings.empty() || !bindings[i].buffer) return -1;
+  return bindings[i].slotColumn[0];
+}
+
+// The drawn primitives of each material, and whether any of them is edited.
+std::map<int, Group> materialGroups(const scene::Scene& scene,
+                                    const std::vector<render::OffsetBinding>& bindings) {
+  std::map<int, Group> groups;
+  for (std::size_t i = 0; i < scene.instances.size(); ++i) {
+    const scene::Primitive& prim = scene.primitive(scene.instances[i]);
+    if (prim.indices.empty()) continue;
+    Group& g = groups[prim.material];
+    g.instances.push_back(i);
+    g.edited = g.edited || editedColumn(bindings, i) >= 0;
+  }
+  return groups;
+}
+
+// The UV-space draws of an edited material's primitives; refuses a primitive
+// without TEXCOORD_0 or with UVs outside [0, 1].
+std::vector<UvDraw> uvDraws(const scene::Scene& scene, int material, const Group& group,
+                            const std::vector<render::OffsetBinding>& bindings, int frame) {
+  std::vector<UvDraw> draws;
+  for (const std::size_t i : group.instances) {
+    const scene::Instance& inst = scene.instances[i];
+    const scene::Primitive& prim = scene.primitive(inst);
+    const std::string where =
+        "--bake mtoon: " + primitiveName(scene, inst) + " (" + materialName(scene, material) + ")";
+    if (prim.uvs.empty())
+      throw Error(where + " has no TEXCOORD_0, and its material is edited at frame " +
+                  std::to_string(frame) +
+                  ": MToon reads the shading shift at TEXCOORD_0; give the primitive UVs or "
+                  "its own material");
+    glm::vec2 lo = prim.uvs.front(), hi = prim.uvs.front();
+    for (const glm::vec2 uv : prim.uvs) {
+      lo = glm::min(lo, uv);
+      hi = glm::max(hi, uv);
+    }
+    if (lo.x < -kUvSlack || lo.y < -kUvSlack || hi.x > 1.0 + kUvSlack || hi.y > 1.0 + kUvSlack)
+      throw Error(where + ": TEXCOORD_0 spans u " + std::to_string(lo.x) + ".." +
+                  std::to_string(hi.x) + ", v " + std::to_string(lo.y) + ".." +
+                  std::to_string(hi.y) +
+                  ", outside [0, 1]: a repeating texture would give this part the offsets "
+                  "of another; the bake needs UVs inside one copy of the texture");
+    UvDraw d;
+    d.uvs = prim.uvs;
+    d.indices = prim.indices;
+    const std::int32_t column = editedColumn(bindings, i);
+    if (column >= 0) {
+      d.keyA = bindings[i].buffer;
+      d.keyB = bindings[i].next;
+      d.weight = bindings[i].weight;
+      d.columns = bindings[i].columns;
+      d.column = static_cast<std::uint32_t>(column);
+    }
+    draws.push_back(d);
+  }
+  return draws;
+}
+
+void refuseConflicts(const scene::Scene& scene, int material, const UvTexture& tex) {
+  if (tex.conflicts == 0) return;
+  const std::uint32_t x = tex.firstConflict % tex.size, y = tex.firstConflict / tex.size;
+  throw Error("--bake mtoon: " + materialName(scene, material) + ": " +
+              std::to_string(tex.conflicts) +
+              " texel(s) where overlapping UVs carry offsets more than " +
+              std::to_string(tex.conflictTolerance) + " apart (the first at u " +
+              std::to_string((x + 0.5) / tex.size) + ", v " + std::to_string((y + 0.5) / tex.size) +
+              "): one texture cannot hold both edits; give the overlapping parts their "
+              "own UVs or materials");
+}
+
+// The baked texture as MToon's shading shift: factors and 8-bit texels.
+void quantiseInto(MaterialShift& m, const UvTexture& tex, double centre, TextureEncoding encoding) {
+  m.covered = tex.covered;
+  m.lo = tex.lo;
+  m.hi = tex.hi;
+  const double lo = std::min<double>(tex.lo, 0.0), hi = std::max<double>(tex.hi, 0.0);
+  if (!(hi > lo)) return;
+  // 254 steps over the range leave one to spare, so that offset 0 can sit
+  // exactly on a level (unedited texels shift by exactly 0) and the 256
+  // levels still span [lo, hi].
+  m.textured = true;
+  m.step = (hi - lo) / 254.0;
+  const double base = -std::ceil(-lo / m.step) * m.step;
+  m.shift = base - centre;
+  m.scale = 255.0 * m.step;
+  std::vector<std::uint8_t> texels(tex.texels.size());
+  double worst = 0.0;
+  for (std::size_t t = 0; t < texels.size(); ++t) {
+    const double o = isUncovered(tex.texels[t]) ? 0.0 : tex.texels[t];
+    texels[t] = quantise(o, base, m.step, encoding);
+    worst = std::max(worst, std::abs(dequantise(texels[t], base, m.step, encoding) - o));
+  }
+  m.maxQuantisationError = worst;
+  m.png = io::greyPng(tex.size, tex.size, texels);
+}
+
+}  // namespace
+
 MToonBake bakeMToon(gpu::Context& context, session::Session& session, const MToonOptions& options) {
   const scene::Scene& scene = session.scene();
   const session::Shot& shot = session.shot();
@@ -70,111 +192,18 @@ MToonBake bakeMToon(gpu::Context& context, session::Session& session, const MToo
       session.offsetsAt(session.frame(options.frame));
   const bool continuous = shot.shading.continuous;
   const double centre = continuous ? kContinuousCentre : shot.shading.threshold;
-
-  // Slot 0 is light 0's diffuse offset (FrameComposer::blendFrame).
-  for (const edit::ColumnKey key : session.offsets().columns().keys()) {
-    if (key.light == 0 && key.channel == edit::Channel::Diffuse) continue;
-    const std::string what = key.channel == edit::Channel::Specular
-                                 ? "specular offsets of light " + std::to_string(key.light) +
-                                       " are not baked: MToon has no highlight band"
-                                 : "diffuse offsets of light " + std::to_string(key.light) +
-                                       " are not baked: MToon shifts every light by the same "
-                                       "texture, so the bake carries light 0's";
-    if (std::find(out.notes.begin(), out.notes.end(), "--bake mtoon: " + what) == out.notes.end())
-      out.notes.push_back("--bake mtoon: " + what);
-  }
-  const auto editedColumn = [&](std::size_t i) -> std::int32_t {
-    if (bindings.empty() || !bindings[i].buffer) return -1;
-    return bindings[i].slotColumn[0];
-  };
-
-  std::map<int, Group> groups;
-  for (std::size_t i = 0; i < scene.instances.size(); ++i) {
-    const scene::Primitive& prim = scene.primitive(scene.instances[i]);
-    if (prim.indices.empty()) continue;
-    Group& g = groups[prim.material];
-    g.instances.push_back(i);
-    g.edited = g.edited || editedColumn(i) >= 0;
-  }
-
-  for (const auto& [material, group] : groups) {
+  out.notes = unbakedNotes(session.offsets().columns().keys());
+  for (const auto& [material, group] : materialGroups(scene, bindings)) {
     MaterialShift m;
     m.material = material;
     m.toony = continuous ? kContinuousToony : kToonToony;
     m.shadeLevel = shot.shading.shadeLevel;
     m.shift = -centre;
     if (group.edited) {
-      std::vector<UvDraw> draws;
-      for (const std::size_t i : group.instances) {
-        const scene::Instance& inst = scene.instances[i];
-        const scene::Primitive& prim = scene.primitive(inst);
-        const std::string where = "--bake mtoon: " + primitiveName(scene, inst) + " (" +
-                                  materialName(scene, material) + ")";
-        if (prim.uvs.empty())
-          throw Error(where + " has no TEXCOORD_0, and its material is edited at frame " +
-                      std::to_string(options.frame) +
-                      ": MToon reads the shading shift at TEXCOORD_0; give the primitive UVs or "
-                      "its own material");
-        glm::vec2 lo = prim.uvs.front(), hi = prim.uvs.front();
-        for (const glm::vec2 uv : prim.uvs) {
-          lo = glm::min(lo, uv);
-          hi = glm::max(hi, uv);
-        }
-        if (lo.x < -kUvSlack || lo.y < -kUvSlack || hi.x > 1.0 + kUvSlack || hi.y > 1.0 + kUvSlack)
-          throw Error(where + ": TEXCOORD_0 spans u " + std::to_string(lo.x) + ".." +
-                      std::to_string(hi.x) + ", v " + std::to_string(lo.y) + ".." +
-                      std::to_string(hi.y) +
-                      ", outside [0, 1]: a repeating texture would give this part the offsets "
-                      "of another; the bake needs UVs inside one copy of the texture");
-        UvDraw d;
-        d.uvs = prim.uvs;
-        d.indices = prim.indices;
-        const std::int32_t column = editedColumn(i);
-        if (column >= 0) {
-          d.keyA = bindings[i].buffer;
-          d.keyB = bindings[i].next;
-          d.weight = bindings[i].weight;
-          d.columns = bindings[i].columns;
-          d.column = static_cast<std::uint32_t>(column);
-        }
-        draws.push_back(d);
-      }
-      const UvTexture tex = bakeUv(context, draws, options.texture);
-      if (tex.conflicts > 0) {
-        const std::uint32_t x = tex.firstConflict % tex.size, y = tex.firstConflict / tex.size;
-        throw Error("--bake mtoon: " + materialName(scene, material) + ": " +
-                    std::to_string(tex.conflicts) +
-                    " texel(s) where overlapping UVs carry offsets more than " +
-                    std::to_string(tex.conflictTolerance) + " apart (the first at u " +
-                    std::to_string((x + 0.5) / tex.size) + ", v " +
-                    std::to_string((y + 0.5) / tex.size) +
-                    "): one texture cannot hold both edits; give the overlapping parts their "
-                    "own UVs or materials");
-      }
-      m.covered = tex.covered;
-      m.lo = tex.lo;
-      m.hi = tex.hi;
-      const double lo = std::min<double>(tex.lo, 0.0), hi = std::max<double>(tex.hi, 0.0);
-      if (hi > lo) {
-        // 254 steps over the range leave one to spare, so that offset 0 can
-        // sit exactly on a level (unedited texels shift by exactly 0) and the
-        // 256 levels still span [lo, hi].
-        m.textured = true;
-        m.step = (hi - lo) / 254.0;
-        const double base = -std::ceil(-lo / m.step) * m.step;
-        m.shift = base - centre;
-        m.scale = 255.0 * m.step;
-        std::vector<std::uint8_t> texels(tex.texels.size());
-        double worst = 0.0;
-        for (std::size_t t = 0; t < texels.size(); ++t) {
-          const double o = isUncovered(tex.texels[t]) ? 0.0 : tex.texels[t];
-          texels[t] = quantise(o, base, m.step, options.encoding);
-          worst =
-              std::max(worst, std::abs(dequantise(texels[t], base, m.step, options.encoding) - o));
-        }
-        m.maxQuantisationError = worst;
-        m.png = io::greyPng(tex.size, tex.size, texels);
-      }
+      const UvTexture tex = bakeUv(
+          context, uvDraws(scene, material, group, bindings, options.frame), options.texture);
+      refuseConflicts(scene, material, tex);
+      quantiseInto(m, tex, centre, options.encoding);
     }
     out.materials.push_back(std::move(m));
   }

@@ -64,25 +64,27 @@ bool isUncovered(float texel) {
   return std::bit_cast<std::uint32_t>(texel) == layout::kBakeUncoveredBits;
 }
 
-UvTexture bakeUv(gpu::Context& context, std::span<const UvDraw> draws,
-                 const UvBakeOptions& options) {
-  const std::uint32_t size = options.size;
-  checkBakeSize(size);
-  const std::size_t texels = std::size_t{size} * size;
+namespace {
 
-  // Per draw: its UVs and indices on the device, and a key buffer (a zero
-  // float for a draw without offsets).
+// The draws' UVs and indices on the device, and a key buffer of one zero
+// float for draws without offsets.
+struct DeviceDraws {
+  gpu::Buffer zeros;
+  std::vector<gpu::Buffer> uvs, indices;
+};
+
+DeviceDraws uploadDraws(gpu::Context& context, std::span<const UvDraw> draws) {
   const float zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-  gpu::Buffer zeros = upload(context, zero, sizeof zero, "bake zero");
-  std::vector<gpu::Buffer> uvBuffers, indexBuffers;
+  DeviceDraws out{upload(context, zero, sizeof zero, "bake zero"), {}, {}};
   for (const UvDraw& d : draws) {
-    uvBuffers.push_back(upload(context, d.uvs.data(), d.uvs.size_bytes(), "bake uvs"));
-    indexBuffers.push_back(
+    out.uvs.push_back(upload(context, d.uvs.data(), d.uvs.size_bytes(), "bake uvs"));
+    out.indices.push_back(
         upload(context, d.indices.data(), d.indices.size_bytes(), "bake indices"));
   }
+  return out;
+}
 
-  gpu::PipelineLayout rasterLayout(context, 2, sizeof(layout::BakeRasterPush),
-                                   VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT);
+gpu::GraphicsPipelineDesc rasterDesc() {
   gpu::GraphicsPipelineDesc desc;
   desc.vertexSpirv = locshade_spv_bake_uv_vert;
   desc.fragmentSpirv = locshade_spv_bake_uv_frag;
@@ -90,36 +92,39 @@ UvTexture bakeUv(gpu::Context& context, std::span<const UvDraw> draws,
   desc.attributes = {{0, 0, VK_FORMAT_R32G32_SFLOAT, 0}};
   desc.colorFormat = kTexelFormat;
   desc.name = "bake_uv";
-  gpu::GraphicsPipeline raster(context, rasterLayout, desc);
-  gpu::RenderTarget low(context, size, size, kTexelFormat);
-  gpu::RenderTarget high(context, size, size, kTexelFormat);
+  return desc;
+}
 
-  const auto& resolve = context.computePipeline(locshade_spv_bake_resolve_comp, 4,
-                                                sizeof(layout::BakeTexelPush), "bake_resolve");
-  const auto& dilate = context.computePipeline(locshade_spv_bake_dilate_comp, 2,
-                                               sizeof(layout::BakeTexelPush), "bake_dilate");
-  gpu::Buffer ping(context, texels * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                   "bake ping");
-  gpu::Buffer pong(context, texels * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                   "bake pong");
-  gpu::Buffer stats(context, 32, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "bake stats");
-  const auto resetStats = [&] {
+// The bake's pipelines and its texel buffers for one texture size: the raster
+// into the low and high targets (depth keeps the smallest and the largest
+// offset), the resolve into `ping` with the range and conflicts in `stats`,
+// and dilation between `ping` and `pong`.
+struct BakePasses {
+  BakePasses(gpu::Context& context, std::uint32_t texelsPerSide)
+      : size(texelsPerSide),
+        texels(std::size_t{texelsPerSide} * texelsPerSide),
+        rasterLayout(context, 2, sizeof(layout::BakeRasterPush),
+                     VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT),
+        raster(context, rasterLayout, rasterDesc()),
+        low(context, texelsPerSide, texelsPerSide, kTexelFormat),
+        high(context, texelsPerSide, texelsPerSide, kTexelFormat),
+        resolve(context.computePipeline(locshade_spv_bake_resolve_comp, 4,
+                                        sizeof(layout::BakeTexelPush), "bake_resolve")),
+        dilate(context.computePipeline(locshade_spv_bake_dilate_comp, 2,
+                                       sizeof(layout::BakeTexelPush), "bake_dilate")),
+        ping(context, texels * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "bake ping"),
+        pong(context, texels * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "bake pong"),
+        stats(context, 32, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "bake stats") {}
+
+  void resetStats() {
     const std::uint32_t init[8] = {0xFFFFFFFFu, 0u, 0u, 0xFFFFFFFFu, 0u, 0u, 0u, 0u};
     stats.write(init, sizeof init);
-  };
-  const auto resolveInto = [&](VkCommandBuffer cb, double tolerance) {
-    layout::BakeTexelPush push{};
-    push.params.x = static_cast<float>(tolerance);
-    push.counts = {size, size, 0, 0};
-    resolve.dispatch(cb, {&low.readback(), &high.readback(), &ping, &stats}, &push,
-                     gpu::groupsFor(texels, layout::kGroupSize));
-    computeBarrier(cb);
-  };
+  }
 
-  VkClearColorValue clear{};
-  clear.float32[0] = uncoveredTexel();
-  resetStats();
-  context.submit([&](VkCommandBuffer cb) {
+  // Every draw into the low target (depth = offset) and the high one (depth = -offset).
+  void recordRaster(VkCommandBuffer cb, std::span<const UvDraw> draws, const DeviceDraws& device) {
+    VkClearColorValue clear{};
+    clear.float32[0] = uncoveredTexel();
     for (const auto& [target, sign] : {std::pair{&low, 1.0f}, std::pair{&high, -1.0f}}) {
       target->begin(cb, clear);
       vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, raster.handle());
@@ -129,24 +134,69 @@ UvTexture bakeUv(gpu::Context& context, std::span<const UvDraw> draws,
         layout::BakeRasterPush push{};
         push.params = {d.keyA ? d.weight : 0.0f, sign, 0.0f, 0.0f};
         push.counts = {d.keyA ? d.columns : 0u, d.keyA ? d.column : 0u, 0u, 0u};
-        const gpu::Buffer* a = d.keyA ? d.keyA : &zeros;
+        const gpu::Buffer* a = d.keyA ? d.keyA : &device.zeros;
         const gpu::Buffer* b = d.keyB ? d.keyB : a;
         rasterLayout.bind(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, {a, b}, &push, sizeof push);
-        const VkBuffer vertex = uvBuffers[i].handle();
+        const VkBuffer vertex = device.uvs[i].handle();
         const VkDeviceSize offset = 0;
         vkCmdBindVertexBuffers(cb, 0, 1, &vertex, &offset);
-        vkCmdBindIndexBuffer(cb, indexBuffers[i].handle(), 0, VK_INDEX_TYPE_UINT32);
+        vkCmdBindIndexBuffer(cb, device.indices[i].handle(), 0, VK_INDEX_TYPE_UINT32);
         vkCmdDrawIndexed(cb, static_cast<std::uint32_t>(d.indices.size()), 1, 0, 0, 0);
       }
       target->endAndCopy(cb);
     }
     computeBarrier(cb);
-    resolveInto(cb, std::numeric_limits<float>::infinity());
-  });
+  }
 
+  void recordResolve(VkCommandBuffer cb, double tolerance) {
+    layout::BakeTexelPush push{};
+    push.params.x = static_cast<float>(tolerance);
+    push.counts = {size, size, 0, 0};
+    resolve.dispatch(cb, {&low.readback(), &high.readback(), &ping, &stats}, &push,
+                     gpu::groupsFor(texels, layout::kGroupSize));
+    computeBarrier(cb);
+  }
+
+  // `passes` dilation passes from `ping`; returns the buffer holding the result.
+  const gpu::Buffer* recordDilation(VkCommandBuffer cb, std::uint32_t passes) {
+    layout::BakeTexelPush push{};
+    push.counts = {size, size, 0, 0};
+    const gpu::Buffer* result = &ping;
+    for (std::uint32_t pass = 0; pass < passes; ++pass) {
+      const gpu::Buffer* into = result == &ping ? &pong : &ping;
+      dilate.dispatch(cb, {result, into}, &push, gpu::groupsFor(texels, layout::kGroupSize));
+      computeBarrier(cb);
+      result = into;
+    }
+    return result;
+  }
+
+  std::uint32_t size;
+  std::size_t texels;
+  gpu::PipelineLayout rasterLayout;
+  gpu::GraphicsPipeline raster;
+  gpu::RenderTarget low, high;
+  const gpu::ComputePipeline &resolve, &dilate;
+  gpu::Buffer ping, pong, stats;
+};
+
+}  // namespace
+
+UvTexture bakeUv(gpu::Context& context, std::span<const UvDraw> draws,
+                 const UvBakeOptions& options) {
+  checkBakeSize(options.size);
+  const DeviceDraws device = uploadDraws(context, draws);
+  BakePasses passes(context, options.size);
+
+  // First submit: the raster passes and the covered range.
+  passes.resetStats();
+  context.submit([&](VkCommandBuffer cb) {
+    passes.recordRaster(cb, draws, device);
+    passes.recordResolve(cb, std::numeric_limits<float>::infinity());
+  });
   UvTexture out;
-  out.size = size;
-  const auto s = stats.as<std::uint32_t>();
+  out.size = options.size;
+  const auto s = passes.stats.as<std::uint32_t>();
   if (s[0] != 0xFFFFFFFFu) {
     out.lo = fromOrderKey(s[0]);
     out.hi = fromOrderKey(s[1]);
@@ -155,24 +205,17 @@ UvTexture bakeUv(gpu::Context& context, std::span<const UvDraw> draws,
       options.conflictFraction * (std::max(out.hi, 0.0f) - std::min(out.lo, 0.0f));
 
   // Second submit: conflicts against the range's tolerance, then dilation.
-  resetStats();
-  const gpu::Buffer* result = &ping;
+  passes.resetStats();
+  const gpu::Buffer* result = nullptr;
   context.submit([&](VkCommandBuffer cb) {
-    resolveInto(cb, out.conflictTolerance);
-    layout::BakeTexelPush push{};
-    push.counts = {size, size, 0, 0};
-    for (std::uint32_t pass = 0; pass < options.dilation; ++pass) {
-      const gpu::Buffer* into = result == &ping ? &pong : &ping;
-      dilate.dispatch(cb, {result, into}, &push, gpu::groupsFor(texels, layout::kGroupSize));
-      computeBarrier(cb);
-      result = into;
-    }
+    passes.recordResolve(cb, out.conflictTolerance);
+    result = passes.recordDilation(cb, options.dilation);
   });
   out.covered = s[4];
   out.conflicts = s[2];
   out.firstConflict = s[3];
   const auto values = result->as<float>();
-  out.texels.assign(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(texels));
+  out.texels.assign(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(passes.texels));
   return out;
 }
 

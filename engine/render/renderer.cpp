@@ -154,6 +154,11 @@ bool Renderer::vertexStageSkins(const InstanceBuffers& b) const {
 }
 
 void Renderer::runCompute(const FrameState& frame, bool deformAll, bool terms, FrameTimings& t) {
+  runDeform(frame, deformAll, t);
+  if (terms) runTerms(frame, t);
+}
+
+void Renderer::runDeform(const FrameState& frame, bool deformAll, FrameTimings& t) {
   const gpu::Buffer& dummy = gpuScene_.dummy();
   auto& instances = gpuScene_.instances();
   // Which instances need a pass, decided before recording: no submit at all
@@ -200,8 +205,10 @@ void Renderer::runCompute(const FrameState& frame, bool deformAll, bool terms, F
     poseGeneration_ += deforms.size();
     for (const auto& d : deforms) checkDeformOutputs(context_, instances[d.first], d.first);
   }
-  if (!terms) return;
+}
 
+void Renderer::runTerms(const FrameState& frame, FrameTimings& t) {
+  auto& instances = gpuScene_.instances();
   const std::uint32_t lights = lightsOf(frame);
   std::vector<std::pair<std::size_t, layout::TermsPush>> shades;
   for (std::size_t i = 0; i < instances.size(); ++i) {

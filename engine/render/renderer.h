@@ -166,6 +166,10 @@ class Renderer {
   // Deform (deformAll: every deforming instance, else only those the vertex
   // stage cannot pose) and, with terms, the terms pass; one submit each.
   void runCompute(const FrameState& frame, bool deformAll, bool terms, FrameTimings& t);
+  // The deform pass of the instances whose inputs or matrix changed.
+  void runDeform(const FrameState& frame, bool deformAll, FrameTimings& t);
+  // The shading-terms pass of the instances whose geometry, lights or eye changed.
+  void runTerms(const FrameState& frame, FrameTimings& t);
   void recordRaster(VkCommandBuffer cb, const FrameState& frame);
   const Raster& rasterFor(const ToonVariant& variant);
   VkClearColorValue clearColor() const;
