@@ -7,7 +7,6 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
-#include <numbers>
 #include <set>
 #include <utility>
 #include <vector>
@@ -21,73 +20,22 @@
 #include "edit/fields.h"
 #include "edit/footprint.h"
 #include "mesh/topology.h"
+#include "testing/meshes.h"
 
 namespace locshade::edit {
 namespace {
 
 using Kind = ConstraintPoint::Kind;
-
-struct TestMesh {
-  std::vector<glm::vec3> positions;
-  std::vector<std::uint32_t> indices;
-};
-
-// (nx + 1) × (ny + 1) vertices at ((i − ox)·h, (j − oy)·h, z), vertex
-// j·(nx + 1) + i; each quad split along its (i, j)–(i + 1, j + 1) diagonal.
-TestMesh grid(int nx, int ny, double h, int ox, int oy, float z = 0.0f) {
-  TestMesh m;
-  for (int j = 0; j <= ny; ++j) {
-    for (int i = 0; i <= nx; ++i) {
-      m.positions.emplace_back(static_cast<float>((i - ox) * h), static_cast<float>((j - oy) * h),
-                               z);
-    }
-  }
-  const auto row = static_cast<std::uint32_t>(nx + 1);
-  for (std::uint32_t j = 0; j < static_cast<std::uint32_t>(ny); ++j) {
-    for (std::uint32_t i = 0; i < static_cast<std::uint32_t>(nx); ++i) {
-      const std::uint32_t a = j * row + i, b = a + 1, c = a + row + 1, d = a + row;
-      m.indices.insert(m.indices.end(), {a, b, c, a, c, d});
-    }
-  }
-  return m;
-}
-
-void append(TestMesh& m, const TestMesh& other) {
-  const auto base = static_cast<std::uint32_t>(m.positions.size());
-  m.positions.insert(m.positions.end(), other.positions.begin(), other.positions.end());
-  for (const std::uint32_t i : other.indices) m.indices.push_back(base + i);
-}
+using testing::append;
+using testing::grid;
+using testing::TestMesh;
+using testing::uvSphere;
 
 // A grid split at column `seam` into two primitives' worth of vertices: the
 // seam column exists twice with bit-identical positions (a UV seam).
 TestMesh seamGrid(int nx, int ny, double h, int ox, int oy, int seam) {
   TestMesh m = grid(seam, ny, h, ox, oy);
   append(m, grid(nx - seam, ny, h, ox - seam, oy));
-  return m;
-}
-
-// UV sphere of radius 1 with a seam column and repeated pole vertices.
-TestMesh uvSphere(int rings, int segments) {
-  TestMesh m;
-  for (int i = 0; i <= rings; ++i) {
-    const double theta = std::numbers::pi * i / rings;
-    for (int j = 0; j <= segments; ++j) {
-      const double phi = 2.0 * std::numbers::pi * (j % segments) / segments;
-      if (i == 0 || i == rings) {
-        m.positions.emplace_back(0.0f, i == 0 ? 1.0f : -1.0f, 0.0f);
-      } else {
-        m.positions.emplace_back(std::sin(theta) * std::cos(phi), std::cos(theta),
-                                 std::sin(theta) * std::sin(phi));
-      }
-    }
-  }
-  const auto row = static_cast<std::uint32_t>(segments + 1);
-  for (std::uint32_t i = 0; i < static_cast<std::uint32_t>(rings); ++i) {
-    for (std::uint32_t j = 0; j < static_cast<std::uint32_t>(segments); ++j) {
-      const std::uint32_t a = i * row + j, b = a + row, c = b + 1, d = a + 1;
-      m.indices.insert(m.indices.end(), {a, b, c, a, c, d});
-    }
-  }
   return m;
 }
 

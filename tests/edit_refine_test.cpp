@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -18,6 +19,7 @@
 #include "edit/rbf.h"
 #include "edit/refine.h"
 #include "mesh/topology.h"
+#include "testing/meshes.h"
 
 namespace locshade::edit {
 namespace {
@@ -35,19 +37,15 @@ struct Scene {
   mesh::Topology topology;
 
   Scene(int n, double h) {
+    testing::TestMesh plane = testing::grid(n, n, h, n / 2, n / 2);
+    positions = std::move(plane.positions);
+    indices = std::move(plane.indices);
     for (int j = 0; j <= n; ++j)
       for (int i = 0; i <= n; ++i) {
-        const double x = (i - n / 2) * h, y = (j - n / 2) * h;
-        positions.emplace_back(static_cast<float>(x), static_cast<float>(y), 0.0f);
+        const double x = (i - n / 2) * h, y = (j - n / 2) * h;  // vertex j·(n + 1) + i
         term.push_back(
             static_cast<float>(0.42 + 0.1 * std::sin(12.0 * y) + 0.05 * std::sin(9.0 * x)));
         oldOffset.push_back(static_cast<float>(0.03 * std::cos(7.0 * x + 3.0 * y)));
-      }
-    const auto row = static_cast<std::uint32_t>(n + 1);
-    for (std::uint32_t j = 0; j < static_cast<std::uint32_t>(n); ++j)
-      for (std::uint32_t i = 0; i < static_cast<std::uint32_t>(n); ++i) {
-        const std::uint32_t a = j * row + i, b = a + 1, c = a + row + 1, d = a + row;
-        indices.insert(indices.end(), {a, b, c, a, c, d});
       }
     topology = mesh::buildTopology(positions, indices);
   }

@@ -17,15 +17,13 @@
 #include "mesh/topology.h"
 #include "scene/load.h"
 #include "testing/assets.h"
+#include "testing/meshes.h"
 
 namespace locshade::mesh {
 namespace {
 
-struct TestMesh {
-  std::vector<glm::vec3> positions;
-  std::vector<std::uint32_t> indices;
-  std::size_t triangleCount() const { return indices.size() / 3; }
-};
+using testing::TestMesh;
+using testing::uvSphere;
 
 // Unit cube with split normals: 4 vertices per face, 24 in all. Corner c is
 // (c & 1, c >> 1 & 1, c >> 2 & 1); the +y face writes its zeros as -0.0.
@@ -41,33 +39,6 @@ TestMesh splitCube() {
     }
     const auto b = static_cast<std::uint32_t>(4 * f);
     m.indices.insert(m.indices.end(), {b, b + 1, b + 2, b, b + 2, b + 3});
-  }
-  return m;
-}
-
-// UV sphere of radius 1: (rings + 1) rows of (segments + 1) vertices. The
-// last column repeats the first (a UV seam) and each pole row repeats the
-// pole, so the cap quads give one zero-area triangle each.
-TestMesh uvSphere(int rings, int segments) {
-  TestMesh m;
-  for (int i = 0; i <= rings; ++i) {
-    const double theta = std::numbers::pi * i / rings;
-    for (int j = 0; j <= segments; ++j) {
-      const double phi = 2.0 * std::numbers::pi * (j % segments) / segments;
-      if (i == 0 || i == rings) {
-        m.positions.emplace_back(0.0f, i == 0 ? 1.0f : -1.0f, 0.0f);
-      } else {
-        m.positions.emplace_back(std::sin(theta) * std::cos(phi), std::cos(theta),
-                                 std::sin(theta) * std::sin(phi));
-      }
-    }
-  }
-  const auto row = static_cast<std::uint32_t>(segments + 1);
-  for (std::uint32_t i = 0; i < static_cast<std::uint32_t>(rings); ++i) {
-    for (std::uint32_t j = 0; j < static_cast<std::uint32_t>(segments); ++j) {
-      const std::uint32_t a = i * row + j, b = a + row, c = b + 1, d = a + 1;
-      m.indices.insert(m.indices.end(), {a, b, c, a, c, d});
-    }
   }
   return m;
 }
