@@ -10,7 +10,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <span>
@@ -22,6 +21,7 @@
 #include "scene/load.h"
 #include "testing/assets.h"
 #include "testing/base64.h"
+#include "testing/gltf_builder.h"
 
 namespace {
 
@@ -31,117 +31,19 @@ using locshade::scene::load;
 using locshade::scene::Scene;
 using nlohmann::json;
 
-constexpr int kFloat = 5126;
-constexpr int kUShort = 5123;
-constexpr int kUByte = 5121;
 constexpr float kNan = std::numeric_limits<float>::quiet_NaN();
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
 using locshade::testing::base64;
-
-// A small glTF built in memory: one buffer (a data: URI, an external URI or
-// the GLB BIN chunk), bufferViews and accessors appended as needed.
-class Builder {
- public:
-  Builder() {
-    doc_ = {{"asset", {{"version", "2.0"}}},
-            {"bufferViews", json::array()},
-            {"accessors", json::array()}};
-  }
-
-  json& doc() { return doc_; }
-  const json& doc() const { return doc_; }
-  const std::vector<unsigned char>& bytes() const { return bytes_; }
-
-  template <typename T>
-  int accessor(const std::vector<T>& values, int componentType, const char* type,
-               std::size_t count) {
-    while (bytes_.size() % 4 != 0) bytes_.push_back(0);
-    const std::size_t offset = bytes_.size();
-    const auto* p = reinterpret_cast<const unsigned char*>(values.data());
-    bytes_.insert(bytes_.end(), p, p + values.size() * sizeof(T));
-    doc_["bufferViews"].push_back(
-        {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", values.size() * sizeof(T)}});
-    doc_["accessors"].push_back({{"bufferView", doc_["bufferViews"].size() - 1},
-                                 {"componentType", componentType},
-                                 {"count", count},
-                                 {"type", type}});
-    return static_cast<int>(doc_["accessors"].size()) - 1;
-  }
-
-  // The document with its buffer as a data: URI, or as `uri` when given.
-  json gltf(const std::string& uri = "") const {
-    json out = doc_;
-    out["buffers"] = {
-        {{"byteLength", bytes_.size()},
-         {"uri", uri.empty() ? "data:application/octet-stream;base64," + base64(bytes_) : uri}}};
-    return out;
-  }
-
-  // The document as a GLB whose buffer 0 is the BIN chunk.
-  std::vector<unsigned char> glb() const;
-
- private:
-  json doc_;
-  std::vector<unsigned char> bytes_;
-};
-
-// A GLB of `text` (padded with spaces to 4 bytes when `pad`) and, unless
-// empty, a BIN chunk of `bin` (zero-padded to 4 bytes); lengths as the spec says.
-std::vector<unsigned char> glbFile(std::string text, std::vector<unsigned char> bin,
-                                   bool pad = true) {
-  while (pad && text.size() % 4 != 0) text += ' ';
-  while (bin.size() % 4 != 0) bin.push_back(0);
-  std::vector<unsigned char> file;
-  auto put = [&](std::uint32_t v) {
-    const auto* p = reinterpret_cast<const unsigned char*>(&v);
-    file.insert(file.end(), p, p + 4);
-  };
-  file.insert(file.end(), {'g', 'l', 'T', 'F'});
-  put(2);
-  put(static_cast<std::uint32_t>(12 + 8 + text.size() + (bin.empty() ? 0 : 8 + bin.size())));
-  put(static_cast<std::uint32_t>(text.size()));
-  put(0x4E4F534A);  // "JSON"
-  file.insert(file.end(), text.begin(), text.end());
-  if (!bin.empty()) {
-    put(static_cast<std::uint32_t>(bin.size()));
-    put(0x004E4942);  // "BIN\0"
-    file.insert(file.end(), bin.begin(), bin.end());
-  }
-  return file;
-}
-
-std::vector<unsigned char> Builder::glb() const {
-  json out = doc_;
-  out["buffers"] = {{{"byteLength", bytes_.size()}}};
-  return glbFile(out.dump(), bytes_);
-}
-
-const std::vector<float> kTriangle = {0, 0, 0, 1, 0, 0, 0, 1, 0};
-
-// One triangle: POSITION accessor 0, u16 indices accessor 1, node 0, scene 0.
-Builder triangle(const std::vector<float>& positions = kTriangle) {
-  Builder b;
-  b.accessor(positions, kFloat, "VEC3", positions.size() / 3);
-  b.accessor(std::vector<std::uint16_t>{0, 1, 2}, kUShort, "SCALAR", 3);
-  b.doc()["meshes"] = {{{"primitives", {{{"attributes", {{"POSITION", 0}}}, {"indices", 1}}}}}};
-  b.doc()["nodes"] = {{{"mesh", 0}}};
-  b.doc()["scenes"] = {{{"nodes", {0}}}};
-  b.doc()["scene"] = 0;
-  return b;
-}
-
-fs::path writeBytes(const fs::path& path, std::span<const unsigned char> bytes) {
-  std::ofstream(path, std::ios::binary)
-      .write(reinterpret_cast<const char*>(bytes.data()),
-             static_cast<std::streamsize>(bytes.size()));
-  return path;
-}
-
-fs::path writeText(const fs::path& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-  return path;
-}
+using locshade::testing::glbFile;
+using locshade::testing::GltfBuilder;
+using locshade::testing::kFloat;
+using locshade::testing::kUShort;
+using locshade::testing::skinnedBuilder;
+using locshade::testing::tinyBmp;
+using locshade::testing::triangleBuilder;
+using locshade::testing::writeBytes;
+using locshade::testing::writeText;
 
 // The message of the Error that loading `file` throws ("" if it loads).
 std::string loadError(const fs::path& file) {
@@ -188,21 +90,21 @@ std::uint32_t get32(const std::vector<unsigned char>& bytes, std::size_t at) {
 // ---- GLB container -------------------------------------------------------------
 
 TEST(SceneHostile, WellFormedGlbLoads) {
-  const auto file = writeBytes(locshade::testing::tempDir() / "model.glb", triangle().glb());
+  const auto file = writeBytes(locshade::testing::tempDir() / "model.glb", triangleBuilder().glb());
   const Scene scene = load(file);
   ASSERT_EQ(scene.instances.size(), 1u);
   EXPECT_EQ(scene.primitive(scene.instances[0]).positions.size(), 3u);
 }
 
 TEST(SceneHostile, GlbHeaderOnlyIsAnError) {
-  std::vector<unsigned char> glb = triangle().glb();
+  std::vector<unsigned char> glb = triangleBuilder().glb();
   glb.resize(12);
   put32(glb, 8, 12);
   expectGlbError(glb, {"GLB", "12 bytes"});
 }
 
 TEST(SceneHostile, GlbCutInsideTheJsonChunkIsAnError) {
-  std::vector<unsigned char> glb = triangle().glb();
+  std::vector<unsigned char> glb = triangleBuilder().glb();
   const std::uint32_t jsonLength = get32(glb, 12);
   glb.resize(20 + jsonLength / 2);
   // The header's length still says the whole file: it disagrees with the size.
@@ -220,7 +122,7 @@ TEST(SceneHostile, GlbCutInsideTheJsonChunkIsAnError) {
 // 8-byte header, so a file cut up to 8 bytes inside its BIN chunk (header
 // length fixed up) loaded, its buffer copied from past the end of the bytes.
 TEST(SceneHostile, GlbCutInsideTheBinChunkIsAnError) {
-  const std::vector<unsigned char> whole = triangle().glb();
+  const std::vector<unsigned char> whole = triangleBuilder().glb();
   const std::size_t binAt = 20 + get32(whole, 12);
   const std::uint32_t binLength = get32(whole, binAt);
   std::vector<unsigned char> glb;
@@ -238,7 +140,7 @@ TEST(SceneHostile, GlbCutInsideTheBinChunkIsAnError) {
   expectGlbError(glb, {"chunk 1", "cut off"});
   // The BIN chunk declared shorter (consistently) than the buffer: the
   // buffer's byteLength is refused.
-  glb = triangle().glb();
+  glb = triangleBuilder().glb();
   put32(glb, binAt, binLength - 4);
   glb.resize(glb.size() - 4);
   put32(glb, 8, static_cast<std::uint32_t>(glb.size()));
@@ -246,33 +148,33 @@ TEST(SceneHostile, GlbCutInsideTheBinChunkIsAnError) {
 }
 
 TEST(SceneHostile, GlbChunkLengthOverflowIsAnError) {
-  std::vector<unsigned char> glb = triangle().glb();
+  std::vector<unsigned char> glb = triangleBuilder().glb();
   put32(glb, 12, 0xFFFFFFFFu);  // 20 + length wraps in 32 bits
   expectGlbError(glb, {"chunk 0 (JSON)", "chunkLength 4294967295"});
-  glb = triangle().glb();
+  glb = triangleBuilder().glb();
   put32(glb, 20 + get32(glb, 12), 0xFFFFFFFFu);
   expectGlbError(glb, {"chunk 1 (BIN)", "chunkLength 4294967295"});
-  glb = triangle().glb();
+  glb = triangleBuilder().glb();
   put32(glb, 20 + get32(glb, 12), 0xFFFFFFF0u);  // a multiple of 4 that still overflows
   expectGlbError(glb, {"chunk 1 (BIN)", "chunkLength 4294967280"});
 }
 
 TEST(SceneHostile, GlbJsonChunkLongerThanTheFileIsAnError) {
-  std::vector<unsigned char> glb = triangle().glb();
+  std::vector<unsigned char> glb = triangleBuilder().glb();
   put32(glb, 12, static_cast<std::uint32_t>(glb.size()));
   expectGlbError(
       glb, {"chunk 0 (JSON)", "chunkLength " + std::to_string(glb.size()), "overruns the file"});
 }
 
 TEST(SceneHostile, GlbTotalLengthDisagreeingWithTheFileIsAnError) {
-  std::vector<unsigned char> glb = triangle().glb();
+  std::vector<unsigned char> glb = triangleBuilder().glb();
   const auto size = std::to_string(glb.size());
   put32(glb, 8, static_cast<std::uint32_t>(glb.size() + 4));
   expectGlbError(glb, {"length " + std::to_string(glb.size() + 4), size});
   put32(glb, 8, static_cast<std::uint32_t>(glb.size() - 4));
   expectGlbError(glb, {"length " + std::to_string(glb.size() - 4), size});
   // Trailing bytes after a consistent header are refused the same way.
-  glb = triangle().glb();
+  glb = triangleBuilder().glb();
   glb.insert(glb.end(), 16, 0);
   expectGlbError(glb, {"disagrees with the file size " + std::to_string(glb.size())});
 }
@@ -281,7 +183,7 @@ TEST(SceneHostile, GlbTotalLengthDisagreeingWithTheFileIsAnError) {
 // chunk right after it, unaligned) is tolerated like tinygltf does, and its
 // data reads correctly. An unaligned BIN chunk length is refused.
 TEST(SceneHostile, GlbUnalignedChunks) {
-  const Builder b = triangle();
+  const GltfBuilder b = triangleBuilder();
   json doc = b.doc();
   doc["buffers"] = {{{"byteLength", b.bytes().size()}}};
   std::string text = doc.dump();
@@ -301,10 +203,10 @@ TEST(SceneHostile, GlbUnalignedChunks) {
 }
 
 TEST(SceneHostile, GlbWrongMagicOrVersionIsAnError) {
-  std::vector<unsigned char> glb = triangle().glb();
+  std::vector<unsigned char> glb = triangleBuilder().glb();
   glb[3] = 'X';  // "glTX": not GLB, so read as JSON text, which it is not
   expectGlbError(glb, {"parse error"});
-  glb = triangle().glb();
+  glb = triangleBuilder().glb();
   put32(glb, 4, 1);  // glTF 1.0's binary container
   expectGlbError(glb, {"GLB", "version 1", "not 2"});
   put32(glb, 4, 3);
@@ -312,10 +214,10 @@ TEST(SceneHostile, GlbWrongMagicOrVersionIsAnError) {
 }
 
 TEST(SceneHostile, GlbWithoutJsonChunkTypeIsAnError) {
-  std::vector<unsigned char> glb = triangle().glb();
+  std::vector<unsigned char> glb = triangleBuilder().glb();
   put32(glb, 16, 0x004E4942);  // BIN where JSON must be
   expectGlbError(glb, {"chunk 0", "not JSON"});
-  glb = triangle().glb();
+  glb = triangleBuilder().glb();
   put32(glb, 12, 0);  // an empty JSON chunk
   expectGlbError(glb, {"chunk 0 (JSON)", "empty"});
 }
@@ -327,31 +229,15 @@ TEST(SceneHostile, DirectoryAsBufferUriIsRefused) {
     SCOPED_TRACE(uri);
     const auto dir = locshade::testing::tempDir();
     fs::create_directories(dir / "sub");
-    expectError(writeText(dir / "model.gltf", triangle().gltf(uri).dump()),
+    expectError(writeText(dir / "model.gltf", triangleBuilder().gltf(uri).dump()),
                 {"refused", "is not a regular file"});
   }
 }
 
-// A 2x1 24-bit BMP.
-std::vector<unsigned char> tinyBmp() {
-  std::vector<unsigned char> bmp(62, 0);
-  bmp[0] = 'B';
-  bmp[1] = 'M';
-  put32(bmp, 2, 62);
-  put32(bmp, 10, 54);
-  put32(bmp, 14, 40);
-  put32(bmp, 18, 2);
-  put32(bmp, 22, 1);
-  bmp[26] = 1;
-  bmp[28] = 24;
-  put32(bmp, 34, 8);
-  return bmp;
-}
-
 // A triangle with UVs whose material's base colour texture is image 0 (`image`).
 json textured(const json& image) {
-  Builder b = triangle();
-  b.accessor(std::vector<float>{0, 0, 1, 0, 0, 1}, kFloat, "VEC2", 3);
+  GltfBuilder b = triangleBuilder();
+  b.addAccessor(std::vector<float>{0, 0, 1, 0, 0, 1}, kFloat, "VEC2", 3);
   b.doc()["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = 2;
   b.doc()["meshes"][0]["primitives"][0]["material"] = 0;
   b.doc()["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
@@ -381,7 +267,7 @@ TEST(SceneHostile, DirectoryAsImageUriIsRefused) {
 // 4 MiB of base64 (3 MiB decoded) for a buffer whose byteLength says 42: the
 // size mismatch is an error, and the message does not repeat the megabytes.
 TEST(SceneHostile, HugeDataUriWithTinyByteLengthIsAnError) {
-  const Builder b = triangle();
+  const GltfBuilder b = triangleBuilder();
   json doc = b.gltf();
   std::vector<unsigned char> payload(3 << 20, 0x5a);
   std::memcpy(payload.data(), b.bytes().data(), b.bytes().size());
@@ -398,7 +284,7 @@ TEST(SceneHostile, HugeDataUriWithTinyByteLengthIsAnError) {
 
 // The GLB path of the same: a data: URI buffer beside the BIN chunk.
 TEST(SceneHostile, HugeDataUriInGlbIsAnError) {
-  const Builder b = triangle();
+  const GltfBuilder b = triangleBuilder();
   const std::vector<unsigned char> payload(1 << 20, 0x11);
   json doc = b.doc();
   doc["buffers"] = {
@@ -459,10 +345,10 @@ TEST(SceneHostile, ImageDataUriOverThePixelCapIsRefused) {
 TEST(SceneHostile, NonFiniteNormalIsAnError) {
   for (const float bad : {kNan, kInf, -kInf}) {
     SCOPED_TRACE(bad);
-    Builder b = triangle();
+    GltfBuilder b = triangleBuilder();
     std::vector<float> normals = {0, 0, 1, 0, 0, 1, 0, 0, 1};
     normals[5] = bad;
-    const int n = b.accessor(normals, kFloat, "VEC3", 3);
+    const int n = b.addAccessor(normals, kFloat, "VEC3", 3);
     b.doc()["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] = n;
     std::ostringstream value;
     value << double(bad);
@@ -474,10 +360,10 @@ TEST(SceneHostile, NonFiniteNormalIsAnError) {
 // Finite but huge normals overflow glm::length: the documented repair is the
 // fallback normal (0, 0, 1), never a NaN.
 TEST(SceneHostile, NormalOverflowingLengthFallsBack) {
-  Builder b = triangle();
+  GltfBuilder b = triangleBuilder();
   const float big = std::numeric_limits<float>::max();
   const int n =
-      b.accessor(std::vector<float>{big, big, big, 0, 0, 2, 0, 0, 1e-30f}, kFloat, "VEC3", 3);
+      b.addAccessor(std::vector<float>{big, big, big, 0, 0, 2, 0, 0, 1e-30f}, kFloat, "VEC3", 3);
   b.doc()["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] = n;
   const Scene scene = load(writeText(locshade::testing::tempDir() / "model.gltf", b.gltf().dump()));
   const auto& normals = scene.primitive(scene.instances.at(0)).normals;
@@ -488,18 +374,10 @@ TEST(SceneHostile, NormalOverflowingLengthFallsBack) {
   }
 }
 
-// A skinned triangle: JOINTS_0 accessor 2, WEIGHTS_0 accessor 3.
-Builder skinned(const std::vector<float>& weights) {
-  Builder b = triangle();
-  b.accessor(std::vector<std::uint8_t>{0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0}, kUByte, "VEC4", 3);
-  b.accessor(weights, kFloat, "VEC4", 3);
-  auto& attributes = b.doc()["meshes"][0]["primitives"][0]["attributes"];
-  attributes["JOINTS_0"] = 2;
-  attributes["WEIGHTS_0"] = 3;
-  b.doc()["nodes"] = {{{"mesh", 0}, {"skin", 0}}, {{"children", {2}}}, json::object()};
-  b.doc()["scenes"][0]["nodes"] = {0, 1};
-  b.doc()["skins"] = {{{"joints", {1, 2}}}};
-  return b;
+// A skinned triangle (testing::skinnedBuilder) whose vertices all use
+// joints 0 and 1 of the skin.
+GltfBuilder skinned(const std::vector<float>& weights) {
+  return skinnedBuilder({0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0}, weights);
 }
 
 TEST(SceneHostile, NonFiniteSkinWeightIsAnError) {
@@ -529,21 +407,22 @@ TEST(SceneHostile, SkinWeightsNearFloatMaxRenormaliseWithoutOverflow) {
 }
 
 TEST(SceneHostile, NonFiniteInverseBindMatrixIsAnError) {
-  Builder b = skinned({1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0});
+  GltfBuilder b = skinned({1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0});
   std::vector<float> matrices(32, 0.0f);
   for (int j = 0; j < 2; ++j)
     for (int k = 0; k < 4; ++k) matrices[static_cast<std::size_t>(16 * j + 5 * k)] = 1.0f;
   matrices[28] = kNan;
-  const int ibm = b.accessor(matrices, kFloat, "MAT4", 2);
+  const int ibm = b.addAccessor(matrices, kFloat, "MAT4", 2);
   b.doc()["skins"][0]["inverseBindMatrices"] = ibm;
   expectGltfError(b.gltf(), {"skins[0].inverseBindMatrices: accessors[4]", "value 28 is nan"});
 }
 
 // A morph target on the triangle (POSITION deltas accessor 2, NORMAL 3).
-Builder morphed(const std::vector<float>& positionDeltas, const std::vector<float>& normalDeltas) {
-  Builder b = triangle();
-  const int p = b.accessor(positionDeltas, kFloat, "VEC3", 3);
-  const int n = b.accessor(normalDeltas, kFloat, "VEC3", 3);
+GltfBuilder morphed(const std::vector<float>& positionDeltas,
+                    const std::vector<float>& normalDeltas) {
+  GltfBuilder b = triangleBuilder();
+  const int p = b.addAccessor(positionDeltas, kFloat, "VEC3", 3);
+  const int n = b.addAccessor(normalDeltas, kFloat, "VEC3", 3);
   b.doc()["meshes"][0]["primitives"][0]["targets"] = {{{"POSITION", p}, {"NORMAL", n}}};
   b.doc()["meshes"][0]["weights"] = {0.5};
   return b;
@@ -562,9 +441,9 @@ TEST(SceneHostile, NonFiniteMorphDeltaIsAnError) {
 
 // A NaN brought in by a sparse substitution over finite dense values.
 TEST(SceneHostile, NonFiniteSparseValueIsAnError) {
-  Builder b = triangle();
-  const int indices = b.accessor(std::vector<std::uint16_t>{2, 0}, kUShort, "SCALAR", 2);
-  const int values = b.accessor(std::vector<float>{1, kNan, 1}, kFloat, "VEC3", 1);
+  GltfBuilder b = triangleBuilder();
+  const int indices = b.addAccessor(std::vector<std::uint16_t>{2, 0}, kUShort, "SCALAR", 2);
+  const int values = b.addAccessor(std::vector<float>{1, kNan, 1}, kFloat, "VEC3", 1);
   json doc = b.gltf();
   doc["accessors"][0]["sparse"] = {
       {"count", 1},
@@ -578,12 +457,8 @@ TEST(SceneHostile, NonFiniteSparseValueIsAnError) {
 
 // A translation animation of node 0: input accessor 2, output accessor 3.
 json animated(const std::vector<float>& times, const std::vector<float>& values) {
-  Builder b = triangle();
-  const int input = b.accessor(times, kFloat, "SCALAR", times.size());
-  const int output = b.accessor(values, kFloat, "VEC3", values.size() / 3);
-  b.doc()["animations"] = {
-      {{"samplers", {{{"input", input}, {"output", output}}}},
-       {"channels", {{{"sampler", 0}, {"target", {{"node", 0}, {"path", "translation"}}}}}}}};
+  GltfBuilder b = triangleBuilder();
+  b.addTranslationAnimation(times, values);
   return b.gltf();
 }
 
@@ -610,9 +485,9 @@ TEST(SceneHostile, NonFiniteKeyframeValueIsAnError) {
 // Morph weights animated through a weights channel: a NaN weight key.
 TEST(SceneHostile, NonFiniteMorphWeightKeyIsAnError) {
   const std::vector<float> zeros(9, 0.0f);
-  Builder b = morphed(zeros, zeros);
-  const int input = b.accessor(std::vector<float>{0.0f, 1.0f}, kFloat, "SCALAR", 2);
-  const int output = b.accessor(std::vector<float>{0.0f, kNan}, kFloat, "SCALAR", 2);
+  GltfBuilder b = morphed(zeros, zeros);
+  const int input = b.addAccessor(std::vector<float>{0.0f, 1.0f}, kFloat, "SCALAR", 2);
+  const int output = b.addAccessor(std::vector<float>{0.0f, kNan}, kFloat, "SCALAR", 2);
   b.doc()["animations"] = {
       {{"samplers", {{{"input", input}, {"output", output}}}},
        {"channels", {{{"sampler", 0}, {"target", {{"node", 0}, {"path", "weights"}}}}}}}};
@@ -623,13 +498,13 @@ TEST(SceneHostile, NonFiniteMorphWeightKeyIsAnError) {
 // finite as doubles but beyond FLT_MAX (1e39) loaded as inf once stored as
 // floats: node transforms, base colour factors, morph weights.
 TEST(SceneHostile, JsonNumbersBeyondTheFloatRangeAreAnError) {
-  json doc = triangle().gltf();
+  json doc = triangleBuilder().gltf();
   doc["nodes"][0]["translation"] = {0.0, 1e39, 0.0};
   expectGltfError(doc, {"nodes[0].translation", "value 1 is 1e+39, beyond the 32-bit float range"});
-  doc = triangle().gltf();
+  doc = triangleBuilder().gltf();
   doc["nodes"][0]["matrix"] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -4e38, 0, 0, 1};
   expectGltfError(doc, {"nodes[0].matrix", "value 12 is -4e+38"});
-  doc = triangle().gltf();
+  doc = triangleBuilder().gltf();
   doc["materials"] = {{{"pbrMetallicRoughness", {{"baseColorFactor", {1.0, 1.0, 3.5e38, 1.0}}}}}};
   expectGltfError(doc, {"materials[0].pbrMetallicRoughness.baseColorFactor", "value 2 is 3.5e+38"});
   const std::vector<float> zeros(9, 0.0f);
@@ -637,7 +512,7 @@ TEST(SceneHostile, JsonNumbersBeyondTheFloatRangeAreAnError) {
   doc["meshes"][0]["weights"] = {1e300};
   expectGltfError(doc, {"meshes[0].weights", "value 0 is 1e+300"});
   // FLT_MAX itself is a float.
-  doc = triangle().gltf();
+  doc = triangleBuilder().gltf();
   doc["nodes"][0]["translation"] = {0.0, double(std::numeric_limits<float>::max()), 0.0};
   const Scene scene = load(writeText(locshade::testing::tempDir() / "model.gltf", doc.dump()));
   EXPECT_EQ(scene.nodes.at(0).translation.y, std::numeric_limits<float>::max());

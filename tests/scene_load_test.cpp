@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstring>
 #include <fstream>
 #include <functional>
 #include <iterator>
@@ -17,7 +16,7 @@
 
 #include "error.h"
 #include "testing/assets.h"
-#include "testing/base64.h"
+#include "testing/gltf_builder.h"
 
 namespace {
 
@@ -27,80 +26,16 @@ using locshade::scene::load;
 using locshade::scene::Scene;
 using nlohmann::json;
 
-constexpr int kFloat = 5126;
-constexpr int kUShort = 5123;
-constexpr int kUByte = 5121;
-
-using locshade::testing::base64;
-
-// Builds a small glTF whose one buffer is embedded as a base64 data: URI.
-class GltfBuilder {
- public:
-  GltfBuilder() {
-    doc_ = {{"asset", {{"version", "2.0"}}},
-            {"bufferViews", json::array()},
-            {"accessors", json::array()}};
-  }
-
-  json& doc() { return doc_; }
-  const std::vector<unsigned char>& bytes() const { return bytes_; }
-
-  // Appends raw bytes (4-byte aligned) as a new bufferView; returns its index.
-  int addView(const void* data, std::size_t size) {
-    while (bytes_.size() % 4 != 0) bytes_.push_back(0);
-    const std::size_t offset = bytes_.size();
-    const auto* p = static_cast<const unsigned char*>(data);
-    bytes_.insert(bytes_.end(), p, p + size);
-    doc_["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", offset}, {"byteLength", size}});
-    return static_cast<int>(doc_["bufferViews"].size()) - 1;
-  }
-
-  template <typename T>
-  int addAccessor(const std::vector<T>& values, int componentType, const char* type,
-                  std::size_t count) {
-    const int view = addView(values.data(), values.size() * sizeof(T));
-    doc_["accessors"].push_back(
-        {{"bufferView", view}, {"componentType", componentType}, {"count", count}, {"type", type}});
-    return static_cast<int>(doc_["accessors"].size()) - 1;
-  }
-
-  // The document with its buffer; `uri` replaces the data: URI when given.
-  json finish(const std::string& uri = "") {
-    json out = doc_;
-    out["buffers"] = {
-        {{"byteLength", bytes_.size()},
-         {"uri", uri.empty() ? "data:application/octet-stream;base64," + base64(bytes_) : uri}}};
-    return out;
-  }
-
- private:
-  json doc_;
-  std::vector<unsigned char> bytes_;
-};
-
-const std::vector<float> kTriangle = {0, 0, 0, 1, 0, 0, 0, 1, 0};
-
-// One triangle (POSITION accessor 0, u16 indices accessor 1) in node 0 of scene 0.
-GltfBuilder triangleBuilder(const std::vector<float>& positions = kTriangle,
-                            const std::vector<std::uint16_t>& indices = {0, 1, 2}) {
-  GltfBuilder b;
-  b.addAccessor(positions, kFloat, "VEC3", positions.size() / 3);
-  b.addAccessor(indices, kUShort, "SCALAR", indices.size());
-  b.doc()["meshes"] = {{{"primitives", {{{"attributes", {{"POSITION", 0}}}, {"indices", 1}}}}}};
-  b.doc()["nodes"] = {{{"mesh", 0}}};
-  b.doc()["scenes"] = {{{"nodes", {0}}}};
-  b.doc()["scene"] = 0;
-  return b;
-}
-
-fs::path writeText(const fs::path& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-  return path;
-}
-
-fs::path writeGltf(const fs::path& dir, const json& doc, const std::string& name = "model.gltf") {
-  return writeText(dir / name, doc.dump());
-}
+using locshade::testing::GltfBuilder;
+using locshade::testing::kFloat;
+using locshade::testing::kTriangle;
+using locshade::testing::kUShort;
+using locshade::testing::skinnedBuilder;
+using locshade::testing::tinyBmp;
+using locshade::testing::triangleBuilder;
+using locshade::testing::writeBytes;
+using locshade::testing::writeGltf;
+using locshade::testing::writeText;
 
 // The message of the Error that loading `file` throws ("" if none).
 std::string loadError(const fs::path& file) {
@@ -234,7 +169,7 @@ TEST(SceneLoad, SimpleMorphHasTargetsAndWeights) {
 // ---- geometry from hand-written files -------------------------------------
 
 TEST(SceneLoad, TriangleLoadsWithComputedNormals) {
-  const auto file = writeGltf(locshade::testing::tempDir(), triangleBuilder().finish());
+  const auto file = writeGltf(locshade::testing::tempDir(), triangleBuilder().gltf());
   const Scene scene = load(file);
   ASSERT_EQ(scene.instances.size(), 1u);
   const auto& p = scene.primitive(scene.instances[0]);
@@ -249,7 +184,7 @@ TEST(SceneLoad, NonIndexedExpandsAndNonTrianglesAreSkipped) {
   GltfBuilder b = triangleBuilder();
   b.doc()["meshes"][0]["primitives"] = {{{"attributes", {{"POSITION", 0}}}},
                                         {{"attributes", {{"POSITION", 0}}}, {"mode", 1}}};
-  const Scene scene = load(writeGltf(locshade::testing::tempDir(), b.finish()));
+  const Scene scene = load(writeGltf(locshade::testing::tempDir(), b.gltf()));
   ASSERT_EQ(scene.meshes.at(0).primitives.size(), 1u);
   EXPECT_EQ(scene.meshes[0].primitives[0].indices, (std::vector<std::uint32_t>{0, 1, 2}));
   EXPECT_EQ(scene.instances.size(), 1u);
@@ -262,7 +197,7 @@ TEST(SceneLoad, InstancesFollowDepthFirstNodeOrder) {
                       {{"children", {3}}},
                       {{"mesh", 0}},
                       {{"mesh", 0}, {"translation", {1, 2, 3}}}};
-  const Scene scene = load(writeGltf(locshade::testing::tempDir(), b.finish()));
+  const Scene scene = load(writeGltf(locshade::testing::tempDir(), b.gltf()));
   ASSERT_EQ(scene.instances.size(), 3u);
   EXPECT_EQ(scene.instances[0].node, 0);
   EXPECT_EQ(scene.instances[1].node, 3);
@@ -282,29 +217,10 @@ TEST(SceneLoad, SparseAccessorReplacesValues) {
       {"count", 1},
       {"indices", {{"bufferView", iv}, {"componentType", kUShort}}},
       {"values", {{"bufferView", vv}}}};
-  const Scene scene = load(writeGltf(locshade::testing::tempDir(), b.finish()));
+  const Scene scene = load(writeGltf(locshade::testing::tempDir(), b.gltf()));
   const auto& positions = scene.meshes.at(0).primitives.at(0).positions;
   EXPECT_EQ(positions[0], glm::vec3(0, 0, 0));
   EXPECT_EQ(positions[1], glm::vec3(5, 6, 7));
-}
-
-// A 2x1 24-bit BMP: texel 0 sRGB red, texel 1 blue at sRGB 188 (linear ~0.5029).
-std::vector<unsigned char> tinyBmp() {
-  std::vector<unsigned char> bmp(62, 0);
-  auto put32 = [&](std::size_t at, std::uint32_t v) { std::memcpy(&bmp[at], &v, 4); };
-  bmp[0] = 'B';
-  bmp[1] = 'M';
-  put32(2, 62);
-  put32(10, 54);
-  put32(14, 40);
-  put32(18, 2);
-  put32(22, 1);
-  bmp[26] = 1;
-  bmp[28] = 24;
-  put32(34, 8);
-  const unsigned char row[8] = {0, 0, 255, 188, 0, 0, 0, 0};  // BGR BGR pad
-  std::memcpy(&bmp[54], row, 8);
-  return bmp;
 }
 
 GltfBuilder texturedBuilder(const std::vector<unsigned char>& image) {
@@ -325,7 +241,7 @@ GltfBuilder texturedBuilder(const std::vector<unsigned char>& image) {
 
 TEST(SceneLoad, BaseColourIsFactorTimesLinearTexel) {
   const Scene scene =
-      load(writeGltf(locshade::testing::tempDir(), texturedBuilder(tinyBmp()).finish()));
+      load(writeGltf(locshade::testing::tempDir(), texturedBuilder(tinyBmp()).gltf()));
   const auto& colors = scene.meshes.at(0).primitives.at(0).baseColors;
   ASSERT_EQ(colors.size(), 3u);
   EXPECT_NEAR(colors[0].r, 1.0f, 1e-6);
@@ -337,13 +253,13 @@ TEST(SceneLoad, BaseColourIsFactorTimesLinearTexel) {
 
 TEST(SceneLoad, UndecodableImageIsAnError) {
   const std::vector<unsigned char> garbage(64, 0x42);
-  expectError(texturedBuilder(garbage).finish(), "cannot be decoded");
+  expectError(texturedBuilder(garbage).gltf(), "cannot be decoded");
 }
 
 TEST(SceneLoad, MissingExternalImageIsAnError) {
   GltfBuilder b = texturedBuilder(tinyBmp());
   b.doc()["images"] = {{{"uri", "missing.png"}}};
-  expectError(b.finish(), "could not be read");
+  expectError(b.gltf(), "could not be read");
 }
 
 TEST(SceneLoad, LightsAndCameras) {
@@ -362,7 +278,7 @@ TEST(SceneLoad, LightsAndCameras) {
   b.doc()["nodes"] = {{{"mesh", 0}, {"children", {1, 2}}},
                       {{"camera", 1}, {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}},
                       {{"camera", 0}}};
-  const Scene scene = load(writeGltf(locshade::testing::tempDir(), b.finish()));
+  const Scene scene = load(writeGltf(locshade::testing::tempDir(), b.gltf()));
   ASSERT_EQ(scene.lights.size(), 1u);
   EXPECT_EQ(scene.lights[0].type, locshade::scene::Light::Type::Spot);
   EXPECT_EQ(scene.lights[0].color, glm::vec3(1.0f, 0.5f, 0.25f));
@@ -374,26 +290,11 @@ TEST(SceneLoad, LightsAndCameras) {
   EXPECT_EQ(scene.nodes[2].camera, -1);
 }
 
-// A skinned triangle: JOINTS_0 accessor 2, WEIGHTS_0 accessor 3, skin of nodes 1, 2.
-GltfBuilder skinnedBuilder(const std::vector<std::uint8_t>& joints,
-                           const std::vector<float>& weights) {
-  GltfBuilder b = triangleBuilder();
-  b.addAccessor(joints, kUByte, "VEC4", 3);
-  b.addAccessor(weights, kFloat, "VEC4", 3);
-  auto& attributes = b.doc()["meshes"][0]["primitives"][0]["attributes"];
-  attributes["JOINTS_0"] = 2;
-  attributes["WEIGHTS_0"] = 3;
-  b.doc()["nodes"] = {{{"mesh", 0}, {"skin", 0}}, {{"children", {2}}}, json::object()};
-  b.doc()["scenes"][0]["nodes"] = {0, 1};
-  b.doc()["skins"] = {{{"joints", {1, 2}}}};
-  return b;
-}
-
 TEST(SceneLoad, SkinWeightsRenormaliseAndZeroSumGoesToJointZero) {
   const std::vector<std::uint8_t> joints = {0, 1, 0, 0, 1, 0, 0, 0, 1, 1, 1, 1};
   const std::vector<float> weights = {2, 2, 0, 0, 0, 0, 0, 0, 0.5f, 0, 0, 0};
   const Scene scene =
-      load(writeGltf(locshade::testing::tempDir(), skinnedBuilder(joints, weights).finish()));
+      load(writeGltf(locshade::testing::tempDir(), skinnedBuilder(joints, weights).gltf()));
   const auto& p = scene.meshes.at(0).primitives.at(0);
   EXPECT_EQ(p.weights[0], glm::vec4(0.5f, 0.5f, 0, 0));
   EXPECT_EQ(p.weights[1], glm::vec4(1, 0, 0, 0));
@@ -406,21 +307,17 @@ TEST(SceneLoad, SkinWeightsRenormaliseAndZeroSumGoesToJointZero) {
 TEST(SceneLoad, JointBeyondTheSkinIsAnError) {
   const std::vector<std::uint8_t> joints = {0, 1, 0, 0, 2, 0, 0, 0, 0, 0, 0, 0};
   const std::vector<float> weights(12, 0.25f);
-  expectError(skinnedBuilder(joints, weights).finish(), "uses joint 2 but skin 0 has 2 joints");
+  expectError(skinnedBuilder(joints, weights).gltf(), "uses joint 2 but skin 0 has 2 joints");
 }
 
-// A translation animation of node 0 with the given times.
+// A translation animation of node 0 with the given times (`keys` output
+// elements, one per time when 0).
 json animated(const std::vector<float>& times, const char* interpolation = "LINEAR",
               std::size_t keys = 0) {
   GltfBuilder b = triangleBuilder();
   const std::size_t count = keys != 0 ? keys : times.size();
-  const std::vector<float> values(count * 3, 1.0f);
-  const int input = b.addAccessor(times, kFloat, "SCALAR", times.size());
-  const int output = b.addAccessor(values, kFloat, "VEC3", count);
-  b.doc()["animations"] = {
-      {{"samplers", {{{"input", input}, {"output", output}, {"interpolation", interpolation}}}},
-       {"channels", {{{"sampler", 0}, {"target", {{"node", 0}, {"path", "translation"}}}}}}}};
-  return b.finish();
+  b.addTranslationAnimation(times, std::vector<float>(count * 3, 1.0f), interpolation);
+  return b.gltf();
 }
 
 TEST(SceneLoad, AnimationDecodes) {
@@ -443,13 +340,8 @@ TEST(SceneLoad, CubicSplineOutputNeedsThreeElementsPerKey) {
 // of a 24 fps replay (frame f = time f / 24), including the held ends.
 json sampledAnimation(const char* interpolation, const std::vector<float>& values) {
   GltfBuilder b = triangleBuilder();
-  const std::vector<float> times = {0.0f, 1.0f};
-  const int input = b.addAccessor(times, kFloat, "SCALAR", times.size());
-  const int output = b.addAccessor(values, kFloat, "VEC3", values.size() / 3);
-  b.doc()["animations"] = {
-      {{"samplers", {{{"input", input}, {"output", output}, {"interpolation", interpolation}}}},
-       {"channels", {{{"sampler", 0}, {"target", {{"node", 0}, {"path", "translation"}}}}}}}};
-  return b.finish();
+  b.addTranslationAnimation({0.0f, 1.0f}, values, interpolation);
+  return b.gltf();
 }
 
 double translationXAt(const Scene& scene, int frame) {
@@ -488,15 +380,11 @@ TEST(SceneLoad, SampledAnimationMatchesHandComputedValues) {
 // Writes an external-buffer triangle glTF into `dir` whose buffer URI is `uri`.
 fs::path externalBufferGltf(const fs::path& dir, const std::string& uri) {
   GltfBuilder b = triangleBuilder();
-  return writeGltf(dir, b.finish(uri));
+  return writeGltf(dir, b.gltf(uri));
 }
 
 void writeBin(const fs::path& path) {
-  const GltfBuilder builder = triangleBuilder();
-  const auto& bytes = builder.bytes();
-  std::ofstream(path, std::ios::binary)
-      .write(reinterpret_cast<const char*>(bytes.data()),
-             static_cast<std::streamsize>(bytes.size()));
+  writeBytes(path, triangleBuilder().bytes());
 }
 
 TEST(SceneLoad, ExternalBufferInsideTheFolderLoads) {
@@ -574,7 +462,7 @@ TEST(SceneLoad, FromMemoryMatchesLoadingTheFile) {
 TEST(SceneLoad, FromMemoryResolvesUrisOnlyInItsFolder) {
   const auto dir = locshade::testing::tempDir();
   writeBin(dir / "data.bin");
-  const std::string text = triangleBuilder().finish("data.bin").dump();
+  const std::string text = triangleBuilder().gltf("data.bin").dump();
   const std::vector<unsigned char> bytes(text.begin(), text.end());
   EXPECT_EQ(locshade::scene::loadFromMemory(bytes, "mem.gltf", dir).instances.size(), 1u);
   try {
@@ -601,14 +489,14 @@ TEST(SceneLoad, MissingMainFileIsARuntimeError) {
 // ---- malformed files -------------------------------------------------------
 
 TEST(SceneLoad, TruncatedJsonIsAnError) {
-  const std::string text = triangleBuilder().finish().dump();
+  const std::string text = triangleBuilder().gltf().dump();
   const auto file =
       writeText(locshade::testing::tempDir() / "model.gltf", text.substr(0, text.size() / 2));
   EXPECT_NE(loadError(file).find("parse error"), std::string::npos) << loadError(file);
 }
 
 TEST(SceneLoad, DeepNestingIsRefusedBeforeParsing) {
-  json doc = triangleBuilder().finish();
+  json doc = triangleBuilder().gltf();
   std::string text = doc.dump();
   text.insert(text.size() - 1,
               ",\"extras\":" + std::string(100000, '[') + std::string(100000, ']'));
@@ -617,7 +505,7 @@ TEST(SceneLoad, DeepNestingIsRefusedBeforeParsing) {
 }
 
 TEST(SceneLoad, HugeAccessorCountOverrunsItsView) {
-  json doc = triangleBuilder().finish();
+  json doc = triangleBuilder().gltf();
   doc["accessors"][0]["count"] = std::uint64_t{1} << 62;
   expectError(doc, "count 4611686018427387904 at byteOffset 0 (stride 12) overruns bufferView 0");
 }
@@ -638,33 +526,33 @@ TEST(SceneLoad, ZeroFilledAccessorsOverTheTotalCapAreAnError) {
 }
 
 TEST(SceneLoad, BufferViewBeyondItsBufferIsAnError) {
-  json doc = triangleBuilder().finish();
+  json doc = triangleBuilder().gltf();
   doc["bufferViews"][0]["byteLength"] = 4096;
   expectError(doc, "overruns buffers[0]");
 }
 
 TEST(SceneLoad, MissingAccessorReferenceIsAnError) {
-  json doc = triangleBuilder().finish();
+  json doc = triangleBuilder().gltf();
   doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = 7;
   expectError(doc, "attributes.POSITION: 7 is not a valid index into accessors");
 }
 
 TEST(SceneLoad, IndexBeyondTheVerticesIsAnError) {
-  expectError(triangleBuilder(kTriangle, {0, 1, 3}).finish(), "not below the vertex count 3");
+  expectError(triangleBuilder(kTriangle, {0, 1, 3}).gltf(), "not below the vertex count 3");
 }
 
 TEST(SceneLoad, PartialTriangleIsAnError) {
-  expectError(triangleBuilder(kTriangle, {0, 1, 2, 0}).finish(), "partial triangle");
+  expectError(triangleBuilder(kTriangle, {0, 1, 2, 0}).gltf(), "partial triangle");
 }
 
 TEST(SceneLoad, NodeCycleIsAnError) {
-  json doc = triangleBuilder().finish();
+  json doc = triangleBuilder().gltf();
   doc["nodes"] = {{{"mesh", 0}, {"children", {1}}}, {{"children", {2}}}, {{"children", {0}}}};
   expectError(doc, "cycle");
 }
 
 TEST(SceneLoad, SelfChildAndTwoParentsAreErrors) {
-  json doc = triangleBuilder().finish();
+  json doc = triangleBuilder().gltf();
   doc["nodes"] = {{{"mesh", 0}, {"children", {0}}}};
   expectError(doc, "node 0 is its own child");
   doc["nodes"] = {{{"mesh", 0}, {"children", {2}}}, {{"children", {2}}}, json::object()};
@@ -678,7 +566,7 @@ TEST(SceneLoad, NonIncreasingAnimationTimesAreAnError) {
 TEST(SceneLoad, NanPositionIsAnError) {
   std::vector<float> positions = kTriangle;
   positions[4] = std::numeric_limits<float>::quiet_NaN();
-  expectError(triangleBuilder(positions).finish(), "value 4 is nan, not finite");
+  expectError(triangleBuilder(positions).gltf(), "value 4 is nan, not finite");
 }
 
 TEST(SceneLoad, SparseIndicesMustIncrease) {
@@ -691,17 +579,17 @@ TEST(SceneLoad, SparseIndicesMustIncrease) {
       {"count", 2},
       {"indices", {{"bufferView", iv}, {"componentType", kUShort}}},
       {"values", {{"bufferView", vv}}}};
-  expectError(b.finish(), "not above the previous index");
+  expectError(b.gltf(), "not above the previous index");
 }
 
 TEST(SceneLoad, BadReferencesAreErrors) {
-  json doc = triangleBuilder().finish();
+  json doc = triangleBuilder().gltf();
   doc["nodes"][0]["mesh"] = 3;
   expectError(doc, "nodes[0].mesh: 3 is not a valid index into meshes");
-  doc = triangleBuilder().finish();
+  doc = triangleBuilder().gltf();
   doc["meshes"][0]["primitives"][0]["material"] = 0;
   expectError(doc, "material: 0 is not a valid index into materials");
-  doc = triangleBuilder().finish();
+  doc = triangleBuilder().gltf();
   doc["scene"] = 2;
   expectError(doc, "scene: 2 is not a valid index into scenes");
 }
