@@ -6,13 +6,6 @@
 
 namespace locshade::bench {
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 std::size_t repsFor(double warmupMs, std::size_t reps, double budgetMs) {
   if (warmupMs <= 0.0) return reps;
   if (warmupMs > 2.0 * budgetMs) return 0;  // the warm-up run is the one sample

@@ -7,13 +7,12 @@
 #include <string>
 #include <vector>
 
+#include "bench_stats.h"
 #include "gpu/context.h"
 #include "render/renderer.h"
 #include "scene/scene.h"
 
 namespace locshade::bench {
-
-double median(std::vector<double> v);
 
 // Repetition count for a measurement whose warm-up run took `warmupMs`:
 // `reps`, fewer when reps runs would exceed `budgetMs`: at least 3 while 3

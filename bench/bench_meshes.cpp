@@ -149,6 +149,52 @@ scene::Scene padScene(const scene::Scene& base, std::size_t totalVertices, glm::
   return out;
 }
 
+std::vector<glm::dvec3> meridianArc(double radius, double aspect, double term) {
+  const double length = aspect * radius;
+  const auto segments = static_cast<int>(std::ceil(length / radius - 1e-9));
+  std::vector<glm::dvec3> out;
+  const double s = std::sqrt(1.0 - term * term);
+  for (int k = 0; k <= std::max(segments, 0); ++k) {
+    const double theta = segments > 0 ? -0.5 * length + length * k / segments : 0.0;
+    out.emplace_back(term * std::cos(theta), std::sin(theta), s * std::cos(theta));
+  }
+  return out;
+}
+
+double strokeRadiusGuess(std::size_t targetD, double density, double aspect) {
+  const double area = double(targetD) / density;
+  return std::sqrt(area / (4.0 * std::acos(-1.0) + 4.0 * aspect));
+}
+
+double searchStrokeRadius(double r0, std::size_t targetD,
+                          const std::function<std::size_t(double r)>& dAt) {
+  double r = r0, lo = 0.0, hi = 0.0;
+  double best = r0, bestErr = INFINITY;
+  for (int it = 0; it < 40; ++it) {
+    const std::size_t d = dAt(r);
+    const double err = std::abs(double(d) - double(targetD)) / double(targetD);
+    if (err < bestErr) {
+      bestErr = err;
+      best = r;
+    }
+    if (err < 0.002) break;
+    (d < targetD ? lo : hi) = r;
+    r = hi > 0.0 && lo > 0.0 ? 0.5 * (lo + hi) : (hi > 0.0 ? 0.8 * r : 1.25 * r);
+  }
+  return best;
+}
+
+double searchFullStrokeAspect(const std::function<std::size_t(double aspect)>& extractedAt) {
+  double lo = 2.0, hi = 200.0, aspect = lo;
+  for (int it = 0; it < 10; ++it) {
+    aspect = std::sqrt(lo * hi);
+    const double l = double(extractedAt(aspect));
+    if (std::abs(l - kFullStrokeL) < 60.0) break;
+    (l < kFullStrokeL ? lo : hi) = aspect;
+  }
+  return aspect;
+}
+
 std::uint32_t nearestVertex(const scene::Scene& scene, const glm::dvec3& point) {
   const auto& positions = scene.primitive(scene.instances.at(0)).positions;
   std::uint32_t best = 0;

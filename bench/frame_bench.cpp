@@ -35,6 +35,7 @@
 
 #include "bare_raster.h"
 #include "bench_meshes.h"
+#include "bench_stats.h"
 #include "clock.h"
 #include "edit/stroke_log.h"
 #include "gpu/context.h"
@@ -50,6 +51,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace locshade;
+using bench::cpuMs;
+using bench::median;
 using nlohmann::json;
 
 // Target: a frame within 1.5x of what lavapipe needs to draw the same
@@ -71,20 +74,6 @@ struct Options {
   bool skipReplay = false, skipScaling = false, keep = false;
   bool computeSkinning = true;  // also time each mesh with skinning through deform.comp
 };
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-// CPU time of the whole process (all threads), ms.
-double cpuMs() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
-}
 
 // ---- the benchmark scene: a mesh with a two-joint bend, as a .glb ----------
 

@@ -1,8 +1,8 @@
 // locshade-bench-refine: a CPU-only benchmark of the stroke solve and of
 // refinement, global against local (edit/refine.h, the editor's default,
-// session::Refinement): reproduces the stroke benchmark's sphere strokes
-// (Table 1 sizes and the full-fidelity stroke, placed as
-// bench/stroke_bench.cpp places them) plus a broad stroke on a dense bust and
+// session::Refinement): the stroke benchmark's sphere strokes (Table 1
+// sizes and the full-fidelity stroke, placed by the search both benchmarks
+// share, bench/bench_meshes.h) plus a broad stroke on a dense bust and
 // a long thin band, and times footprint, constraints, the editor's solve rule,
 // the fp64 first evaluation, the editor's global refinement (extend + full
 // re-evaluation, up to 8 passes) and the local correction (edit/refine.h).
@@ -24,6 +24,7 @@
 #include <CLI/CLI.hpp>
 
 #include "bench_meshes.h"
+#include "bench_stats.h"
 #include "clock.h"
 #include "edit/constraints.h"
 #include "edit/footprint.h"
@@ -36,16 +37,9 @@
 
 using namespace locshade;
 
-static double threadMs() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
-}
-static double median(std::vector<double> v) {
-  if (v.empty()) return -1;
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
+using bench::cpuMs;
+using bench::median;
+using bench::threadCpuMs;
 
 // The editor's own constants (session/settings.h), so its rule is measured.
 using session::kDenseSolveLimit;
@@ -97,40 +91,19 @@ Geometry onSurface(const MeshRig& m, const std::vector<glm::dvec3>& pts, double 
   return g;
 }
 
-// meridian arc through term 0.25 on the unit sphere, as bench/stroke_bench.cpp
-std::vector<glm::dvec3> meridian(double radius, double aspect, double term) {
-  const double length = aspect * radius;
-  const auto segments = static_cast<int>(std::ceil(length / radius - 1e-9));
-  std::vector<glm::dvec3> out;
-  const double s = std::sqrt(1.0 - term * term);
-  for (int k = 0; k <= std::max(segments, 0); ++k) {
-    const double theta = segments > 0 ? -0.5 * length + length * k / segments : 0.0;
-    out.emplace_back(term * std::cos(theta), std::sin(theta), s * std::cos(theta));
-  }
-  return out;
-}
-
 edit::Footprint footprintOf(const MeshRig& m, const Geometry& g) {
   return edit::computeFootprint(m.topo, m.positions(), g.centreline, g.seeds, g.radius,
                                 g.radius + g.band);
 }
 
-// radius (band = radius) whose D holds about targetD welded vertices
+// radius (band = radius) whose D holds about targetD welded vertices, found
+// as the stroke benchmark finds it (bench_meshes.h)
 Geometry place(const MeshRig& m, std::function<std::vector<glm::dvec3>(double)> path, double r0,
                std::size_t targetD) {
-  double r = r0, lo = 0, hi = 0;
-  Geometry best;
-  double bestErr = INFINITY;
-  for (int it = 0; it < 40; ++it) {
-    const Geometry g = onSurface(m, path(r), r);
-    const std::size_t d = footprintOf(m, g).size();
-    const double err = std::abs(double(d) - double(targetD)) / double(targetD);
-    if (err < bestErr) bestErr = err, best = g;
-    if (err < 0.002) break;
-    (d < targetD ? lo : hi) = r;
-    r = hi > 0 && lo > 0 ? 0.5 * (lo + hi) : (hi > 0 ? 0.8 * r : 1.25 * r);
-  }
-  return best;
+  const double r = bench::searchStrokeRadius(r0, targetD, [&](double radius) {
+    return footprintOf(m, onSurface(m, path(radius), radius)).size();
+  });
+  return onSurface(m, path(r), r);
 }
 
 struct Split {
@@ -208,16 +181,16 @@ Sample runOnce(const MeshRig& m, const Geometry& g, bool global) {
   const double thr = 0.5;
   const auto brush = edit::BoundaryBrush::Light;
   auto t = Clock::now();
-  double c = threadMs();
+  double c = threadCpuMs();
   const edit::Footprint fp = footprintOf(m, g);
   s.foot = msSince(t);
-  s.footCpu = threadMs() - c;
+  s.footCpu = threadCpuMs() - c;
   t = Clock::now();
-  c = threadMs();
+  c = threadCpuMs();
   std::vector<edit::ConstraintPoint> pts =
       edit::extractConstraints(fp, m.topo, m.positions(), m.termField(), m.zeroField(), thr, brush);
   s.constr = msSince(t);
-  s.constrCpu = threadMs() - c;
+  s.constrCpu = threadCpuMs() - c;
   s.l = pts.size();
   t = Clock::now();
   Solve solver;
@@ -232,7 +205,7 @@ Sample runOnce(const MeshRig& m, const Geometry& g, bool global) {
       edit::regionMetrics(fp, m.topo, m.termField(), m.zeroField(), f0, thr, brush).regionError;
   // local correction on top of f₀
   t = Clock::now();
-  c = threadMs();
+  c = threadCpuMs();
   edit::LocalRefineOptions lo;
   if (const char* e = std::getenv("SUPPORT")) lo.support = std::atof(e);
   if (const char* e = std::getenv("PROTECT")) lo.protect = std::atof(e);
@@ -242,7 +215,7 @@ Sample runOnce(const MeshRig& m, const Geometry& g, bool global) {
   for (std::size_t k = 0; k < s.corr.targets.size(); ++k)
     fl[s.corr.targets[k]] = double(float(f0[s.corr.targets[k]] + s.corr.values[k]));
   s.local = msSince(t);
-  s.localCpu = threadMs() - c;
+  s.localCpu = threadCpuMs() - c;
   s.errLocal =
       edit::regionMetrics(fp, m.topo, m.termField(), m.zeroField(), fl, thr, brush).regionError;
   if (!global) return s;
@@ -275,11 +248,6 @@ void solveOnly(const char* name, const MeshRig& m, const Geometry& g) {
                                             0.5, edit::BoundaryBrush::Light);
   std::vector<double> t, cpu;
   std::size_t w = 0;
-  const auto cpuMs = [] {
-    timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
-  };
   for (int r = 0; r < gSolveOnly; ++r) {
     const auto start = Clock::now();
     const double c0 = cpuMs();
@@ -352,36 +320,32 @@ int main(int argc, char** argv) {
     for (std::size_t d : {std::size_t{2011}, std::size_t{8001}, std::size_t{31921}}) {
       const std::string name = "sphere/D" + std::to_string(d);
       if (!want(name)) continue;
-      const double r0 = std::sqrt(double(d) / density / (4.0 * M_PI + 8.0));
       const Geometry g = place(
-          sphere, [](double r) { return meridian(r, 2.0, 0.25); }, r0, d);
+          sphere, [](double r) { return bench::meridianArc(r, 2.0, bench::kStrokeTerm); },
+          bench::strokeRadiusGuess(d, density, 2.0), d);
       report(name.c_str(), sphere, g, reps, global);
     }
     if (want("full")) {
       // the benchmark's search for l ~ 2,900 lands on |D| 22,298, l 2,848
-      double lo = 2.0, hi = 200.0;
       Geometry g;
-      for (int it = 0; it < 10; ++it) {
-        const double aspect = std::sqrt(lo * hi);
-        const double r0 = std::sqrt(22318.0 / density / (4.0 * M_PI + 4.0 * aspect));
+      bench::searchFullStrokeAspect([&](double aspect) {
         g = place(
-            sphere, [aspect](double r) { return meridian(r, aspect, 0.25); }, r0, 22318);
+            sphere,
+            [aspect](double r) { return bench::meridianArc(r, aspect, bench::kStrokeTerm); },
+            bench::strokeRadiusGuess(bench::kFullStrokeD, density, aspect), bench::kFullStrokeD);
         const edit::Footprint fp = footprintOf(sphere, g);
-        const double l =
-            double(edit::extractConstraints(fp, sphere.topo, sphere.positions(), sphere.termField(),
-                                            sphere.zeroField(), 0.5, edit::BoundaryBrush::Light)
-                       .size());
-        if (std::abs(l - 2900.0) < 60.0) break;
-        (l < 2900.0 ? lo : hi) = aspect;
-      }
+        return edit::extractConstraints(fp, sphere.topo, sphere.positions(), sphere.termField(),
+                                        sphere.zeroField(), 0.5, edit::BoundaryBrush::Light)
+            .size();
+      });
       report("full-D22k", sphere, g, reps, global);
     }
     if (want("band")) {
       // a long thin band: 120 radii of arc along the meridian, |D| ~ 20k
       const double aspect = 120.0;
-      const double r0 = std::sqrt(20000.0 / density / (4.0 * M_PI + 4.0 * aspect));
       const Geometry g = place(
-          sphere, [aspect](double r) { return meridian(r, aspect, 0.25); }, r0, 20000);
+          sphere, [aspect](double r) { return bench::meridianArc(r, aspect, bench::kStrokeTerm); },
+          bench::strokeRadiusGuess(20000, density, aspect), 20000);
       report("thin-band-20k", sphere, g, reps, global);
     }
   }

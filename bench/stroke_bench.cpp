@@ -20,6 +20,8 @@
 #include <optional>
 #include <random>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "bench_common.h"
@@ -139,11 +141,8 @@ session::EditorSettings thinned(ThinFn thin) {
 
 // ---- synthetic strokes on a sphere -----------------------------------------------
 
-// Light travelling along −x: the term L·N is n.x on the unit sphere. Strokes
-// run along a meridian through the point where the term is 0.25 (in shade
-// at threshold 0.5, near the boundary), with the light brush.
-constexpr double kStrokeTerm = 0.25;
-
+// The strokes of bench_meshes.h (kStrokeTerm, meridianArc; refine_bench
+// places the same ones), under their light, which travels along −x.
 edit::StrokeLog sphereLog() {
   edit::StrokeLog log;
   log.units = edit::Units::World;
@@ -167,19 +166,11 @@ edit::Stroke makeStroke(edit::Brush brush, double radius, double band,
   return s;
 }
 
-// World points on a meridian arc of length `aspect` × radius (one per radius
-// of arc; one point when 0) where the term is `term`; the editor snaps each
-// to the surface.
+// meridianArc's points as world-point samples; the editor snaps each to the
+// surface.
 std::vector<edit::Sample> meridianSamples(double radius, double aspect, double term) {
-  const double length = aspect * radius;
-  const auto segments = static_cast<int>(std::ceil(length / radius - 1e-9));
   std::vector<edit::Sample> out;
-  const double s = std::sqrt(1.0 - term * term);
-  for (int k = 0; k <= std::max(segments, 0); ++k) {
-    const double theta = segments > 0 ? -0.5 * length + length * k / segments : 0.0;
-    out.push_back(
-        edit::WorldPoint{glm::dvec3(term * std::cos(theta), std::sin(theta), s * std::cos(theta))});
-  }
+  for (const glm::dvec3& p : meridianArc(radius, aspect, term)) out.push_back(edit::WorldPoint{p});
   return out;
 }
 
@@ -222,31 +213,20 @@ class StrokeSizer {
 // `targetD` welded vertices.
 Placement placeStroke(StrokeSizer& sizer, std::size_t targetD, double aspect, double term) {
   const double rho = sizer.density();
-  const double area = double(targetD) / rho;
-  // D: reach 2r around an arc of length aspect·r
-  double r = std::sqrt(area / (4.0 * std::acos(-1.0) + 4.0 * aspect));
-  double lo = 0.0, hi = 0.0;
+  // (|D|, points extracted) of each trial radius
+  std::map<double, std::pair<std::size_t, std::size_t>> trials;
+  const double r =
+      searchStrokeRadius(strokeRadiusGuess(targetD, rho, aspect), targetD, [&](double radius) {
+        const auto rec = sizer.probe(
+            makeStroke(edit::Brush::Light, radius, radius, meridianSamples(radius, aspect, term)));
+        const std::size_t d = rec ? rec->dVertices : 0;
+        trials[radius] = {d, rec ? rec->constraintsExtracted : 0};
+        return d;
+      });
   Placement best;
-  double bestErr = INFINITY;
-  for (int it = 0; it < 40; ++it) {
-    const std::vector<edit::Sample> samples = meridianSamples(r, aspect, term);
-    const auto rec = sizer.probe(makeStroke(edit::Brush::Light, r, r, samples));
-    const std::size_t d = rec ? rec->dVertices : 0;
-    const double err = std::abs(double(d) - double(targetD)) / double(targetD);
-    if (err < bestErr) {
-      bestErr = err;
-      best.samples = samples;
-      best.radius = r;
-      best.dVertices = d;
-      best.extracted = rec ? rec->constraintsExtracted : 0;
-    }
-    if (err < 0.002) break;
-    if (d < targetD)
-      lo = r;
-    else
-      hi = r;
-    r = hi > 0.0 && lo > 0.0 ? 0.5 * (lo + hi) : (hi > 0.0 ? 0.8 * r : 1.25 * r);
-  }
+  best.samples = meridianSamples(r, aspect, term);
+  best.radius = r;
+  std::tie(best.dVertices, best.extracted) = trials.at(r);
   const double warmupRadius = std::sqrt(64.0 / rho / (4.0 * std::acos(-1.0)));
   best.warmup = makeStroke(edit::Brush::Dark, warmupRadius, warmupRadius,
                            {edit::WorldPoint{glm::dvec3(1.0, 0.0, 0.0)}});
@@ -886,14 +866,10 @@ int run(const Settings& s) {
     // full fidelity: a long stroke (arc length `aspect` radii) with l ~ 2,900
     full.name = "full-D22k";
     if (wants(s, "full")) {
-      double lo = 2.0, hi = 200.0;
-      for (int it = 0; it < 10; ++it) {
-        const double aspect = std::sqrt(lo * hi);
-        full.placement = placeStroke(sizer, 22'318, aspect, kStrokeTerm);
-        const double l = double(full.placement.extracted);
-        if (std::abs(l - 2900.0) < 60.0) break;
-        (l < 2900.0 ? lo : hi) = aspect;
-      }
+      searchFullStrokeAspect([&](double aspect) {
+        full.placement = placeStroke(sizer, kFullStrokeD, aspect, kStrokeTerm);
+        return full.placement.extracted;
+      });
     }
   }
   if (wants(s, "table1")) sectionTable1(context, *sphere, "sphere", table1, s, results);
