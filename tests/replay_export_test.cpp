@@ -21,6 +21,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "edit/light_keys.h"
 #include "edit/stroke_log.h"
 #include "error.h"
 #include "io/glb.h"
@@ -589,7 +590,39 @@ TEST_F(ReplayExport, LightKeysAndExpressionDeltasRoundTripBitForBit) {
   }
   const json gltf = glbJson(dir / "lee.glb");
   EXPECT_EQ(gltf.at("extras").at("locshade").at("light_keys").size(), 4u);
-  EXPECT_TRUE(gltf.at("extras").at("locshade").contains("light_key_blend"));
+  // The blend's exponent as a number (the one the engine blends with, 4 as
+  // docs/export-metadata.md states) beside the formula, which states the same.
+  const json& meta = gltf.at("extras").at("locshade");
+  ASSERT_TRUE(meta.at("light_key_power").is_number()) << meta.at("light_key_power");
+  EXPECT_EQ(meta.at("light_key_power").get<double>(), 4.0);
+  EXPECT_EQ(meta.at("light_key_power").get<double>(), edit::kLightKeyPower);
+  EXPECT_NE(
+      meta.at("light_key_blend").get<std::string>().find("w_k = |d - k|^-4 / sum_j |d - k_j|^-4, "),
+      std::string::npos)
+      << meta.at("light_key_blend");
+  // The importer refuses offsets made for another blend, or for none stated.
+  const auto bin = glbBin(dir / "lee.glb");
+  const auto importError = [&](const json& changed, const std::string& name) {
+    std::ofstream(dir / name, std::ios::binary) << io::glbBytes(changed, bin, true, name);
+    try {
+      readEditedOffsets(scene::load(dir / name));
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("imported");
+  };
+  json changed = gltf;
+  changed["extras"]["locshade"]["light_key_power"] = 2.0;
+  std::string message = importError(changed, "power-2.glb");
+  EXPECT_NE(message.find("power-2.glb: extras.locshade.light_key_power: must be 4"),
+            std::string::npos)
+      << message;
+  EXPECT_NE(message.find("got 2.0"), std::string::npos) << message;
+  changed["extras"]["locshade"].erase("light_key_power");
+  message = importError(changed, "no-power.glb");
+  EXPECT_NE(message.find("no-power.glb: extras.locshade.light_key_power: missing"),
+            std::string::npos)
+      << message;
 
   const EditedShot robot(context(),
                          locshade::testing::sourceDir() / "strokes/robot-angry-brow.json",

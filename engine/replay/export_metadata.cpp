@@ -1,8 +1,10 @@
 #include "replay/export_metadata.h"
 
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "edit/light_keys.h"
 #include "render/view.h"
 #include "replay/gltf_source.h"
 #include "replay/version.h"
@@ -177,10 +179,17 @@ json exportMetadata(const session::Shot& shot, const session::OffsetStore& store
                            {"key", store.keyframes().size() + k}});
     }
     out["light_keys"] = std::move(lightKeys);
+    // The exponent as a number for readers, and in the formula for people;
+    // both from the one constant the compose pass blends with.
+    std::ostringstream p;
+    p << edit::kLightKeyPower;
     out["light_key_blend"] =
-        "per light, over its light keys: w_k = |d - k|^-4 / sum_j |d - k_j|^-4, d the light's "
-        "direction at the frame (the lights' keys above), k the keys' unit directions; w = 1 "
-        "exactly for a key d equals; the weight applies to the columns of the key's light";
+        "per light, over its light keys: w_k = |d - k|^-" + p.str() + " / sum_j |d - k_j|^-" +
+        p.str() +
+        ", d the light's direction at the frame (the lights' keys above), k the keys' unit "
+        "directions; w = 1 exactly for a key d equals; the weight applies to the columns of the "
+        "key's light";
+    out["light_key_power"] = edit::kLightKeyPower;
     out["expression_deltas"] =
         "per primitive, extras.locshade_deltas [{target, key}]: the offset gains weight(target) "
         "x that key's offsets, weight(target) the node's morph weight at the frame";

@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <string>
 
+#include "edit/light_keys.h"
 #include "error.h"
 #include "replay/gltf_source.h"
 #include "scene/load_accessor.h"
@@ -16,6 +18,23 @@ namespace {
 
 using nlohmann::json;
 namespace sd = scene::detail;
+
+// The light keys' blend exponent the offsets were painted under. The engine
+// blends with one exponent (edit::kLightKeyPower), so a file that states
+// another, or none, would not play here as it did where it was made.
+void checkLightKeyPower(const json& extras, const std::string& where) {
+  const auto power = extras.find("light_key_power");
+  std::ostringstream expected;
+  expected << edit::kLightKeyPower;
+  if (power == extras.end())
+    throw Error(where +
+                ".light_key_power: missing (an export with light_keys states its blend's "
+                "exponent, " +
+                expected.str() + " here)");
+  if (!power->is_number() || power->get<double>() != edit::kLightKeyPower)
+    throw Error(where + ".light_key_power: must be " + expected.str() +
+                " (the exponent this engine blends light keys with), got " + power->dump());
+}
 
 // The header fields of extras.locshade (types checked by nlohmann's get).
 ImportedOffsets readHeader(const json& extras, const std::string& where) {
@@ -57,6 +76,7 @@ ImportedOffsets readHeader(const json& extras, const std::string& where) {
       out.lightKeys.push_back(session::KeyRef::lightKey(key.at("light").get<int>(), direction,
                                                         key.at("frame").get<int>()));
     }
+    if (!keys->empty()) checkLightKeyPower(extras, where);
   }
   return out;
 }

@@ -140,7 +140,7 @@ export function readMetadata(json, sceneUserData, name) {
     if (light >= lights.length) fail(`${at}.light`, `${light} names no light (${lights.length} given)`);
     return { light, direction: vec3(k.direction, `${at}.direction`) };
   });
-  const lightKeyPower = lightKeys.length === 0 ? null : readLightKeyPower(raw.light_key_blend, `${where}.light_key_blend`);
+  const lightKeyPower = lightKeys.length === 0 ? null : readLightKeyPower(raw.light_key_power, `${where}.light_key_power`);
   const expressions = raw.expressions === undefined ? [] : array(raw.expressions, `${where}.expressions`).map((e, i) => {
     const at = `${where}.expressions[${i}]`;
     const ref = e?.expression;
@@ -164,13 +164,12 @@ export function readMetadata(json, sceneUserData, name) {
   };
 }
 
-// The exponent p of the light keys' blend, from the formula the export states
-// (engine/replay/export_metadata.cpp: "w_k = |d - k|^-p / sum_j |d - k_j|^-p, ...").
-function readLightKeyPower(text, where) {
-  if (typeof text !== 'string') fail(where, `expected the light keys' blend formula (a string), got ${show(text)}`);
-  const match = /\|d - k\|\^-(\d+(?:\.\d+)?)/.exec(text);
-  if (!match) fail(where, `expected a formula with the exponent as "|d - k|^-p", got ${show(text)}`);
-  return number(Number(match[1]), where, { above: 0 });
+// The exponent p of the light keys' blend, as a number (export_metadata.cpp
+// writes edit::kLightKeyPower; docs/export-metadata.md). Required with light
+// keys: a player that assumed one would blend unlike the engine without a sign.
+function readLightKeyPower(value, where) {
+  if (value === undefined) fail(where, 'missing: an export with light_keys states its blend exponent here');
+  return number(value, where, { above: 0 });
 }
 
 // The light-key weights at unit direction d (engine/edit/light_keys.h,
