@@ -10,7 +10,6 @@
 
 #include <algorithm>
 #include <cstdlib>
-#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -23,7 +22,7 @@
 #include "scene/pose.h"
 #include "scene/reference.h"
 #include "testing/assets.h"
-#include "testing/base64.h"
+#include "testing/gltf_builder.h"
 
 namespace locshade {
 namespace {
@@ -380,31 +379,16 @@ fs::path writeZUpBox(const fs::path& dir) {
                            {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
   for (const auto& f : faces)
     for (int k : {0, 1, 2, 0, 2, 3}) idx.push_back(static_cast<std::uint32_t>(f[k]));
-  std::vector<unsigned char> bytes(p.size() * 4 + idx.size() * 4);
-  std::memcpy(bytes.data(), p.data(), p.size() * 4);
-  std::memcpy(bytes.data() + p.size() * 4, idx.data(), idx.size() * 4);
-  const json gltf = {
-      {"asset", {{"version", "2.0"}}},
-      {"scene", 0},
-      {"scenes", {{{"nodes", {0}}}}},
-      {"nodes", {{{"mesh", 0}, {"name", "tall"}}}},
-      {"meshes", {{{"primitives", {{{"attributes", {{"POSITION", 0}}}, {"indices", 1}}}}}}},
-      {"buffers",
-       {{{"byteLength", bytes.size()},
-         {"uri", "data:application/octet-stream;base64," + testing::base64(bytes)}}}},
-      {"bufferViews",
-       {{{"buffer", 0}, {"byteLength", p.size() * 4}},
-        {{"buffer", 0}, {"byteOffset", p.size() * 4}, {"byteLength", idx.size() * 4}}}},
-      {"accessors",
-       {{{"bufferView", 0},
-         {"componentType", 5126},
-         {"count", 8},
-         {"type", "VEC3"},
-         {"min", {-sx, -sy, -sz}},
-         {"max", {sx, sy, sz}}},
-        {{"bufferView", 1}, {"componentType", 5125}, {"count", idx.size()}, {"type", "SCALAR"}}}}};
-  write(dir / "tall.gltf", gltf.dump());
-  return dir / "tall.gltf";
+  testing::GltfBuilder b;
+  b.addAccessor(p, testing::kFloat, "VEC3", 8);
+  b.doc()["accessors"].back()["min"] = {-sx, -sy, -sz};
+  b.doc()["accessors"].back()["max"] = {sx, sy, sz};
+  b.addAccessor(idx, testing::kUInt, "SCALAR", idx.size());
+  b.doc()["meshes"] = {{{"primitives", {{{"attributes", {{"POSITION", 0}}}, {"indices", 1}}}}}};
+  b.doc()["nodes"] = {{{"mesh", 0}, {"name", "tall"}}};
+  b.doc()["scenes"] = {{{"nodes", {0}}}};
+  b.doc()["scene"] = 0;
+  return testing::writeGltf(dir, b.gltf(), "tall.gltf");
 }
 
 TEST(Cli, FirstPicturesAreOpaqueFramedFromTheFrontAndQuietKeepsTheProfile) {

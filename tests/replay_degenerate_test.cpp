@@ -14,7 +14,6 @@
 
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -28,7 +27,7 @@
 #include "session/editor.h"
 #include "session/shot.h"
 #include "testing/assets.h"
-#include "testing/base64.h"
+#include "testing/gltf_builder.h"
 #include "testing/gpu.h"
 
 namespace locshade::replay {
@@ -102,41 +101,19 @@ Degenerate degenerateStrip() {
   return d;
 }
 
-using locshade::testing::base64;
-
 // The strip as a .gltf in `dir` (one data: URI buffer, no NORMAL: the loader
 // computes them, falling back to (0, 0, 1) on the degenerate vertices).
 fs::path writeStrip(const fs::path& dir, const Degenerate& d) {
-  std::vector<unsigned char> bytes(d.positions.size() * 4 + d.indices.size() * 4);
-  std::memcpy(bytes.data(), d.positions.data(), d.positions.size() * 4);
-  std::memcpy(bytes.data() + d.positions.size() * 4, d.indices.data(), d.indices.size() * 4);
-  const std::size_t positionBytes = d.positions.size() * 4;
-  const json doc = {
-      {"asset", {{"version", "2.0"}}},
-      {"buffers",
-       {{{"byteLength", bytes.size()},
-         {"uri", "data:application/octet-stream;base64," + base64(bytes)}}}},
-      {"bufferViews",
-       {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", positionBytes}},
-        {{"buffer", 0}, {"byteOffset", positionBytes}, {"byteLength", d.indices.size() * 4}}}},
-      {"accessors",
-       {{{"bufferView", 0},
-         {"componentType", 5126},
-         {"count", d.positions.size() / 3},
-         {"type", "VEC3"},
-         {"min", {0.0, 0.0, -0.25}},
-         {"max", {2.0, 1.0, 0.25}}},
-        {{"bufferView", 1},
-         {"componentType", 5125},
-         {"count", d.indices.size()},
-         {"type", "SCALAR"}}}},
-      {"meshes", {{{"primitives", {{{"attributes", {{"POSITION", 0}}}, {"indices", 1}}}}}}},
-      {"nodes", {{{"mesh", 0}, {"name", "strip"}}}},
-      {"scenes", {{{"nodes", {0}}}}},
-      {"scene", 0}};
-  const fs::path path = dir / "degenerate.gltf";
-  std::ofstream(path, std::ios::binary) << doc.dump();
-  return path;
+  testing::GltfBuilder b;
+  b.addAccessor(d.positions, testing::kFloat, "VEC3", d.positions.size() / 3);
+  b.doc()["accessors"].back()["min"] = {0.0, 0.0, -0.25};
+  b.doc()["accessors"].back()["max"] = {2.0, 1.0, 0.25};
+  b.addAccessor(d.indices, testing::kUInt, "SCALAR", d.indices.size());
+  b.doc()["meshes"] = {{{"primitives", {{{"attributes", {{"POSITION", 0}}}, {"indices", 1}}}}}};
+  b.doc()["nodes"] = {{{"mesh", 0}, {"name", "strip"}}};
+  b.doc()["scenes"] = {{{"nodes", {0}}}};
+  b.doc()["scene"] = 0;
+  return testing::writeGltf(dir, b.gltf(), "degenerate.gltf");
 }
 
 std::string vertex(std::uint32_t v) {

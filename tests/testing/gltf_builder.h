@@ -21,6 +21,7 @@ namespace locshade::testing {
 inline constexpr int kFloat = 5126;
 inline constexpr int kUShort = 5123;
 inline constexpr int kUByte = 5121;
+inline constexpr int kUInt = 5125;
 
 class GltfBuilder {
  public:
