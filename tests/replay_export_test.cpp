@@ -618,11 +618,9 @@ TEST_F(ReplayExport, LightKeysAndExpressionDeltasRoundTripBitForBit) {
             std::string::npos)
       << message;
   EXPECT_NE(message.find("got 2.0"), std::string::npos) << message;
+  // an export from before the field: version 1's exponent, 4
   changed["extras"]["locshade"].erase("light_key_power");
-  message = importError(changed, "no-power.glb");
-  EXPECT_NE(message.find("no-power.glb: extras.locshade.light_key_power: missing"),
-            std::string::npos)
-      << message;
+  EXPECT_EQ(importError(changed, "no-power.glb"), "imported");
 
   const EditedShot robot(context(),
                          locshade::testing::sourceDir() / "strokes/robot-angry-brow.json",

@@ -21,16 +21,13 @@ namespace sd = scene::detail;
 
 // The light keys' blend exponent the offsets were painted under. The engine
 // blends with one exponent (edit::kLightKeyPower), so a file that states
-// another, or none, would not play here as it did where it was made.
+// another would not play here as it did where it was made. Exports written
+// before the field existed state none: version 1 always blended with 4.
 void checkLightKeyPower(const json& extras, const std::string& where) {
   const auto power = extras.find("light_key_power");
   std::ostringstream expected;
   expected << edit::kLightKeyPower;
-  if (power == extras.end())
-    throw Error(where +
-                ".light_key_power: missing (an export with light_keys states its blend's "
-                "exponent, " +
-                expected.str() + " here)");
+  if (power == extras.end()) return;
   if (!power->is_number() || power->get<double>() != edit::kLightKeyPower)
     throw Error(where + ".light_key_power: must be " + expected.str() +
                 " (the exponent this engine blends light keys with), got " + power->dump());

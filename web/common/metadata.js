@@ -167,8 +167,10 @@ export function readMetadata(json, sceneUserData, name) {
 // The exponent p of the light keys' blend, as a number (export_metadata.cpp
 // writes edit::kLightKeyPower; docs/export-metadata.md). Required with light
 // keys: a player that assumed one would blend unlike the engine without a sign.
+// Exports written before the field existed state no exponent: version 1 always blended with 4.
+const VERSION_1_LIGHT_KEY_POWER = 4;
 function readLightKeyPower(value, where) {
-  if (value === undefined) fail(where, 'missing: an export with light_keys states its blend exponent here');
+  if (value === undefined) return VERSION_1_LIGHT_KEY_POWER;
   return number(value, where, { above: 0 });
 }
 
