@@ -1,9 +1,11 @@
 #include "common.h"
 
+#include <cctype>
 #include <cstdio>
 #include <vector>
 
 #include "edit/spelling.h"
+#include "text.h"
 
 namespace locshade::cli {
 namespace {
@@ -33,14 +35,16 @@ void setProgramName(const char* name) {
   programName = name;
 }
 
+// Names in messages are quoted and escaped where they are made (text.h);
+// this escapes whatever else reached the message (a path, a library's text).
 void printError(std::string_view message) {
-  std::fprintf(stderr, "%s: error: %.*s\n", programName, static_cast<int>(message.size()),
-               message.data());
+  const std::string safe = escapeControls(message);
+  std::fprintf(stderr, "%s: error: %s\n", programName, safe.c_str());
 }
 
 void printWarning(std::string_view message) {
-  std::fprintf(stderr, "%s: warning: %.*s\n", programName, static_cast<int>(message.size()),
-               message.data());
+  const std::string safe = escapeControls(message);
+  std::fprintf(stderr, "%s: warning: %s\n", programName, safe.c_str());
 }
 
 int handleParseError(const CLI::App& app, const CLI::ParseError& error) {
@@ -66,6 +70,36 @@ void parseSize(const std::string& text, std::uint32_t& width, std::uint32_t& hei
     throw Error("--size: expected WIDTHxHEIGHT such as 1280x720, got '" + text + "'");
   width = w;
   height = h;
+}
+
+std::uint64_t parseMemorySize(std::string_view option, const std::string& text) {
+  double value = 0.0;
+  int used = 0;
+  const auto bad = [&] {
+    return Error(std::string(option) + ": expected a size such as 4GiB, 512MiB or 8G, got " +
+                 quote(text));
+  };
+  if (std::sscanf(text.c_str(), "%lf%n", &value, &used) != 1 || !(value > 0.0)) throw bad();
+  std::string unit = text.substr(static_cast<std::size_t>(used));
+  for (char& c : unit) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  if (unit.ends_with("IB"))
+    unit.erase(unit.size() - 2);
+  else if (unit.size() > 1 && unit.ends_with("B"))
+    unit.pop_back();
+  double scale = 1.0;
+  if (unit == "K")
+    scale = 1024.0;
+  else if (unit == "M")
+    scale = 1024.0 * 1024.0;
+  else if (unit == "G")
+    scale = 1024.0 * 1024.0 * 1024.0;
+  else if (unit == "T")
+    scale = 1024.0 * 1024.0 * 1024.0 * 1024.0;
+  else if (!unit.empty() && unit != "B")
+    throw bad();
+  const double bytes = value * scale;
+  if (!(bytes >= 1.0 && bytes < 1.8e19)) throw bad();  // inside uint64
+  return static_cast<std::uint64_t>(bytes);
 }
 
 std::string chooseFrom(std::string_view option, const std::string& value,

@@ -33,6 +33,11 @@ int handleParseError(const CLI::App& app, const CLI::ParseError& error);
 // "WxH" such as 1280x720 (throws locshade::Error naming --size).
 void parseSize(const std::string& text, std::uint32_t& width, std::uint32_t& height);
 
+// --max-memory's value: bytes, or a number with K, M, G or T (binary
+// multiples; "KiB", "MiB", "GiB", "TiB" and a trailing "B" also read), such as
+// 4GiB, 512M, 1.5G. Throws locshade::Error naming `option` otherwise.
+std::uint64_t parseMemorySize(std::string_view option, const std::string& text);
+
 // `value` when it is one of `allowed`; else throws locshade::Error naming
 // the option, the allowed values and the closest one.
 std::string chooseFrom(std::string_view option, const std::string& value,

@@ -3,9 +3,12 @@
 #include <cstdio>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "commands.h"
 #include "common.h"
 #include "replay/pick.h"
+#include "text.h"
 
 namespace locshade::cli {
 namespace {
@@ -31,6 +34,12 @@ glm::dvec2 parseScreen(const std::string& text) {
   return {u, v};
 }
 
+// A JSON string to paste into a log: every character past ASCII escaped, so
+// it is also safe to print.
+std::string pasteable(const std::string& text) {
+  return nlohmann::json(text).dump(-1, ' ', true, nlohmann::json::error_handler_t::replace);
+}
+
 void printHuman(const replay::PickResult& r) {
   std::printf("frame %d (the shot has %d), screen (%g, %g), %s camera at (%g, %g, %g)\n", r.frame,
               r.frameCount, r.uv.x, r.uv.y, r.cameraSource.c_str(), r.camera.eye.x, r.camera.eye.y,
@@ -40,10 +49,10 @@ void printHuman(const replay::PickResult& r) {
                 r.uv.y, r.frame);
     return;
   }
-  std::printf(
-      "target: %s (node \"%s\", mesh \"%s\")\n",
-      r.target.empty() ? "(none selects this primitive by name)" : ("\"" + r.target + "\"").c_str(),
-      r.node.c_str(), r.mesh.c_str());
+  // Names from the scene, quoted and escaped (text.h): a terminal obeys what they hold.
+  std::printf("target: %s (node %s, mesh %s)\n",
+              r.target.empty() ? "(none selects this primitive by name)" : quote(r.target).c_str(),
+              quote(r.node).c_str(), quote(r.mesh).c_str());
   std::printf("triangle %u, barycentric (%.6f, %.6f, %.6f), nearest vertex %u\n", r.triangle,
               r.barycentric.x, r.barycentric.y, r.barycentric.z, r.nearestVertex);
   std::printf("world point (%.6g, %.6g, %.6g)\n", r.position.x, r.position.y, r.position.z);
@@ -57,7 +66,7 @@ void printHuman(const replay::PickResult& r) {
         specular >= r.specularThreshold ? "highlight" : "no highlight", r.specularThreshold);
   }
   std::printf("sample to paste into a stroke's \"samples\"%s:\n  %s\n",
-              r.target.empty() ? "" : (" (with \"target\": \"" + r.target + "\")").c_str(),
+              r.target.empty() ? "" : (" (with \"target\": " + pasteable(r.target) + ")").c_str(),
               r.sampleJson().c_str());
 }
 

@@ -2,6 +2,7 @@
 // ReplayOptions, runs the replay, prints. Nothing here edits or renders.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -88,6 +89,21 @@ void printProgress(const replay::Progress& p) {
   if (p.framesDone == p.framesTotal) std::fprintf(stderr, "\n");
 }
 
+// A long log (replay::kAnnounceStrokes or more strokes): said before the
+// first stroke, then progress, on a terminal in place, else every 10 %.
+void printStrokeProgress(std::size_t done, std::size_t total, bool terminal) {
+  if (done == 0) {
+    std::fprintf(stderr, "applying %zu strokes before the first frame\n", total);
+    return;
+  }
+  if (terminal) {
+    std::fprintf(stderr, "\rstroke %zu/%zu   ", done, total);
+    if (done == total) std::fprintf(stderr, "\n");
+  } else if (done == total || done % std::max<std::size_t>(total / 10, 1) == 0) {
+    std::fprintf(stderr, "stroke %zu/%zu\n", done, total);
+  }
+}
+
 // A scene given where the log belongs: say so.
 std::string withArgumentHint(const std::string& message, const std::string& strokes) {
   if (message.starts_with(strokes + ": expected a stroke log") &&
@@ -109,7 +125,8 @@ int runReplayCommand(int argc, char** argv) {
   app.footer(kExamples);
   ReplayOptions options;
   std::string strokes, scene, frames = "all", size = "1280x720", format = "png", view = "toon",
-                              background = "#333333", up = "auto", device, exportPath;
+                              background = "#333333", up = "auto", device, exportPath,
+                              maxMemory = "4GiB";
   bool profile = false, quiet = false;
   BakeArguments bakeArguments;
   app.add_option("STROKES", strokes, "stroke log (JSON, docs/stroke-log.md)")
@@ -124,7 +141,9 @@ int runReplayCommand(int argc, char** argv) {
       ->default_str("./locshade-out");
   app.add_option("--frames", frames,
                  "frames to render: all (every frame of the animation at the log's fps; a static "
-                 "scene renders frame 0), keys (keyframes only), A-B, A-B:step or A")
+                 "scene renders to its last light, camera or expression key), keys (keyframes "
+                 "only), A-B, A-B:step or A. Without it, a shot of over 100000 frames is refused "
+                 "(say --frames all to render them all)")
       ->default_str("all");
   app.add_option("--size", size, "image size WIDTHxHEIGHT (also the aspect of screen samples)")
       ->default_str("1280x720");
@@ -157,10 +176,18 @@ int runReplayCommand(int argc, char** argv) {
   app.add_flag("--skip-noop-strokes", options.editor.skipNoopStrokes,
                "skip boundary strokes whose painted area is already in the intended state "
                "(default: error)");
+  app.add_option("--max-memory", maxMemory,
+                 "the memory the run may need, estimated from the sizes the scene declares "
+                 "before it is decoded (the mesh, what is built from it, the frames at "
+                 "--size); a scene past it is refused. A fixed default, so a scene is accepted "
+                 "alike on every machine: 4 GiB holds about 4 million vertices")
+      ->default_str("4GiB");
   app.add_flag("--strict", options.strict,
                "make every warning an error (exit 2), e.g. a stroke past the animation's end");
   app.add_flag("--overwrite", options.overwrite,
-               "remove frames of another run from the output folder instead of refusing");
+               "remove frames of another run from the output folder instead of refusing, and "
+               "let --export replace a file that is not a locshade export (never the scene or "
+               "the log)");
   app.add_flag("--chunk", options.chunk,
                "one chunk of a render-farm split (docs/farm.md): needs --frames A-B; writes its "
                "frames and DIR/report.A-B.json (not report.json), leaves other frames to "
@@ -179,6 +206,7 @@ int runReplayCommand(int argc, char** argv) {
     options.strokes = strokes;
     options.scene = scene;
     options.frames = replay::parseFrames(frames);
+    options.framesGiven = app.count("--frames") > 0;
     parseSize(size, options.width, options.height);
     options.format = chooseFrom("--format", format, {"png", "exr"}) == "exr"
                          ? replay::ImageFormat::Exr
@@ -188,6 +216,7 @@ int runReplayCommand(int argc, char** argv) {
     options.background = parseBackground(background);
     options.up = parseUpAxis(up);
     options.device = device;
+    options.maxMemory = parseMemorySize("--max-memory", maxMemory);
     if (!exportPath.empty()) options.exportPath = exportPath;
     options.mtoon = bakeFrom(bakeArguments);
     if (!quiet)
@@ -197,6 +226,11 @@ int runReplayCommand(int argc, char** argv) {
       };
     options.onWarning = [](const std::string& w) { printWarning(w); };
     if (!quiet && isatty(STDERR_FILENO)) options.progress = printProgress;
+    if (!quiet)
+      options.strokeProgress = [terminal = isatty(STDERR_FILENO) != 0](std::size_t done,
+                                                                       std::size_t total) {
+        printStrokeProgress(done, total, terminal);
+      };
     ReplayResult result;
     try {
       result = replay::runReplay(options);

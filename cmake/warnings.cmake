@@ -9,14 +9,18 @@ if(LOCSHADE_WERROR)
 endif()
 if(LOCSHADE_SANITIZE)
   # float-cast-overflow (a float out of an integer's range: UB) is not in GCC's
-  # "undefined" group; nothing recovers, so any finding fails its test.
+  # "undefined" group; signed-integer-overflow is, and is named so that it
+  # stays on whatever the group holds; nothing recovers (UBSan's default
+  # prints and goes on), so any finding fails its test.
   # _GLIBCXX_ASSERTIONS bounds-checks std containers (ABI-neutral), which ASan
   # cannot do inside a vector's capacity.
   target_compile_options(locshade_options INTERFACE
-    -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all
+    -fsanitize=address,undefined,float-cast-overflow,signed-integer-overflow
+    -fno-sanitize-recover=all
     -fno-omit-frame-pointer)
   target_compile_definitions(locshade_options INTERFACE _GLIBCXX_ASSERTIONS)
-  target_link_options(locshade_options INTERFACE -fsanitize=address,undefined,float-cast-overflow)
+  target_link_options(locshade_options INTERFACE
+    -fsanitize=address,undefined,float-cast-overflow,signed-integer-overflow)
 endif()
 # GLM: radians everywhere, Vulkan's [0, 1] clip depth.
 target_compile_definitions(locshade_options INTERFACE

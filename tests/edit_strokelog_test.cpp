@@ -381,7 +381,7 @@ TEST(StrokeLog, frameMustBeANonNegativeInteger) {
                "strokes[0].frame: must be >= 0, got -1");
   EXPECT_ERROR(
       withStrokes(R"({"frame": 3000000000, "brush": "dark", "radius": 1, "samples": [[0,0,0]]})"),
-      "strokes[0].frame: must be <= 2147483647, got 3000000000");
+      "strokes[0].frame: must be <= 10000000, got 3000000000");
   EXPECT_ERROR(oneStroke("dark", R"("light": -2)"), "strokes[0].light: must be >= 0, got -2");
 }
 
@@ -556,7 +556,7 @@ TEST(StrokeLog, cameraIsChecked) {
   EXPECT_ERROR(withCamera(R"({"eye": [0, 5, 0], "target": [0, 0, 0]})"),
                "camera.up: must not be parallel");
   EXPECT_ERROR(withCamera(R"({"eye": [0, 0, 5], "target": [0, 0, 0], "yfov_deg": 180})"),
-               "camera.yfov_deg: must be in (0, 180) degrees, got 180");
+               "camera.yfov_deg: must be in [0.001, 180) degrees, got 180");
   EXPECT_ERROR(withCamera(R"({"eye": [0, 0, 5], "target": [0, 0, 0], "fov": 30})"),
                "camera.fov: unknown field");
   EXPECT_ERROR(withCamera(R"({"eye": [0, 0, 5], "target": [0, 0, 0], "keys": [{"frame": 3}]})"),
@@ -645,7 +645,7 @@ TEST(StrokeLog, writtenLogParsesBackEqual) {
              "samples": [[0.1, 0.2, 0.30000000000000004], {"vertex": 4294967295}]},
             {"frame": 9, "brush": "dark", "radius": 5e-324, "band": 0,
              "samples": [{"screen": [0, 1]}, {"screen": [0.123456789012345678, 0.5]}]},
-            {"frame": 2147483647, "brush": "intensity", "magnitude": -0.3, "radius": 0.03,
+            {"frame": 10000000, "brush": "intensity", "magnitude": -0.3, "radius": 0.03,
              "samples": [[-0.0, 1.62, 0.08]]}]})",
       R"({"locshade": 1, "animation": 2, "units": "diagonal", "strokes": []})",
       R"({"locshade": 1, "strokes": []})"};
@@ -720,6 +720,122 @@ TEST(StrokeLog, strokeDefaultsAreTheTablesDefaults) {
   EXPECT_EQ(parsed.iterations, Stroke{}.iterations);
   EXPECT_EQ(parsed.strength, 0.5);
   EXPECT_EQ(parsed.iterations, 1);
+}
+
+// ---- Hostile numbers, names and keys (the second round) ----
+
+// Frames become counts and indices (frame + 1, frame counts): a key at
+// INT_MAX overflowed them, so every frame is capped at kMaxFrame, by name.
+TEST(StrokeLog, framesAreCappedBelowIntegerOverflow) {
+  EXPECT_ERROR(
+      withStrokes(R"({"frame": 2147483647, "brush": "dark", "radius": 1, "samples": [[0,0,0]]})"),
+      "t.json: strokes[0].frame: must be <= 10000000, got 2147483647");
+  EXPECT_ERROR(R"({"locshade": 1, "strokes": [], "lights": [{"type": "directional",
+                 "keys": [{"frame": 2147483647, "direction": [0, 0, -1]}]}]})",
+               "t.json: lights[0].keys[0].frame: must be <= 10000000, got 2147483647");
+  EXPECT_ERROR(R"({"locshade": 1, "strokes": [], "camera": {"eye": [0, 0, 5], "target": [0, 0, 0],
+                 "keys": [{"frame": 10000001, "yfov_deg": 30}]}})",
+               "t.json: camera.keys[0].frame: must be <= 10000000, got 10000001");
+  EXPECT_ERROR(R"({"locshade": 1, "strokes": [], "expressions": [{"expression": "A",
+                 "keys": [{"frame": 2147483647, "weight": 1}]}]})",
+               "t.json: expressions[0].keys[0].frame: must be <= 10000000, got 2147483647");
+  EXPECT_EQ(parse(R"({"locshade": 1, "strokes": [], "expressions": [{"expression": "A",
+                 "keys": [{"frame": 10000000, "weight": 1}]}]})")
+                .expressions[0]
+                .keys[0]
+                .frame,
+            kMaxFrame);
+}
+
+// Past the 32-bit float range a number would be +inf on the GPU and in an
+// export (a magnitude of 1e39 exported +inf offsets): refused where it enters.
+TEST(StrokeLog, numbersPastTheFloatRangeAreRefusedByName) {
+  EXPECT_ERROR(oneStroke("intensity", R"("magnitude": 1e39)"),
+               "t.json: strokes[0].magnitude: must be within the 32-bit float range (|x| <= "
+               "3.4028234663852886e+38), got 1e+39");
+  EXPECT_ERROR(R"({"locshade": 1, "strokes": [], "lights": [{"type": "directional",
+                 "direction": [0, 0, -1], "intensity": 1e308}]})",
+               "t.json: lights[0].intensity: must be within the 32-bit float range");
+  EXPECT_ERROR(R"({"locshade": 1, "strokes": [], "lights": [{"type": "directional",
+                 "direction": [0, 0, -1], "color": [1, 1e308, 1]}]})",
+               "t.json: lights[0].color[1]: must be within the 32-bit float range");
+  // Each within range, the product the shader uses is not.
+  EXPECT_ERROR(R"({"locshade": 1, "strokes": [], "lights": [{"type": "directional",
+                 "direction": [0, 0, -1], "color": [1e20, 1, 1], "intensity": 1e20}]})",
+               "t.json: lights[0]: color[0] x intensity = 1e+40 is past the 32-bit float range");
+  EXPECT_ERROR(R"({"locshade": 1, "strokes": [], "shading": {"shininess": 1e308}})",
+               "t.json: shading.shininess: must be within the 32-bit float range");
+  EXPECT_ERROR(R"({"locshade": 1, "strokes": [], "shading": {"shininess": 2e6}})",
+               "t.json: shading.shininess: must be in (0, 1e+06], got 2e+06");
+  EXPECT_ERROR(withCamera(R"({"eye": [0, 0, 5], "target": [0, 0, 0], "yfov_deg": 1e-300})"),
+               "t.json: camera.yfov_deg: must be in [0.001, 180) degrees, got 1e-300");
+  EXPECT_ERROR(withCamera(R"({"eye": [0, 0, 1e19], "target": [0, 0, 0]})"),
+               "t.json: camera.eye[2]: must be within +-1e+18");
+  EXPECT_ERROR(R"({"locshade": 1, "strokes": [], "lights": [{"type": "point",
+                 "position": [1e30, 0, 0]}]})",
+               "t.json: lights[0].position[0]: must be within +-1e+18");
+  EXPECT_ERROR(
+      withStrokes(R"({"frame": 0, "brush": "dark", "radius": 1e300, "samples": [[0,0,0]]})"),
+      "t.json: strokes[0].radius: must be within the 32-bit float range");
+  // The edges themselves are fine.
+  EXPECT_EQ(parse(oneStroke("intensity", R"("magnitude": -3.4e38)")).strokes[0].magnitude, -3.4e38);
+  EXPECT_EQ(parse(withCamera(R"({"eye": [0, 0, 5], "target": [0, 0, 0], "yfov_deg": 0.001})"))
+                .camera->yfovDeg,
+            0.001);
+}
+
+// A string from the log echoed in a message is quoted, its control
+// characters escaped and cut with its length said: an escape sequence that
+// retitles the window and clears the screen reaches no terminal.
+TEST(StrokeLog, messagesAreSafeForATerminal) {
+  const std::string hostile = "\\u001b]0;owned\\u0007\\u001b[2J" + std::string(100'000, 'x');
+  const std::string message =
+      errorOf(R"({"locshade": 1, "strokes": [], "units": ")" + hostile + R"("})");
+  EXPECT_NE(
+      message.find(
+          R"(t.json: units: must be one of "world", "diagonal", got "\x1b]0;owned\x07\x1b[2Jxx)"),
+      std::string::npos)
+      << message;
+  EXPECT_NE(message.find("...\" (100014 characters)"), std::string::npos) << message;
+  EXPECT_EQ(message.find('\x1b'), std::string::npos) << message;
+  EXPECT_EQ(message.find('\x07'), std::string::npos) << message;
+  EXPECT_LT(message.size(), 300u) << message;
+  // A key that is not an identifier, with C1 controls and a bidi override.
+  const std::string key = errorOf(
+      "{\"locshade\": 1, \"strokes\": [], \"\xc2\x9b"
+      "2J\xe2\x80\xae"
+      "ab\": 1}");
+  EXPECT_NE(key.find(R"(t.json: ["\u009b2J\u202eab"]: unknown field)"), std::string::npos) << key;
+  // Bytes that are not UTF-8, and invalid JSON around a raw escape character.
+  const std::string notUtf8 =
+      errorOf("{\"locshade\": 1, \"strokes\": [], \"units\": \"\xff\xfe\"}");
+  EXPECT_EQ(notUtf8.find('\xff'), std::string::npos) << notUtf8;
+  EXPECT_NE(notUtf8.find("invalid JSON"), std::string::npos) << notUtf8;
+  const std::string invalid = errorOf("{\"locshade\": 1, \x1b[2J}");
+  EXPECT_EQ(invalid.find('\x1b'), std::string::npos) << invalid;
+  EXPECT_NE(invalid.find("invalid JSON"), std::string::npos) << invalid;
+}
+
+// The shared reader (edit/json_reader.h) refuses a repeated key anywhere,
+// also in one stroke as the painter sends it (parseStroke).
+TEST(StrokeLog, aStrokeAloneIsReadByTheLogsRules) {
+  try {
+    parseStroke(R"({"frame": 0, "brush": "dark", "radius": 0.16, "radius": 0.5,
+                   "samples": [[0, 0, 0]]})",
+                7, "");
+    ADD_FAILURE() << "a repeated key was accepted";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "strokes[7].radius: duplicate key");
+  }
+  try {
+    parseStroke(R"({"frame": 0, "brush": "dark", "radius": 0.1, "samples": [[0, 0, 1e400]]})", 2,
+                "");
+    ADD_FAILURE() << "an overflowing number was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("strokes[2].samples[0][2]: number 1e400 is out of range"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

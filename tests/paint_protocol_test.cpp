@@ -208,7 +208,7 @@ TEST_F(PaintProtocolTest, BadMessagesGetOneErrorAndChangeNothing) {
        R"("samples":[{"vertex":99999999}]}})",
        "strokes[1].samples[0]"},
       {R"({"type":"set-camera","camera":null})", "set-camera.camera: must be a camera"},
-      {R"({"type":"pick","frame":0,"uv":[0.5,0.5],"radius":0})", "pick.radius: must be > 0"},
+      {R"({"type":"pick","frame":0,"uv":[0.5,0.5],"radius":0})", "pick.radius: must be in (0, "},
       {std::string(R"({"type":"hello","x":)") + std::string(100, '[') + std::string(100, ']') + "}",
        "nested deeper than 32"},
       {R"({"type":"hello","id":-4})", "id: must be an integer"},

@@ -4,6 +4,7 @@
 // whose message names the file and the field or value (or load with a
 // documented repair), never crash, and never read outside the asset folder.
 #include <sys/mman.h>
+#include <sys/resource.h>
 
 #include <gtest/gtest.h>
 
@@ -516,6 +517,162 @@ TEST(SceneHostile, JsonNumbersBeyondTheFloatRangeAreAnError) {
   doc["nodes"][0]["translation"] = {0.0, double(std::numeric_limits<float>::max()), 0.0};
   const Scene scene = load(writeText(locshade::testing::tempDir() / "model.gltf", doc.dump()));
   EXPECT_EQ(scene.nodes.at(0).translation.y, std::numeric_limits<float>::max());
+}
+
+// ---- Memory declared by a small file (the second round) ------------------------
+
+// Peak resident memory of this process so far, in MiB (each CTest test runs
+// alone in its process: gtest_discover_tests).
+long peakMiB() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss / 1024;
+}
+
+// A POSITION accessor without a bufferView (zeros, by the spec) of `count`
+// vertices, non-indexed, with a sparse part: a few hundred bytes of JSON.
+json zeroPositions(std::uint64_t count) {
+  GltfBuilder b;
+  const int indices = b.addView(std::vector<std::uint32_t>{0, 7}.data(), 8);
+  const std::vector<float> values = {1, 0, 0, 0, 1, 0};
+  const int sparse = b.addView(values.data(), values.size() * sizeof(float));
+  b.doc()["accessors"] = {{{"componentType", kFloat},
+                           {"count", count},
+                           {"type", "VEC3"},
+                           {"sparse",
+                            {{"count", 2},
+                             {"indices", {{"bufferView", indices}, {"componentType", 5125}}},
+                             {"values", {{"bufferView", sparse}}}}}}};
+  b.doc()["meshes"] = {{{"primitives", {{{"attributes", {{"POSITION", 0}}}}}}}};
+  b.doc()["nodes"] = {{{"mesh", 0}}};
+  b.doc()["scenes"] = {{{"nodes", {0}}}};
+  return b.gltf();
+}
+
+// What the file declares reaches LoadOptions::beforeDecoding before any
+// accessor is decoded, so a budget refuses it in a few megabytes (the file
+// took 6.0 GB for 17 s before: the caps counted decoded values only).
+TEST(SceneHostile, DeclaredSizesArriveBeforeAnythingIsDecoded) {
+  const json doc = zeroPositions(44'739'240);  // 3 x 44739240 values: just under the cap
+  const std::string text = doc.dump();
+  EXPECT_LT(text.size(), 1000u);
+  const auto file = writeText(locshade::testing::tempDir() / "zeros.gltf", text);
+  locshade::scene::LoadOptions options;
+  locshade::scene::DeclaredScene seen;
+  options.beforeDecoding = [&](const locshade::scene::DeclaredScene& d) {
+    seen = d;
+    throw Error("refused by the test");
+  };
+  const long before = peakMiB();
+  EXPECT_THROW(load(file, options), Error);
+  ASSERT_EQ(seen.primitives.size(), 1u);
+  EXPECT_EQ(seen.primitives[0].vertices, 44'739'240u);
+  EXPECT_EQ(seen.primitives[0].indices, 44'739'240u);
+  EXPECT_EQ(seen.primitives[0].instances, 1u);
+  EXPECT_EQ(seen.primitives[0].position,
+            "meshes[0].primitives[0].attributes.POSITION (accessors[0])");
+  // The Scene's arrays alone are over 2 GB; nothing was decoded.
+  EXPECT_GT(locshade::scene::decodedBytes(seen), std::uint64_t{2} << 30);
+  EXPECT_LT(peakMiB() - before, 64) << "MiB of peak resident memory while refusing";
+}
+
+// A count that is not a multiple of 3 reached 1.76 GB before it was refused:
+// now it is refused from the JSON, before anything is decoded.
+TEST(SceneHostile, PartialTriangleIsRefusedBeforeDecoding) {
+  const long before = peakMiB();
+  expectGltfError(zeroPositions(44'739'241),
+                  {"meshes[0].primitives[0].attributes.POSITION (accessors[0])",
+                   "count 44739241: a non-indexed triangle list needs a multiple of 3 vertices "
+                   "(a trailing partial triangle)"});
+  EXPECT_LT(peakMiB() - before, 64) << "MiB of peak resident memory while refusing";
+  json indexed = triangleBuilder().gltf();
+  indexed["accessors"][1]["count"] = 2;
+  expectGltfError(indexed, {"meshes[0].primitives[0].indices",
+                            "count 2 does not make whole triangles (a trailing partial triangle)"});
+}
+
+// ---- Terminal-safe messages ----------------------------------------------------
+
+TEST(SceneHostile, NamesInMessagesAreQuotedEscapedAndCut) {
+  json doc = triangleBuilder().gltf();
+  doc["extensionsRequired"] = {"\x1b]0;owned\x07\x1b[2J" + std::string(100'000, 'x')};
+  const std::string message =
+      loadError(writeText(locshade::testing::tempDir() / "model.gltf", doc.dump()));
+  EXPECT_NE(message.find(R"(extensionsRequired: "\x1b]0;owned\x07\x1b[2Jxx)"), std::string::npos)
+      << message.substr(0, 400);
+  EXPECT_NE(message.find("...\" (100014 characters) is not supported"), std::string::npos)
+      << message.substr(0, 400);
+  EXPECT_EQ(message.find('\x1b'), std::string::npos);
+  EXPECT_LT(message.size(), 400u);
+}
+
+// ---- glTF conformance ------------------------------------------------------------
+
+// A PNG header of 30000 x 30000: stb_image refuses to read its header at all
+// ("unknown image type"), which hid that the pixel cap refuses it.
+TEST(SceneHostile, HugePngHeaderIsRefusedByThePixelCap) {
+  std::vector<unsigned char> png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n',
+                                    0,    0,   0,   13,  'I',  'H',  'D',  'R'};
+  for (std::uint32_t v : {30000u, 30000u})
+    for (int shift = 24; shift >= 0; shift -= 8) png.push_back((v >> shift) & 0xFF);
+  png.insert(png.end(), {8, 6, 0, 0, 0, 0, 0, 0, 0});  // RGBA8, a CRC of zeros
+  GltfBuilder b = triangleBuilder();
+  const int view = b.addView(png.data(), png.size());
+  b.doc()["images"] = {{{"bufferView", view}, {"mimeType", "image/png"}}};
+  expectGltfError(b.gltf(), {"images[0]", "30000x30000 pixels exceed the cap of 67108864"});
+}
+
+// The spec: clients must ignore chunks of unknown types.
+TEST(SceneHostile, GlbUnknownChunksAreIgnored) {
+  const auto withChunk = [](std::vector<unsigned char> glb, std::uint32_t type, std::size_t at) {
+    std::vector<unsigned char> chunk(16, 0);
+    put32(chunk, 0, 8);
+    put32(chunk, 4, type);
+    glb.insert(glb.begin() + static_cast<std::ptrdiff_t>(at), chunk.begin(), chunk.end());
+    put32(glb, 8, static_cast<std::uint32_t>(glb.size()));
+    return glb;
+  };
+  const std::vector<unsigned char> glb = triangleBuilder().glb();
+  const auto afterBin = withChunk(glb, 0x12345678, glb.size());
+  const Scene scene = load(writeBytes(locshade::testing::tempDir() / "model.glb", afterBin));
+  EXPECT_EQ(scene.primitive(scene.instances.at(0)).positions.size(), 3u);
+  // Before BIN: the JSON chunk is chunk 0; chunk 1 is then unknown, BIN chunk 2.
+  const std::size_t afterJson = 20 + get32(glb, 12);
+  expectGlbError(withChunk(glb, 0x12345678, afterJson),
+                 {"GLB chunk 2 (BIN)", "the BIN chunk must be chunk 1"});
+  // Two BIN chunks are refused, as the spec allows one.
+  expectGlbError(withChunk(glb, 0x004E4942, glb.size()),
+                 {"GLB chunk 2 (BIN)", "a second BIN chunk (a GLB has at most one, chunk 1)"});
+  // A JSON-only GLB followed by an unknown chunk loads too (no buffer).
+  json doc = triangleBuilder().gltf();
+  std::string text = doc.dump();
+  auto jsonOnly = withChunk(glbFile(text, {}), 0x0badc0de, glbFile(text, {}).size());
+  const Scene again = load(writeBytes(locshade::testing::tempDir() / "model.glb", jsonOnly));
+  EXPECT_EQ(again.instances.size(), 1u);
+}
+
+TEST(SceneHostile, MisalignedAccessorsAndZeroStridesAreRefused) {
+  // A FLOAT accessor 2 bytes into its view.
+  json doc = triangleBuilder({0, 0, 0, 1, 0, 0, 0, 1, 0, 0}).gltf();
+  doc["accessors"][0]["byteOffset"] = 2;
+  doc["accessors"][0]["count"] = 3;
+  expectGltfError(doc, {"attributes.POSITION: accessors[0]",
+                        "byteOffset 2 (bufferView 0 at byte 0) is not a multiple of the "
+                        "component size 4"});
+  // A view starting 2 bytes into the buffer: the sum is what is aligned.
+  doc = triangleBuilder().gltf();
+  doc["bufferViews"][0]["byteOffset"] = 2;
+  doc["bufferViews"][0]["byteLength"] = 34;
+  expectGltfError(doc, {"accessors[0]", "(bufferView 0 at byte 2) is not a multiple"});
+  // "byteStride": 0 (the spec: 4 .. 252) reads as absent in tinygltf.
+  doc = triangleBuilder().gltf();
+  doc["bufferViews"][0]["byteStride"] = 0;
+  expectGltfError(doc, {"bufferViews[0].byteStride: 0 is not a stride"});
+  // A byteStride of 0 elsewhere (in extras) is not a stride and loads.
+  doc = triangleBuilder().gltf();
+  doc["extras"] = {{"bufferViews", {{{"byteStride", 0}}}}};
+  doc["bufferViews"][1]["extras"] = {{"byteStride", 0}};
+  EXPECT_EQ(loadError(writeText(locshade::testing::tempDir() / "model.gltf", doc.dump())), "");
 }
 
 }  // namespace

@@ -3,7 +3,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "edit/stroke_log.h"
 #include "error.h"
+#include "text.h"
 
 namespace locshade::paint {
 
@@ -12,8 +14,13 @@ void refuse(const std::string& path, const std::string& message) {
 }
 
 std::string describe(const json& v) {
-  std::string text = v.dump();
-  return text.size() > 60 ? text.substr(0, 57) + "..." : text;
+  // A string as every message shows one (text.h); other values as their
+  // JSON, escaped and cut the same way.
+  if (v.is_string()) return quote(v.get_ref<const std::string&>());
+  const std::string text = v.dump(-1, ' ', false, json::error_handler_t::replace);
+  if (text.size() <= kMaxQuotedChars) return escapeControls(text, false);
+  return escapeControls(text.substr(0, kMaxQuotedChars - 3), false) + "... (" +
+         std::to_string(text.size()) + " characters)";
 }
 
 const json* member(const json& object, const char* key) {
@@ -48,10 +55,12 @@ double finiteNumber(const json& v, const std::string& path) {
 
 int intIn(const json& v, const std::string& path, int lo, int hi) {
   if (!v.is_number_integer()) refuse(path, "must be an integer, got " + describe(v));
-  const auto i = v.get<std::int64_t>();
-  if (i < lo || i > hi)
+  // An unsigned JSON integer past INT64_MAX is compared as itself, not wrapped.
+  const bool above = v.is_number_unsigned() && v.get<std::uint64_t>() > std::uint64_t(INT64_MAX);
+  const std::int64_t i = above ? INT64_MAX : v.get<std::int64_t>();
+  if (above || i < lo || i > hi)
     refuse(path, "must be in " + std::to_string(lo) + " .. " + std::to_string(hi) + ", got " +
-                     std::to_string(i));
+                     describe(v));
   return static_cast<int>(i);
 }
 
@@ -84,8 +93,18 @@ std::optional<render::CameraState> readCamera(const json* v, const std::string& 
   if (glm::length(forward) <= 0.0) refuse(path + ".target", "must differ from eye");
   if (glm::length(glm::cross(forward, c.up)) <= 1e-12 * glm::length(forward) * glm::length(c.up))
     refuse(path + ".up", "must be non-zero and not along the view direction");
-  if (!(c.yfov > 0.0 && c.yfov < std::numbers::pi))
-    refuse(path + ".yfov", "must be in (0, pi) radians, got " + describe(v->at("yfov")));
+  // The stroke log's ranges (edit/stroke_log.h), so that a view the page
+  // sends renders finite and "Use this view" makes a camera the log holds.
+  const double minYfov = edit::kMinFieldOfViewDeg * std::numbers::pi / 180.0;
+  if (!(c.yfov >= minYfov && c.yfov < std::numbers::pi))
+    refuse(path + ".yfov", "must be in [" + formatNumber(minYfov) + ", pi) radians, got " +
+                               describe(v->at("yfov")));
+  for (const auto& [name, point] : {std::pair{"eye", c.eye}, {"target", c.target}, {"up", c.up}})
+    for (int i = 0; i < 3; ++i)
+      if (!(std::abs(point[i]) <= edit::kMaxCoordinate))
+        refuse(path + "." + name + "[" + std::to_string(i) + "]",
+               "must be within +-" + formatNumber(edit::kMaxCoordinate) + ", got " +
+                   formatNumber(point[i]));
   return c;
 }
 

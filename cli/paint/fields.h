@@ -15,11 +15,14 @@
 
 namespace locshade::paint {
 
-using nlohmann::json;
+// Messages are read by the stroke log's reader (edit/json_reader.h), whose
+// documents keep the text's order: the first bad field is the one named.
+using json = nlohmann::ordered_json;
 using nlohmann::ordered_json;
 
 [[noreturn]] void refuse(const std::string& path, const std::string& message);
-// A value as its JSON text, cut to 60 characters (for messages).
+// A value as messages show it: a string quoted, escaped and cut as text.h's
+// quote(); anything else as its JSON text, escaped and cut the same way.
 std::string describe(const json& value);
 // The member `key` of `object`, or nullptr.
 const json* member(const json& object, const char* key);

@@ -1,6 +1,7 @@
 #include "paint/guard.h"
 
 #include <random>
+#include <utility>
 
 namespace locshade::paint {
 
@@ -43,6 +44,12 @@ Verdict Guard::check(const Request& r) const {
     v.reason = std::move(reason);
     return v;
   };
+  for (const auto& [count, name] : {std::pair{r.hostHeaders, "Host"},
+                                    {r.originHeaders, "Origin"},
+                                    {r.webSocketKeyHeaders, "Sec-WebSocket-Key"}})
+    if (count > 1)
+      return refuse(400, std::string("the ") + name + " header is repeated (" +
+                             std::to_string(count) + " times); send it once");
   if (!hostAllowed(r.host))
     return refuse(403, "the Host header must name this server (" + hosts_.front() + ")");
   if (!originAllowed(r.origin)) return refuse(403, "requests from another origin are refused");
@@ -70,6 +77,42 @@ Verdict Guard::check(const Request& r) const {
       return v;
     }
   return refuse(404, "no such file");
+}
+
+ConnectionSlots::Admission ConnectionSlots::admit(int id, Clock::time_point now) {
+  Admission a;
+  if (slots_.size() >= capacity_) {
+    auto oldest = slots_.end();
+    for (auto it = slots_.begin(); it != slots_.end(); ++it)
+      if (it->state == State::Idle && (oldest == slots_.end() || it->since < oldest->since))
+        oldest = it;
+    if (oldest == slots_.end()) return a;
+    a.closeFirst = oldest->id;
+    slots_.erase(oldest);
+  }
+  slots_.push_back({id, State::Idle, now});
+  a.admitted = true;
+  return a;
+}
+
+void ConnectionSlots::set(int id, State state, Clock::time_point now) {
+  for (Slot& slot : slots_)
+    if (slot.id == id) slot = {id, state, now};
+}
+
+void ConnectionSlots::release(int id) {
+  std::erase_if(slots_, [&](const Slot& slot) { return slot.id == id; });
+}
+
+std::vector<int> ConnectionSlots::expired(Clock::time_point now) {
+  std::vector<int> out;
+  std::erase_if(slots_, [&](const Slot& slot) {
+    const bool late = (slot.state == State::Idle && now - slot.since >= kIdleDeadline) ||
+                      (slot.state == State::Busy && now - slot.since >= kBusyDeadline);
+    if (late) out.push_back(slot.id);
+    return late;
+  });
+  return out;
 }
 
 std::string randomToken() {

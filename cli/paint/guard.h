@@ -2,9 +2,12 @@
 // Which requests locshade-paint's server answers, decided from the request
 // line and headers alone (no sockets here, so every rule is unit-tested):
 // the token as the first path segment, Host and Origin naming the server
-// itself (DNS rebinding), a fixed table of static files, GET only, no body.
+// itself (DNS rebinding), each once, a fixed table of static files, GET only,
+// no body; and how many connections are served at once (ConnectionSlots).
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -28,6 +31,10 @@ struct Request {
   std::string_view origin;  // the Origin header ("" when absent)
   bool upgrade = false;     // a WebSocket upgrade request
   std::uint64_t bodyBytes = 0;
+  // How many times the request carries each header the checks read: a
+  // second Host or Origin would be one the check did not read, so a
+  // repeated one is refused (as is a repeated Sec-WebSocket-Key).
+  std::size_t hostHeaders = 1, originHeaders = 0, webSocketKeyHeaders = 0;
 };
 
 struct Verdict {
@@ -52,6 +59,48 @@ class Guard {
 
   std::string token_;
   std::vector<std::string> hosts_;  // "name:port"
+};
+
+// The server's connections, at most `capacity` at once. A connection is
+// idle while it waits for the first byte of its next request, busy while it
+// reads or answers one, or a WebSocket (a page may sit idle for as long as
+// its artist thinks). Idle connections are closed sooner than busy ones
+// (kIdleDeadline, kBusyDeadline), and a new client that finds every slot
+// taken gets the slot of the longest-idle connection, which is closed; only
+// when none is idle (every slot busy or a WebSocket) is it refused, with an
+// HTTP 503 and Retry-After. So idle connections (32 of them once locked a
+// client out for 11 s) never keep a real client waiting.
+class ConnectionSlots {
+ public:
+  using Clock = std::chrono::steady_clock;
+  enum class State { Idle, Busy, WebSocket };
+  static constexpr auto kIdleDeadline = std::chrono::seconds(3);
+  static constexpr auto kBusyDeadline = std::chrono::seconds(10);
+
+  explicit ConnectionSlots(std::size_t capacity) : capacity_(capacity) {}
+  struct Admission {
+    bool admitted = false;          // false: answer 503 and close
+    std::optional<int> closeFirst;  // admitted in the slot of this connection: close it
+  };
+  // A new connection `id` (admitted idle), at `now`.
+  Admission admit(int id, Clock::time_point now);
+  // Its state from `now` (a connection closed by admit or expired is gone:
+  // nothing happens).
+  void set(int id, State state, Clock::time_point now);
+  void release(int id);
+  // The connections past their deadline at `now`, removed from the table
+  // (the caller closes them).
+  std::vector<int> expired(Clock::time_point now);
+  std::size_t size() const { return slots_.size(); }
+
+ private:
+  struct Slot {
+    int id;
+    State state;
+    Clock::time_point since;
+  };
+  std::size_t capacity_;
+  std::vector<Slot> slots_;
 };
 
 // 32 hex digits from the operating system's random source (std::random_device,

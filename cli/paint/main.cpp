@@ -12,8 +12,10 @@
 #include "paint/guard.h"
 #include "paint/protocol.h"
 #include "paint/server.h"
+#include "replay/export_target.h"
 #include "replay/replay.h"
 #include "scene/load.h"
+#include "session/memory.h"
 
 namespace fs = std::filesystem;
 using namespace locshade;
@@ -42,8 +44,10 @@ Exit codes: 0 stopped cleanly, 2 invalid input or usage, 1 other failure.)";
 // The command line, as given.
 struct Arguments {
   std::string scenePath, logPath, exportPath, size = "960x540", host = "127.0.0.1",
-                                              validation = "off", device, up = "auto";
+                                              validation = "off", device, up = "auto",
+                                              maxMemory = "4GiB";
   int port = 0, frames = 0;
+  bool overwrite = false;
 };
 
 void addOptions(CLI::App& app, Arguments& a) {
@@ -54,6 +58,9 @@ void addOptions(CLI::App& app, Arguments& a) {
   app.add_option("--export", a.exportPath,
                  "where Export writes the edited scene (.glb, or .gltf + .bin), as "
                  "locshade-replay --export writes it");
+  app.add_flag("--overwrite", a.overwrite,
+               "let Export replace an existing --export file that is not a locshade export "
+               "(never the scene or the log)");
   app.add_option("--port", a.port, "the port to listen on; 0 (the default): any free port")
       ->check(CLI::Range(0, 65535));
   app.add_option("--host", a.host,
@@ -69,6 +76,10 @@ void addOptions(CLI::App& app, Arguments& a) {
   app.add_option("--up", a.up,
                  "the default camera's up axis when neither the log nor the scene has a camera: "
                  "auto (from the scene's bounds), y or z")
+      ->capture_default_str();
+  app.add_option("--max-memory", a.maxMemory,
+                 "the memory the painter may need, estimated from the sizes the scene declares "
+                 "before it is decoded (as locshade-replay --max-memory)")
       ->capture_default_str();
   app.add_option("--device", a.device, "a substring of the Vulkan device name to use");
   app.add_option("--validation", a.validation,
@@ -109,6 +120,10 @@ paint::PainterSettings painterSettingsOf(const Arguments& a) {
   }
   if (!a.logPath.empty()) settings.logPath = a.logPath;
   if (!a.exportPath.empty()) settings.exportPath = a.exportPath;
+  settings.overwrite = a.overwrite;
+  if (settings.exportPath)
+    replay::checkExportTarget("--export", *settings.exportPath, paint::exportInputs(settings),
+                              settings.overwrite);
   settings.onValidationMessage = [](const std::string& m) {
     cli::printWarning("validation: " + m);
   };
@@ -120,7 +135,10 @@ int serve(const Arguments& a) {
   const gpu::ContextOptions contextOptions = contextOptionsOf(a);
   edit::StrokeLog log;
   if (settings.logPath && fs::exists(*settings.logPath)) log = edit::loadStrokeLog(a.logPath);
-  const scene::Scene scene = scene::load(a.scenePath);
+  // Frames at --size, the before-after view twice as wide.
+  const scene::Scene scene = session::loadScene(
+      a.scenePath, cli::parseMemorySize("--max-memory", a.maxMemory),
+      {settings.session.render.width, settings.session.render.height, false, true});
   gpu::Context context(contextOptions);
   paint::Painter painter(context, scene, log, std::move(settings));
 

@@ -5,11 +5,14 @@
 
 #include "clock.h"
 #include "edit/brush_fields.h"
+#include "edit/json_reader.h"
 #include "error.h"
 #include "io/atomic_file.h"
 #include "paint/fields.h"
+#include "replay/export_target.h"
 #include "replay/report.h"
 #include "shaders/layout.h"
+#include "text.h"
 
 namespace locshade::paint {
 
@@ -33,8 +36,6 @@ namespace {
 // Deeper JSON than this is refused while parsing (no message needs more than
 // 4 levels; the cap keeps recursion in nlohmann's dump and destructor bounded).
 constexpr int kMaxDepth = 32;
-
-struct TooDeep {};
 
 std::string text(const ordered_json& j) {
   return j.dump(-1, ' ', false, json::error_handler_t::replace);
@@ -65,6 +66,12 @@ class Painter::Replies {
   const Request& request_;
 };
 
+std::vector<replay::ExportInput> exportInputs(const PainterSettings& settings) {
+  std::vector<replay::ExportInput> inputs{{"the scene", settings.scenePath}};
+  if (settings.logPath) inputs.push_back({"the stroke log (--log)", *settings.logPath});
+  return inputs;
+}
+
 std::string errorReply(std::string_view request, std::string_view message) {
   ordered_json j = {{"type", "error"},
                     {"request", request.empty() ? ordered_json(nullptr) : ordered_json(request)},
@@ -90,9 +97,29 @@ const std::vector<Painter::Handler>& Painter::handlers() {
   return table;
 }
 
+namespace {
+
+// Temporaries a killed Save or Export left beside the log and the export
+// (io/atomic_file.h: only those of these files' names, of no live process).
+void removeStaleSaves(const PainterSettings& settings) {
+  for (const auto& path : {settings.logPath, settings.exportPath}) {
+    if (!path) continue;
+    const std::filesystem::path file = std::filesystem::absolute(*path);
+    const std::string name = file.filename().string();
+    const std::string bin =
+        std::filesystem::path(file).replace_extension(".bin").filename().string();
+    const bool gltf = replay::isGltfJsonPath(file);
+    io::removeStaleTemporaries(file.parent_path(),
+                               [&](std::string_view n) { return n == name || (gltf && n == bin); });
+  }
+}
+
+}  // namespace
+
 Painter::Painter(gpu::Context& context, const scene::Scene& scene, const edit::StrokeLog& log,
                  PainterSettings settings)
     : context_(context), scene_(scene), settings_(std::move(settings)) {
+  removeStaleSaves(settings_);
   session_ = std::make_unique<session::Session>(context_, scene_, log, settings_.session);
   session_->applyLog(log, settings_.logPath ? settings_.logPath->string() : "the log");
   // A log read from disk is what is applied now.
@@ -116,18 +143,10 @@ std::vector<Outgoing> Painter::handle(std::string_view message) {
   Request request;
   std::vector<Outgoing> out;
   try {
-    try {
-      request.body = json::parse(message, [](int depth, json::parse_event_t, json&) {
-        if (depth > kMaxDepth) throw TooDeep{};
-        return true;
-      });
-    } catch (const TooDeep&) {
-      throw Error("message: JSON nested deeper than " + std::to_string(kMaxDepth) + " levels");
-    } catch (const json::parse_error& e) {
-      std::string what = e.what();
-      if (const auto end = what.find("] "); end != std::string::npos) what.erase(0, end + 2);
-      throw Error("message: invalid JSON: " + what);
-    }
+    // The stroke log's reader (edit/json_reader.h): a key given twice, in
+    // the stroke or anywhere else, is refused as a log refuses it.
+    request.body =
+        edit::readStrictJson(message, edit::JsonShape::Message, "message: ", "", kMaxDepth);
     if (!request.body.is_object())
       throw Error("message: must be a JSON object with a \"type\", got " + describe(request.body));
     if (const json* id = member(request.body, "id")) {
@@ -146,7 +165,7 @@ std::vector<Outgoing> Painter::handle(std::string_view message) {
     ordered_json j = {
         {"type", "error"},
         {"request", request.type.empty() ? ordered_json(nullptr) : ordered_json(request.type)},
-        {"message", e.what()}};
+        {"message", escapeControls(e.what())}};
     if (!request.id.is_null()) j["id"] = request.id;
     out.assign(1, Outgoing{false, text(j)});
   }
@@ -156,8 +175,12 @@ std::vector<Outgoing> Painter::handle(std::string_view message) {
 
 std::vector<Outgoing> Painter::dispatch(Request& r) {
   // Every field is read before anything changes: a bad "render" refuses the
-  // whole request.
+  // whole request. Its frame is checked against the timeline the request's
+  // change makes (a stroke may add the last keyframe): here for requests that
+  // cannot lengthen it, in applyStroke for those that carry a stroke.
   r.render = readRender(r);
+  if (r.render && r.type != "apply" && r.type != "paint")
+    checkRenderFrame(r, session_->timelineFrames());
   const auto& table = handlers();
   const auto entry =
       std::find_if(table.begin(), table.end(), [&](const Handler& h) { return h.type == r.type; });
@@ -192,10 +215,17 @@ std::optional<Painter::RenderSpec> Painter::readRender(const Request& r) const {
         refuse(path + "." + key, "unknown field (render takes frame, view, camera)");
   }
   RenderSpec out;
-  out.frame = frameIn(required(*spec, path, "frame"), path + ".frame");
+  out.frame = intIn(required(*spec, path, "frame"), path + ".frame", 0, edit::kMaxFrame);
   out.view = readView(member(*spec, "view"), path + ".view");
   out.camera = readCamera(member(*spec, "camera"), path + ".camera");
   return out;
+}
+
+void Painter::checkRenderFrame(const Request& r, int timeline) const {
+  const std::string path = r.type == "render" ? "render.frame" : r.type + ".render.frame";
+  if (r.render->frame >= timeline)
+    refuse(path, "must be in 0 .. " + std::to_string(timeline - 1) + ", got " +
+                     std::to_string(r.render->frame));
 }
 
 // ---- the handlers ----
@@ -217,7 +247,9 @@ void Painter::onPick(const Request& r, Replies& replies) {
   std::optional<double> radius;
   if (const json* v = member(b, "radius")) {
     radius = finiteNumber(*v, t + ".radius");
-    if (*radius <= 0.0) refuse(t + ".radius", "must be > 0, got " + describe(*v));
+    if (!(*radius > 0.0 && *radius <= edit::kMaxCoordinate))
+      refuse(t + ".radius",
+             "must be in (0, " + formatNumber(edit::kMaxCoordinate) + "], got " + describe(*v));
   }
   const render::CameraState* cam = camera ? &*camera : nullptr;
   const auto hit = session_->pick(frame, uv, cam);
@@ -273,6 +305,7 @@ void Painter::onApply(const Request& r, Replies& replies) {
 // The same rules as a log's stroke, then the session's own checks.
 void Painter::applyStroke(const std::string& strokeText, const Request& r, Replies& replies) {
   const edit::Stroke stroke = edit::parseStroke(strokeText, session_->strokeCount(), "");
+  if (r.render) checkRenderFrame(r, session_->timelineFramesWith(stroke));
   const session::StrokeRecord record = session_->apply(stroke);
   edit::StrokeLog one = session_->header();
   one.strokes.assign(1, stroke);
@@ -349,6 +382,9 @@ void Painter::onExport(const Request&, Replies& replies) {
     throw Error(
         "export: locshade-paint was started without --export PATH, so there is "
         "nowhere to export");
+  // Checked again: the file may have appeared since the server started.
+  replay::checkExportTarget("export", *settings_.exportPath, exportInputs(settings_),
+                            settings_.overwrite);
   replay::writeEditedScene(*settings_.exportPath, scene_, session_->shot(), session_->offsets());
   replies.text({{"type", "exported"},
                 {"path", settings_.exportPath->string()},

@@ -19,6 +19,7 @@
 
 #include "edit/stroke_log.h"
 #include "gpu/context.h"
+#include "replay/export_target.h"
 #include "scene/scene.h"
 #include "session/session.h"
 
@@ -34,6 +35,9 @@ struct PainterSettings {
   std::filesystem::path scenePath;                  // for messages and the state's "scene"
   std::optional<std::filesystem::path> logPath;     // save writes here (--log)
   std::optional<std::filesystem::path> exportPath;  // export writes here (--export)
+  // Export may replace a file that is not an earlier export (--overwrite;
+  // never the scene or the log: replay/export_target.h).
+  bool overwrite = false;
   // The session's settings; `timeline` is the page's (--frames).
   session::SessionSettings session;
   // Called with each validation-layer message a request produced (--validation).
@@ -50,6 +54,8 @@ class Painter {
   // Opens a session on `scene` (which outlives the painter) with `log`'s
   // settings and applies its strokes one by one; throws locshade::Error
   // naming the log (settings.logPath) and the stroke that does not apply.
+  // First removes the temporaries killed saves of the log and the export
+  // left beside them (of those names only, of no live process).
   Painter(gpu::Context& context, const scene::Scene& scene, const edit::StrokeLog& log,
           PainterSettings settings);
   ~Painter();
@@ -97,7 +103,9 @@ class Painter {
   nlohmann::ordered_json stateJson() const;
   std::optional<RenderSpec> readRender(const Request& request) const;
   void renderInto(const RenderSpec& spec, Replies& replies);
-  int frameIn(const nlohmann::json& value, const std::string& path) const;
+  int frameIn(const nlohmann::ordered_json& value, const std::string& path) const;
+  // Refuses a request whose "render" frame is past `timeline` frames.
+  void checkRenderFrame(const Request& request, int timeline) const;
   void countValidationMessages();
 
   gpu::Context& context_;
@@ -107,6 +115,9 @@ class Painter {
   std::string savedLog_;  // the log text last saved or loaded ("" : not on disk)
   std::size_t validationMessages_ = 0;
 };
+
+// The files an export must never overwrite: the scene, and the log.
+std::vector<replay::ExportInput> exportInputs(const PainterSettings& settings);
 
 // An "error" reply (for a message refused before it was read: binary, too large).
 std::string errorReply(std::string_view request, std::string_view message);

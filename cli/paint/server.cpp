@@ -6,7 +6,6 @@
 
 #include <sys/socket.h>
 
-#include <atomic>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
@@ -15,10 +14,13 @@
 #include <condition_variable>
 #include <map>
 #include <mutex>
+#include <optional>
+#include <string_view>
 #include <thread>
 
 #include "error.h"
 #include "paint/guard.h"
+#include "text.h"
 
 namespace locshade::paint {
 
@@ -34,20 +36,22 @@ namespace {
 // A request's header block may be this large (431 past it): browsers send
 // well under 2 KiB to a local page.
 constexpr std::uint32_t kMaxHeaderBytes = 8 * 1024;
-// An HTTP connection that sends nothing for this long is closed (so slow or
-// stalled clients cannot hold the connection threads); a WebSocket has no
-// such limit (a page may sit idle while its artist thinks).
-constexpr auto kHttpIdle = std::chrono::seconds(10);
-// Connections served at once; more are closed at accept (a page needs 2-4).
-constexpr int kMaxConnections = 32;
+// Connections served at once (a page needs 2-4); what happens past it, and
+// how long an HTTP connection may sit idle or half-sent, is
+// paint::ConnectionSlots' (guard.h).
+constexpr std::size_t kMaxConnections = 32;
 
-// Closes HTTP connections idle past their deadline: blocking Asio reads
-// ignore SO_RCVTIMEO, so a watchdog shuts the socket down instead, which
-// makes the blocked read return an error.
-class Watchdog {
+// The connection table, and a thread that closes connections past their
+// deadline: blocking Asio reads ignore SO_RCVTIMEO, so the socket is shut
+// down instead, which makes the blocked read return an error. A socket is
+// shut down only while its connection is in the table, under the table's
+// lock, and a connection leaves the table before its socket closes: a file
+// descriptor is never shut down after it was reused.
+class Connections {
  public:
-  Watchdog() : thread_([this] { loop(); }) {}
-  ~Watchdog() {
+  using State = ConnectionSlots::State;
+  Connections() : thread_([this] { loop(); }) {}
+  ~Connections() {
     {
       std::lock_guard lock(mutex_);
       stop_ = true;
@@ -55,36 +59,55 @@ class Watchdog {
     wake_.notify_all();
     thread_.join();
   }
-  void arm(int fd) {
+  // A new connection on `fd`: its id, or nullopt when it is to be refused.
+  std::optional<int> admit(int fd) {
     std::lock_guard lock(mutex_);
-    deadlines_[fd] = Clock::now() + kHttpIdle;
+    const int id = next_++;
+    const ConnectionSlots::Admission a = slots_.admit(id, Clock::now());
+    if (!a.admitted) return std::nullopt;
+    if (a.closeFirst) closeLocked(*a.closeFirst);
+    fds_[id] = fd;
+    return id;
   }
-  void disarm(int fd) {
+  void set(int id, State state) {
     std::lock_guard lock(mutex_);
-    deadlines_.erase(fd);
+    slots_.set(id, state, Clock::now());
+  }
+  void release(int id) {
+    std::lock_guard lock(mutex_);
+    slots_.release(id);
+    fds_.erase(id);
   }
 
  private:
+  void closeLocked(int id) {
+    const auto it = fds_.find(id);
+    if (it == fds_.end()) return;
+    ::shutdown(it->second, SHUT_RDWR);
+    fds_.erase(it);
+  }
   void loop() {
     std::unique_lock lock(mutex_);
     while (!stop_) {
-      wake_.wait_for(lock, std::chrono::milliseconds(500));
-      const auto now = Clock::now();
-      for (auto it = deadlines_.begin(); it != deadlines_.end();) {
-        if (it->second > now) {
-          ++it;
-          continue;
-        }
-        ::shutdown(it->first, SHUT_RDWR);
-        it = deadlines_.erase(it);
-      }
+      wake_.wait_for(lock, std::chrono::milliseconds(250));
+      for (const int id : slots_.expired(Clock::now())) closeLocked(id);
     }
   }
   std::mutex mutex_;
   std::condition_variable wake_;
-  std::map<int, Clock::time_point> deadlines_;
+  ConnectionSlots slots_{kMaxConnections};
+  std::map<int, int> fds_;  // connection id -> socket
+  int next_ = 0;
   bool stop_ = false;
   std::thread thread_;
+};
+
+// Takes a connection out of the table when its serving thread ends (before
+// the socket, declared earlier, closes).
+struct Leave {
+  Connections& connections;
+  int id;
+  ~Leave() { connections.release(id); }
 };
 
 }  // namespace
@@ -98,10 +121,9 @@ struct Server::Impl {
   Handler handler;
   Log log;
   std::mutex handlerMutex;
-  std::atomic<int> connections{0};
-  Watchdog watchdog;
+  Connections connections;
 
-  void serve(tcp::socket socket);
+  void serve(tcp::socket socket, int id);
   void serveWebSocket(tcp::socket socket, http::request<http::string_body> request);
   void say(const std::string& line) {
     if (log) log(line);
@@ -164,14 +186,20 @@ void Server::run() {
       std::this_thread::sleep_for(std::chrono::milliseconds(100));  // e.g. out of descriptors
       continue;
     }
-    if (impl_->connections.load() >= kMaxConnections) {
-      impl_->say("refused a connection: " + std::to_string(kMaxConnections) + " already open");
+    const std::optional<int> id = impl_->connections.admit(socket.native_handle());
+    if (!id) {
+      // Every slot busy or a WebSocket: said at once, not by a timeout.
+      impl_->say("refused a connection: " + std::to_string(kMaxConnections) +
+                 " busy connections already open");
+      constexpr std::string_view kBusy =
+          "HTTP/1.1 503 Service Unavailable\r\nServer: locshade-paint\r\nRetry-After: 1\r\n"
+          "Content-Type: text/plain; charset=utf-8\r\nContent-Length: 36\r\n"
+          "Connection: close\r\n\r\nevery connection is busy; try again\n";
+      net::write(socket, net::buffer(kBusy.data(), kBusy.size()), ec);
       continue;  // the socket closes here
     }
-    ++impl_->connections;
-    std::thread([impl = impl_.get(), s = std::move(socket)]() mutable {
-      impl->serve(std::move(s));
-      --impl->connections;
+    std::thread([impl = impl_.get(), s = std::move(socket), id = *id]() mutable {
+      impl->serve(std::move(s), id);
     }).detach();
   }
 }
@@ -191,8 +219,8 @@ http::response<http::string_body> plain(int status, const std::string& body, uns
 
 }  // namespace
 
-void Server::Impl::serve(tcp::socket socket) {
-  const int fd = socket.native_handle();
+void Server::Impl::serve(tcp::socket socket, int id) {
+  const Leave leave{connections, id};
   try {
     beast::flat_buffer buffer;
     for (;;) {
@@ -200,9 +228,13 @@ void Server::Impl::serve(tcp::socket socket) {
       parser.header_limit(kMaxHeaderBytes);
       parser.body_limit(0);  // the protocol's requests carry no body (guard.h)
       beast::error_code ec;
-      watchdog.arm(fd);
+      // Idle until the request's first byte (a keep-alive connection may
+      // already hold it), then busy until answered.
+      connections.set(id, ConnectionSlots::State::Idle);
+      if (buffer.size() == 0) socket.wait(tcp::socket::wait_read, ec);
+      if (ec) break;
+      connections.set(id, ConnectionSlots::State::Busy);
       http::read(socket, buffer, parser, ec);
-      watchdog.disarm(fd);
       const unsigned version = parser.is_header_done() ? parser.get().version() : 11;
       if (ec == http::error::end_of_stream) break;
       if (ec == http::error::header_limit) {
@@ -231,14 +263,18 @@ void Server::Impl::serve(tcp::socket socket) {
       r.origin = origin;
       r.upgrade = websocket::is_upgrade(request);
       r.bodyBytes = request.body().size();
+      r.hostHeaders = request.count(http::field::host);
+      r.originHeaders = request.count(http::field::origin);
+      r.webSocketKeyHeaders = request.count(http::field::sec_websocket_key);
       const Verdict verdict = guard->check(r);
       if (verdict.status != 200) {
-        say(method + " " + (target.size() > 80 ? target.substr(0, 80) + "..." : target) +
+        say(quote(method) + " " + quote(target, 80) +
             " refused: " + std::to_string(verdict.status) + " " + verdict.reason);
         http::write(socket, plain(verdict.status, verdict.reason, request.version()), ec);
         break;
       }
       if (verdict.webSocket) {
+        connections.set(id, ConnectionSlots::State::WebSocket);
         serveWebSocket(std::move(socket), std::move(request));
         return;
       }
@@ -262,7 +298,6 @@ void Server::Impl::serve(tcp::socket socket) {
     beast::error_code ignored;
     socket.shutdown(tcp::socket::shutdown_send, ignored);
   } catch (const std::exception& e) {
-    watchdog.disarm(fd);
     say(std::string("a connection failed: ") + e.what());
   }
 }

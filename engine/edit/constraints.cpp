@@ -113,11 +113,19 @@ struct CellHash {
   }
 };
 
+// Cell indices saturate at +-2^62: a tolerance tiny beside the coordinates
+// (the session refuses such radii, see kMinRadiusFraction) then merges
+// neighbours of the saturated cell wrongly but never converts out of range,
+// and cell + 1 in findGroup never overflows.
+std::int64_t cellIndex(double coordinate, double tolerance) {
+  constexpr double kLimit = 4611686018427387904.0;  // 2^62
+  const double q = std::floor(coordinate / tolerance);
+  return static_cast<std::int64_t>(std::clamp(q, -kLimit, kLimit));
+}
+
 Cell cellOf(const glm::dvec3& p, double tolerance) {
   assert(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z));
-  return {static_cast<std::int64_t>(std::floor(p.x / tolerance)),
-          static_cast<std::int64_t>(std::floor(p.y / tolerance)),
-          static_cast<std::int64_t>(std::floor(p.z / tolerance))};
+  return {cellIndex(p.x, tolerance), cellIndex(p.y, tolerance), cellIndex(p.z, tolerance)};
 }
 
 // The earliest group whose first point is within tolerance of p, or -1.

@@ -39,6 +39,13 @@ struct ConstraintPoint {
 
 // Points closer than this times the radius are one point (see mergeConstraints).
 inline constexpr double kConstraintMergeTolerance = 1e-6;
+// The smallest radius a stroke may have, as a fraction of the scene's size
+// (the larger of its frame-0 diagonal and its largest coordinate): about 8
+// float ulps of the coordinates, far below any vertex spacing (a 1M-vertex
+// mesh has vertices about 1e-3 of its diagonal apart), and large enough that
+// points merged within kConstraintMergeTolerance of the radius are points a
+// double tells apart (the session refuses smaller radii by name).
+inline constexpr double kMinRadiusFraction = 1e-6;
 
 // How far past the threshold refinement puts a vertex, in term units (L·N or
 // H·N, both in [−1, 1]). The RBF only interpolates the points it is given;

@@ -1,5 +1,6 @@
 #include "edit/stroke_log.h"
 
+#include "edit/json_reader.h"
 #include "edit/spelling.h"
 
 #include <algorithm>
@@ -15,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "error.h"
+#include "text.h"
 
 namespace locshade::edit {
 
@@ -38,18 +40,9 @@ struct FieldError {
 
 // ---- Message text ----
 
-std::string formatNumber(double value) {
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
-
+// A string from the log, terminal-safe and bounded (text.h).
 std::string quoteText(std::string_view text) {
-  constexpr std::size_t kMaxShown = 60;
-  const bool cut = text.size() > kMaxShown;
-  const std::string shown = Json(std::string(text.substr(0, kMaxShown)))
-                                .dump(-1, ' ', false, Json::error_handler_t::replace);
-  return cut ? shown.substr(0, shown.size() - 1) + "...\"" : shown;
+  return quote(text);
 }
 
 // The value as a message shows it after "got".
@@ -78,13 +71,7 @@ std::string describeValue(const Json& value) {
 
 // ".radius", or ["odd key"] for keys that are not plain identifiers.
 std::string keyPart(std::string_view key, bool first) {
-  const bool plain =
-      !key.empty() && key.size() <= 64 && std::all_of(key.begin(), key.end(), [](char c) {
-        return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-               c == '_';
-      });
-  if (plain) return first ? std::string(key) : "." + std::string(key);
-  return "[" + quoteText(key) + "]";
+  return jsonKeyPart(key, first);
 }
 
 // "a dark stroke", "an intensity stroke".
@@ -101,167 +88,6 @@ std::string child(const std::string& parent, std::string_view key) {
 std::string item(const std::string& parent, std::size_t index) {
   return parent + "[" + std::to_string(index) + "]";
 }
-
-// ---- JSON to DOM, with the checks nlohmann does not make ----
-
-bool hasNonzeroDigit(std::string_view literal) {
-  for (char c : literal) {
-    if (c == 'e' || c == 'E') break;
-    if (c >= '1' && c <= '9') return true;
-  }
-  return false;
-}
-
-// A SAX handler that builds an ordered_json document while tracking the path
-// of the value being read, so that every error names its field. It refuses
-// duplicate keys, too deep nesting, number under/overflow and oversized
-// inputs before they take memory.
-class DomBuilder {
- public:
-  using number_integer_t = Json::number_integer_t;
-  using number_unsigned_t = Json::number_unsigned_t;
-  using number_float_t = Json::number_float_t;
-  using string_t = Json::string_t;
-  using binary_t = Json::binary_t;
-
-  Json root;
-  // Reading one stroke (parseStroke) rather than a log: the root is the
-  // stroke object, so its "samples" array is the capped one.
-  bool singleStroke = false;
-
-  bool null() { return push(Json(nullptr)); }
-  bool boolean(bool value) { return push(Json(value)); }
-  bool number_integer(number_integer_t value) { return push(Json(value)); }
-  bool number_unsigned(number_unsigned_t value) { return push(Json(value)); }
-  bool number_float(number_float_t value, const string_t& literal) {
-    // nlohmann turns 1e-400 into 0 silently; we refuse it.
-    if (value == 0.0 && hasNonzeroDigit(literal))
-      fail(nextPath(), "number " + literal + " underflows double precision (it would read as 0)");
-    return push(Json(value));
-  }
-  bool string(string_t& value) { return push(Json(std::move(value))); }
-  bool binary(binary_t&) { fail(nextPath(), "binary values are not JSON"); }
-
-  bool start_object(std::size_t) { return open(Json::object()); }
-  bool key(string_t& name) {
-    Frame& frame = frames_.back();
-    if (frame.node->contains(name)) {
-      const std::string base = containerPath();
-      fail(base + keyPart(name, base.empty()), "duplicate key");
-    }
-    if (frame.node->size() >= kMaxObjectFields)
-      fail(containerPath(),
-           "more than " + std::to_string(kMaxObjectFields) + " fields in one object");
-    frame.key = std::move(name);
-    return true;
-  }
-  bool end_object() { return close(); }
-  bool start_array(std::size_t) { return open(Json::array()); }
-  bool end_array() { return close(); }
-
-  bool parse_error(std::size_t, const std::string& token, const Json::exception& error) {
-    if (error.id == 406)  // out_of_range: the number overflows a double
-      fail(nextPath(), "number " + (token.size() > 40 ? token.substr(0, 40) + "..." : token) +
-                           " is out of range of double precision");
-    std::string what = error.what();
-    if (const auto end = what.find("] "); end != std::string::npos) what.erase(0, end + 2);
-    const std::string where = nextPath();
-    fail("", "invalid JSON: " + what + (where.empty() ? "" : " (in " + where + ")"));
-  }
-
- private:
-  enum class Role { Other, Strokes, Samples };
-  struct Frame {
-    Json* node;
-    Role role = Role::Other;
-    std::string key;        // objects: the key of the member being read
-    std::size_t count = 0;  // arrays: elements started so far
-  };
-
-  // The path of the current container (frames_ all open).
-  std::string containerPath() const {
-    std::string path;
-    for (std::size_t i = 0; i + 1 < frames_.size(); ++i) path += part(frames_[i], path.empty());
-    return path;
-  }
-  static std::string part(const Frame& frame, bool first) {
-    if (frame.node->is_object()) return keyPart(frame.key, first);
-    return "[" + std::to_string(frame.count == 0 ? 0 : frame.count - 1) + "]";
-  }
-  // The path of the value about to be added.
-  std::string nextPath() const {
-    if (frames_.empty()) return "";
-    std::string path = containerPath();
-    const Frame& top = frames_.back();
-    if (top.node->is_object()) return path + keyPart(top.key, path.empty());
-    return path + "[" + std::to_string(top.count) + "]";
-  }
-
-  bool push(Json&& value) {
-    add(std::move(value));
-    return true;
-  }
-  bool close() {
-    frames_.pop_back();
-    return true;
-  }
-  bool open(Json&& container) {
-    if (frames_.size() >= static_cast<std::size_t>(kMaxNestingDepth))
-      fail("", "JSON nested deeper than " + std::to_string(kMaxNestingDepth) + " levels");
-    const Role role = roleOfNext(container.is_array());
-    Json* node = add(std::move(container));
-    frames_.push_back(Frame{node, role});
-    return true;
-  }
-
-  Role roleOfNext(bool isArray) const {
-    if (!isArray) return Role::Other;
-    if (singleStroke)
-      return frames_.size() == 1 && frames_[0].node->is_object() && frames_[0].key == "samples"
-                 ? Role::Samples
-                 : Role::Other;
-    if (frames_.size() == 1 && frames_[0].node->is_object() && frames_[0].key == "strokes")
-      return Role::Strokes;
-    if (frames_.size() == 3 && frames_[1].role == Role::Strokes && frames_[2].node->is_object() &&
-        frames_[2].key == "samples")
-      return Role::Samples;
-    return Role::Other;
-  }
-
-  Json* add(Json&& value) {
-    if (++values_ > kMaxJsonValues)
-      fail("", "more than " + std::to_string(kMaxJsonValues) + " JSON values");
-    if (frames_.empty()) {
-      root = std::move(value);
-      return &root;
-    }
-    Frame& top = frames_.back();
-    if (top.node->is_object()) {
-      auto& members = top.node->get_ref<Json::object_t&>();
-      return &members.emplace(top.key, std::move(value)).first->second;
-    }
-    checkCaps(top);
-    ++top.count;
-    top.node->push_back(std::move(value));
-    return &top.node->back();
-  }
-
-  void checkCaps(const Frame& array) {
-    if (array.role == Role::Strokes && array.count >= kMaxStrokes)
-      fail("strokes", "more than " + std::to_string(kMaxStrokes) + " strokes");
-    if (array.role != Role::Samples) return;
-    if (array.count >= kMaxSamplesPerStroke)
-      fail(containerPath(),
-           "more than " + std::to_string(kMaxSamplesPerStroke) + " samples (the cap per stroke)");
-    if (++samples_ > kMaxSamples)
-      fail(containerPath(), "more than " + std::to_string(kMaxSamples) +
-                                " samples in the log (the cap for all strokes)");
-  }
-
-  std::vector<Frame> frames_;
-  std::size_t values_ = 0;
-  std::size_t samples_ = 0;
-};
 
 // ---- Typed readers: each takes a value and its path ----
 
@@ -302,9 +128,15 @@ const Json& required(const Json& object, const std::string& path, std::string_vi
   return *value;
 }
 
+// Finite (the parser refused overflow) and within the 32-bit float range
+// every number ends up in on the GPU: 1e39 would become +inf there.
 double number(const Json& value, const std::string& path) {
   if (!value.is_number()) fail(path, "must be a number, got " + describeValue(value));
-  return value.get<double>();  // finite: the parser refused overflow
+  const double x = value.get<double>();
+  if (!(std::abs(x) <= double(kMaxFloat)))
+    fail(path, "must be within the 32-bit float range (|x| <= " + formatNumber(kMaxFloat) +
+                   "), got " + describeValue(value));
+  return x;
 }
 
 double positive(const Json& value, const std::string& path) {
@@ -374,8 +206,21 @@ glm::vec<N, double> vector(const Json& value, const std::string& path) {
   return result;
 }
 
+// A point or direction in space: each component within +-kMaxCoordinate.
+glm::dvec3 point(const Json& value, const std::string& path) {
+  const glm::dvec3 p = vector<3>(value, path);
+  for (int i = 0; i < 3; ++i) {
+    if (!(std::abs(p[i]) <= kMaxCoordinate))
+      fail(item(path, static_cast<std::size_t>(i)),
+           "must be within +-" + formatNumber(kMaxCoordinate) +
+               " (squared lengths must stay within the 32-bit float range), got " +
+               describeValue(value[static_cast<std::size_t>(i)]));
+  }
+  return p;
+}
+
 glm::dvec3 nonZero(const Json& value, const std::string& path) {
-  const glm::dvec3 v = vector<3>(value, path);
+  const glm::dvec3 v = point(value, path);
   if (v == glm::dvec3(0.0)) fail(path, "must be non-zero, got [0, 0, 0]");
   return v;
 }
@@ -395,9 +240,9 @@ E enumeration(const Json& value, const std::string& path, const Names& names) {
 
 // ---- Keys ----
 
-// Key frames: integers >= 0, strictly increasing along the track.
+// Key frames: integers 0 .. kMaxFrame, strictly increasing along the track.
 int keyFrame(const Json& key, const std::string& path, const int* previous) {
-  const int frame = intIn(required(key, path, "frame"), child(path, "frame"), 0, INT_MAX);
+  const int frame = intIn(required(key, path, "frame"), child(path, "frame"), 0, kMaxFrame);
   if (previous && frame <= *previous)
     fail(child(path, "frame"), "must be greater than the previous key's frame " +
                                    std::to_string(*previous) + ", got " + std::to_string(frame));
@@ -435,7 +280,7 @@ std::vector<LightKey> readLightKeys(const Json& light, const std::string& path,
     key.frame = keyFrame(keys[i], keyPath, result.empty() ? nullptr : &result.back().frame);
     const std::string valuePath = child(keyPath, valueName);
     const Json& value = required(keys[i], keyPath, valueName);
-    key.value = directional ? nonZero(value, valuePath) : vector<3>(value, valuePath);
+    key.value = directional ? nonZero(value, valuePath) : point(value, valuePath);
     if (directional && !result.empty() &&
         glm::length(unit(result.back().value) + unit(key.value)) < kOppositeTolerance)
       fail(valuePath,
@@ -463,7 +308,7 @@ LightSpec readLight(const Json& value, const std::string& path) {
   if (field(value, "keys")) light.keys = readLightKeys(value, path, light.type);
   if (const Json* v = field(value, valueName)) {
     const std::string valuePath = child(path, valueName);
-    light.value = directional ? nonZero(*v, valuePath) : vector<3>(*v, valuePath);
+    light.value = directional ? nonZero(*v, valuePath) : point(*v, valuePath);
   } else if (light.keys.empty()) {
     fail(child(path, valueName), "required field is missing");
   } else {
@@ -475,6 +320,12 @@ LightSpec readLight(const Json& value, const std::string& path) {
   }
   if (const Json* v = field(value, "intensity"))
     light.intensity = nonNegative(*v, child(path, "intensity"));
+  // The shader's light colour is the product, in 32-bit float.
+  for (int c = 0; c < 3; ++c)
+    if (!(light.color[c] * light.intensity <= double(kMaxFloat)))
+      fail(path, "color[" + std::to_string(c) +
+                     "] x intensity = " + formatNumber(light.color[c] * light.intensity) +
+                     " is past the 32-bit float range (" + formatNumber(kMaxFloat) + ")");
   return light;
 }
 
@@ -492,8 +343,9 @@ std::vector<LightSpec> readLights(const Json& value, const std::string& path) {
 
 double fieldOfView(const Json& value, const std::string& path) {
   const double deg = number(value, path);
-  if (!(deg > 0.0 && deg < 180.0))
-    fail(path, "must be in (0, 180) degrees, got " + describeValue(value));
+  if (!(deg >= kMinFieldOfViewDeg && deg < 180.0))
+    fail(path, "must be in [" + formatNumber(kMinFieldOfViewDeg) + ", 180) degrees, got " +
+                   describeValue(value));
   return deg;
 }
 
@@ -506,9 +358,8 @@ std::vector<CameraKey> readCameraKeys(const Json& camera, const std::string& pat
     rejectUnknown(keys[i], keyPath, {"frame", "eye", "target", "up", "yfov_deg"}, "a camera key");
     CameraKey key;
     key.frame = keyFrame(keys[i], keyPath, result.empty() ? nullptr : &result.back().frame);
-    if (const Json* v = field(keys[i], "eye")) key.eye = vector<3>(*v, child(keyPath, "eye"));
-    if (const Json* v = field(keys[i], "target"))
-      key.target = vector<3>(*v, child(keyPath, "target"));
+    if (const Json* v = field(keys[i], "eye")) key.eye = point(*v, child(keyPath, "eye"));
+    if (const Json* v = field(keys[i], "target")) key.target = point(*v, child(keyPath, "target"));
     if (const Json* v = field(keys[i], "up")) key.up = nonZero(*v, child(keyPath, "up"));
     if (const Json* v = field(keys[i], "yfov_deg"))
       key.yfovDeg = fieldOfView(*v, child(keyPath, "yfov_deg"));
@@ -523,7 +374,7 @@ std::vector<CameraKey> readCameraKeys(const Json& camera, const std::string& pat
 glm::dvec3 cameraPoint(const Json& value, const std::string& path,
                        const std::vector<CameraKey>& keys, std::string_view name,
                        std::optional<glm::dvec3> CameraKey::*member) {
-  if (const Json* v = field(value, name)) return vector<3>(*v, child(path, name));
+  if (const Json* v = field(value, name)) return point(*v, child(path, name));
   for (const CameraKey& key : keys)
     if (key.*member) return *(key.*member);
   fail(child(path, name), "required field is missing (no key sets it either)");
@@ -558,7 +409,7 @@ CameraSpec readCamera(const Json& value, const std::string& path) {
 // ---- Strokes ----
 
 Sample readSample(const Json& value, const std::string& path) {
-  if (value.is_array()) return WorldPoint{vector<3>(value, path)};
+  if (value.is_array()) return WorldPoint{point(value, path)};
   if (!value.is_object())
     fail(path,
          "must be [x, y, z], {\"vertex\": i}, {\"triangle\": t, \"barycentric\": [u, v, w]} "
@@ -772,7 +623,7 @@ Stroke readStroke(const Json& value, const std::string& path) {
   stroke.brush =
       enumeration<Brush>(required(value, path, "brush"), child(path, "brush"), kBrushSpellings);
   rejectInapplicable(value, path, stroke.brush);
-  stroke.frame = intIn(required(value, path, "frame"), child(path, "frame"), 0, INT_MAX);
+  stroke.frame = intIn(required(value, path, "frame"), child(path, "frame"), 0, kMaxFrame);
   if (const Json* v = field(value, "channel"))
     stroke.channel =
         enumeration<Channel>(*v, child(path, "channel"),
@@ -847,6 +698,9 @@ Shading readShading(const Json& value, const std::string& path) {
     shading.specularThreshold = number(*v, child(path, "specular_threshold"));
   if (const Json* v = field(value, "shininess"))
     shading.shininess = positive(*v, child(path, "shininess"));
+  if (!(shading.shininess <= kMaxShininess))
+    fail(child(path, "shininess"), "must be in (0, " + formatNumber(kMaxShininess) + "], got " +
+                                       formatNumber(shading.shininess));
   if (const Json* v = field(value, "tone"))
     shading.tone = enumeration<Tone>(*v, child(path, "tone"),
                                      {{"toon", Tone::Toon}, {"continuous", Tone::Continuous}});
@@ -965,7 +819,7 @@ std::string describe(KeyKind key) {
 
 std::string describe(const ExpressionRef& expression) {
   if (const int* index = std::get_if<int>(&expression)) return std::to_string(*index);
-  return "\"" + std::get<std::string>(expression) + "\"";
+  return quote(std::get<std::string>(expression));
 }
 
 double weightAt(const ExpressionTrack& track, double frame) {
@@ -1013,11 +867,9 @@ StrokeLog parseStrokeLog(std::string_view json, std::string_view sourceName) {
                 " bytes, got " + std::to_string(json.size()));
   try {
     rejectOtherFormats(json);
-    DomBuilder dom;
-    if (!Json::sax_parse(json.begin(), json.end(), &dom)) fail("", "invalid JSON");
-    return readLog(dom.root);
+    return readLog(readStrictJson(json, JsonShape::Log, prefix, "", kMaxNestingDepth));
   } catch (const FieldError& e) {
-    throw Error(prefix + (e.path.empty() ? "" : e.path + ": ") + e.message);
+    throw Error(escapeControls(prefix + (e.path.empty() ? "" : e.path + ": ") + e.message));
   } catch (const Json::exception& e) {
     // Not expected (every access is checked first), but keep the one error type.
     throw Error(prefix + "invalid stroke log: " + e.what());
@@ -1031,17 +883,11 @@ Stroke parseStroke(std::string_view json, std::size_t index, std::string_view so
     throw Error(prefix + path + ": a stroke may be at most " + std::to_string(kMaxStrokeLogBytes) +
                 " bytes, got " + std::to_string(json.size()));
   try {
-    DomBuilder dom;
-    dom.singleStroke = true;
-    try {
-      if (!Json::sax_parse(json.begin(), json.end(), &dom)) fail("", "invalid JSON");
-    } catch (const FieldError& e) {
-      // The builder's paths start at the stroke: put them under strokes[index].
-      fail(e.path.empty() ? path : path + (e.path[0] == '[' ? "" : ".") + e.path, e.message);
-    }
-    return readStroke(dom.root, path);
+    // The reader's paths start at the stroke: under strokes[index].
+    return readStroke(readStrictJson(json, JsonShape::Stroke, prefix, path, kMaxNestingDepth),
+                      path);
   } catch (const FieldError& e) {
-    throw Error(prefix + (e.path.empty() ? "" : e.path + ": ") + e.message);
+    throw Error(escapeControls(prefix + (e.path.empty() ? "" : e.path + ": ") + e.message));
   } catch (const Json::exception& e) {
     throw Error(prefix + "invalid stroke: " + e.what());
   }

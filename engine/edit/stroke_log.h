@@ -61,19 +61,44 @@ namespace locshade::edit {
 
 inline constexpr std::uintmax_t kMaxStrokeLogBytes = std::uintmax_t{256} << 20;  // 256 MiB
 inline constexpr int kMaxNestingDepth = 64;
-inline constexpr std::size_t kMaxStrokes = 1'000'000;
+// A log at the cap replays in minutes, not hours: a stroke takes about 2 to
+// 15 ms here, so 100,000 of them take 3 to 25 min (the replay announces a
+// long log and shows its progress: replay::kAnnounceStrokes). A painting
+// session makes hundreds.
+inline constexpr std::size_t kMaxStrokes = 100'000;
 inline constexpr std::size_t kMaxSamplesPerStroke = 100'000;
 inline constexpr std::size_t kMaxSamples = 1'000'000;  // over all strokes
 inline constexpr std::size_t kMaxObjectFields = 256;
 inline constexpr std::size_t kMaxJsonValues = std::size_t{1} << 25;
 inline constexpr double kBarycentricTolerance = 1e-6;
+// The largest frame a log may name (strokes, light, camera and expression
+// keys) and a shot may have: 10 million frames, about 4.8 days at 24 fps,
+// beyond any shot, and far enough below INT_MAX that frame + 1, frame counts
+// and frame * step never overflow. locshade-replay --frames has the same cap.
+inline constexpr int kMaxFrame = 10'000'000;
+// Every number of a log is within the 32-bit float range (the GPU's: 1e39
+// would be +inf there, and a magnitude of 1e39 exported +inf offsets), a
+// light's colour times its intensity too.
+inline constexpr float kMaxFloat = 3.40282347e+38f;
+// Every component of a point or direction (camera eye, target and up, light
+// directions and positions and their keys, world samples) is within
+// +-kMaxCoordinate: differences and squared lengths of such points stay
+// within the float range (1e18 scene units is 100 light years in metres).
+inline constexpr double kMaxCoordinate = 1e18;
+// The narrowest vertical field of view (yfov_deg): 3.6 arc seconds, narrower
+// than any lens; 1 / tan(yfov / 2) stays far inside the float range.
+inline constexpr double kMinFieldOfViewDeg = 1e-3;
+// The largest Blinn exponent: pow(H·N, s) stays finite even when H·N rounds
+// a float ulp above 1 ((1 + 1.2e-7)^1e6 = 1.13), far past any highlight
+// (32 is the default; 1e4 is a pinpoint).
+inline constexpr double kMaxShininess = 1e6;
 
 enum class Units { World, Diagonal };  // lengths in scene units, or fractions of the diagonal
 enum class Tone { Toon, Continuous };
 enum class Channel { Diffuse, Specular };  // L·N or Blinn's H·N
-// What a stroke's edit is keyed to (docs/stroke-log.md "Keys beyond time"): the clock (the paper's keyframes), the direction of the stroke's
-// light at its frame, or a morph target of the painted mesh (a delta added
-// with that target's weight).
+// What a stroke's edit is keyed to (docs/stroke-log.md "Keys beyond time"): the clock (the paper's
+// keyframes), the direction of the stroke's light at its frame, or a morph target of the painted
+// mesh (a delta added with that target's weight).
 enum class KeyKind { Time, Light, Expression };
 
 // The JSON spelling of each enumerator ("specular", ...), for messages;
@@ -86,7 +111,7 @@ std::string describe(KeyKind key);
 struct Shading {
   double threshold = 0.5;          // d0 of eq. 1 (finite)
   double specularThreshold = 0.9;  // applies to H·N + o (finite)
-  double shininess = 32.0;         // Blinn exponent, > 0
+  double shininess = 32.0;         // Blinn exponent, in (0, kMaxShininess]
   Tone tone = Tone::Toon;
   bool operator==(const Shading&) const = default;
 };
@@ -101,7 +126,7 @@ std::string describe(const ExpressionRef& expression);  // "\"Angry\"" or "2"
 // `expression` names (on every mesh that has one), overriding the animation's
 // and the mesh's weights, interpolated linearly between keys and held outside.
 struct WeightKey {
-  int frame = 0;        // >= 0, strictly increasing
+  int frame = 0;        // 0 .. kMaxFrame, strictly increasing
   double weight = 0.0;  // finite
   bool operator==(const WeightKey&) const = default;
 };
@@ -114,7 +139,7 @@ struct ExpressionTrack {
 double weightAt(const ExpressionTrack& track, double frame);
 
 struct LightKey {
-  int frame = 0;     // >= 0, strictly increasing within a light
+  int frame = 0;     // 0 .. kMaxFrame, strictly increasing within a light
   glm::dvec3 value;  // the light's direction or position (as LightSpec::value)
   bool operator==(const LightKey&) const = default;
 };
@@ -133,7 +158,7 @@ struct LightSpec {
 std::string describe(LightSpec::Type type);
 
 struct CameraKey {
-  int frame = 0;  // >= 0, strictly increasing within a camera
+  int frame = 0;  // 0 .. kMaxFrame, strictly increasing within a camera
   std::optional<glm::dvec3> eye, target, up;
   std::optional<double> yfovDeg;
   bool operator==(const CameraKey&) const = default;
@@ -143,7 +168,7 @@ struct CameraSpec {
   glm::dvec3 eye{0.0};
   glm::dvec3 target{0.0, 0.0, -1.0};
   glm::dvec3 up{0.0, 1.0, 0.0};  // non-zero
-  double yfovDeg = 35.0;         // vertical field of view in degrees, in (0, 180)
+  double yfovDeg = 35.0;         // vertical field of view in degrees, [kMinFieldOfViewDeg, 180)
   std::vector<CameraKey> keys;
   bool operator==(const CameraSpec&) const = default;
 };
@@ -181,7 +206,7 @@ struct ScreenSample {
 using Sample = std::variant<WorldPoint, VertexSample, TriangleSample, ScreenSample>;
 
 struct Stroke {
-  int frame = 0;  // >= 0
+  int frame = 0;  // 0 .. kMaxFrame
   Brush brush = Brush::Light;
   Channel channel = Channel::Diffuse;
   int light = 0;                      // >= 0 (range checked against the scene later)

@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cstdio>
+#include <cstring>
 #include <string>
 
 #include "error.h"
@@ -80,12 +81,21 @@ void writeAtomically(const std::filesystem::path& path,
 
 void writeFileAtomically(const std::filesystem::path& path, std::string_view bytes) {
   writeAtomically(path, [&](const std::filesystem::path& temp) {
+    // Each failure says why (strerror), not only which file.
     std::FILE* f = std::fopen(temp.c_str(), "wb");
-    if (!f) throw Error("cannot create " + temp.string(), Error::Kind::Runtime);
-    const std::size_t written = std::fwrite(bytes.data(), 1, bytes.size(), f);
-    const bool flushed = std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
-    if (std::fclose(f) != 0 || written != bytes.size() || !flushed)
-      throw Error("cannot write " + path.string() + " (disk full?)", Error::Kind::Runtime);
+    if (!f)
+      throw Error("cannot write " + path.string() + ": cannot create its temporary file " +
+                      temp.filename().string() + " there: " + std::strerror(errno),
+                  Error::Kind::Runtime);
+    const auto why = [] { return errno != 0 ? errno : EIO; };
+    int error = 0;
+    errno = 0;
+    if (std::fwrite(bytes.data(), 1, bytes.size(), f) != bytes.size()) error = why();
+    if (error == 0 && (std::fflush(f) != 0 || ::fsync(::fileno(f)) != 0)) error = why();
+    if (std::fclose(f) != 0 && error == 0) error = why();
+    if (error != 0)
+      throw Error("cannot write " + path.string() + ": " + std::strerror(error),
+                  Error::Kind::Runtime);
   });
 }
 

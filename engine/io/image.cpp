@@ -6,6 +6,7 @@
 #include <cctype>
 #include <csetjmp>
 #include <cstdio>
+#include <cstring>
 #include <mutex>
 #include <string>
 
@@ -108,6 +109,27 @@ WriteExr exrWriter() {
   return writer;
 }
 
+// Half-float RGBA (what a float frame holds): every channel checked finite
+// once before the file is written, in every build (a half holds at most
+// 65504; a brighter colour or a NaN from the GPU would be stored as such).
+void requireFiniteHalves(const std::filesystem::path& path, const ImageView& image) {
+  const std::size_t halves = std::size_t{image.width} * image.height * 4;
+  for (std::size_t i = 0; i < halves; ++i) {
+    std::uint16_t h = 0;
+    std::memcpy(&h, image.pixels.data() + 2 * i, sizeof h);
+    if ((h & 0x7C00u) != 0x7C00u) continue;  // exponent all ones: Inf or NaN
+    const std::size_t pixel = i / 4;
+    throw Error(path.string() + ": pixel (" + std::to_string(pixel % image.width) + ", " +
+                    std::to_string(pixel / image.width) + ") channel " + std::to_string(i % 4) +
+                    " is " +
+                    ((h & 0x03FFu) != 0 ? "nan"
+                     : (h & 0x8000u)    ? "-inf"
+                                        : "+inf") +
+                    " in half float, not finite (nothing written)",
+                Error::Kind::Runtime);
+  }
+}
+
 }  // namespace
 
 void writeImage(const std::filesystem::path& path, const ImageView& image) {
@@ -120,6 +142,7 @@ void writeImage(const std::filesystem::path& path, const ImageView& image) {
   if (!exr && image.isFloat)
     throw Error(path.string() + ": float frames can only be written as .exr",
                 Error::Kind::InvalidInput);
+  if (image.isFloat) requireFiniteHalves(path, image);
   const WriteExr writeExr = exr ? exrWriter() : nullptr;
   writeAtomically(path, [&](const std::filesystem::path& temp) {
     if (!exr) return writePng(path, temp, image);

@@ -12,6 +12,7 @@
 
 #include "error.h"
 #include "io/atomic_file.h"
+#include "io/finite_json.h"
 #include "io/sha256.h"
 #include "replay/export_mtoon.h"
 #include "replay/output_folder.h"
@@ -455,6 +456,7 @@ std::string mergedReport(const Merge& m) {
   report["clocks"]["totals (assembled)"] =
       "load_ms, strokes_ms, frames_ms, total_ms: sums over the chunks (the farm's time; "
       "chunks[].totals has each); assembled: the assemble step's own";
+  io::requireFiniteJson(report, "assemble: report.json");
   return report.dump(2) + "\n";
 }
 

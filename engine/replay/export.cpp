@@ -19,6 +19,7 @@
 
 #include "error.h"
 #include "io/atomic_file.h"
+#include "io/finite_json.h"
 #include "io/glb.h"
 #include "replay/export_metadata.h"
 #include "replay/export_mtoon.h"
@@ -294,6 +295,12 @@ void writeEditedScene(const fs::path& path, const scene::Scene& scene, const ses
   GltfSource src = detail::readGltfSource(scene.source);
   detail::requireSameMeshes(src, scene);
   const std::vector<InstanceOffsets> offsets = gatherOffsets(scene, store);
+  for (std::size_t i = 0; i < offsets.size(); ++i)
+    for (std::size_t k = 0; k < offsets[i].keys.size(); ++k)
+      io::requireFiniteFloats(offsets[i].keys[k], "--export " + path.string(),
+                              "instance " + std::to_string(i) + " key " + std::to_string(k) +
+                                  " offsets ([vertex][column])",
+                              store.columns().size());
   const bool hadBuffers = src.json.contains("buffers");
   BinBuilder bin;
   try {
@@ -314,6 +321,9 @@ void writeEditedScene(const fs::path& path, const scene::Scene& scene, const ses
     json metadata = exportMetadata(shot, store, defaultSceneIndex(src.json));
     if (mtoon) metadata["mtoon"] = mtoonJson(*mtoon);
     attachMetadata(src.json, std::move(metadata));
+    // Every number checked once before anything is written (NaN and Inf
+    // would be written as null).
+    io::requireFiniteJson(src.json, "--export " + path.string());
     createParent(path);
     if (glb) {
       io::writeFileAtomically(

@@ -3,12 +3,13 @@
 #include <charconv>
 #include <string>
 
+#include "edit/stroke_log.h"
 #include "error.h"
 
 namespace locshade::replay {
 namespace {
 
-constexpr int kMaxFrame = 10'000'000;  // beyond any shot; keeps A-B arithmetic safe
+using edit::kMaxFrame;  // beyond any shot; keeps A-B arithmetic safe
 
 int parseInt(std::string_view text, std::string_view whole) {
   int value = 0;

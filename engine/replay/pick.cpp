@@ -6,6 +6,7 @@
 #include "error.h"
 #include "scene/load.h"
 #include "scene/pose.h"
+#include "session/memory.h"
 
 namespace locshade::replay {
 namespace {
@@ -67,7 +68,8 @@ PickResult pick(const PickOptions& o) {
   const edit::StrokeLog log = o.strokes
                                   ? edit::loadStrokeLog(*o.strokes)
                                   : edit::parseStrokeLog(R"({"locshade":1,"strokes":[]})", "");
-  const scene::Scene scene = scene::load(o.scene);
+  const scene::Scene scene =
+      session::loadScene(o.scene, session::kDefaultMaxMemory, {o.width, o.height});
   gpu::ContextOptions contextOptions;
   contextOptions.validation = o.validation;
   contextOptions.deviceName = o.device;

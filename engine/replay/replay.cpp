@@ -14,10 +14,13 @@
 #include "io/atomic_file.h"
 #include "io/image_queue.h"
 #include "io/sha256.h"
+#include "replay/export_target.h"
 #include "replay/output_folder.h"
 #include "replay/report.h"
 #include "scene/load.h"
+#include "session/memory.h"
 #include "session/session.h"
+#include "text.h"
 
 namespace locshade::replay {
 namespace {
@@ -36,6 +39,8 @@ void checkOptions(const ReplayOptions& o) {
           "--export: expected a path ending in .glb (one binary file) or .gltf (JSON with "
           "a .bin beside it), got '" +
           o.exportPath->string() + "'");
+    checkExportTarget("--export", *o.exportPath,
+                      {{"the scene", o.scene}, {"the stroke log", o.strokes}}, o.overwrite);
   }
   if (o.mtoon && !o.exportPath)
     throw Error("--bake mtoon: needs --export PATH.glb (the bake writes the exported scene)");
@@ -95,10 +100,10 @@ void warnAboutFrames(const session::Shot& shot, const edit::StrokeLog& log,
                      const std::string& logName, const ReplayOptions& options,
                      ReplayResult& result) {
   const int last = shot.lastMovingFrame();
-  const std::string why =
-      shot.animation >= 0 ? "the animation has " + std::to_string(shot.frameCount) + " frames at " +
-                                std::to_string(static_cast<int>(shot.fps)) + " fps"
-                          : "the scene has no animation";
+  const std::string why = shot.animation >= 0
+                              ? "the animation has " + std::to_string(shot.frameCount) +
+                                    " frames at " + formatNumber(shot.fps) + " fps"
+                              : "the scene has no animation";
   const std::string lastText = "the shot's last frame " + std::to_string(last) + " (" + why + ")";
   for (std::size_t i = 0; i < log.strokes.size(); ++i) {
     const int frame = log.strokes[i].frame;
@@ -116,6 +121,21 @@ void warnAboutFrames(const session::Shot& shot, const edit::StrokeLog& log,
     warn(options, result,
          "--frames: " + std::to_string(options.frames.last) + " is past " + lastText +
              "; frames after it hold that frame's pose");
+}
+
+void checkDefaultFrames(const session::Shot& shot, const ReplayOptions& options) {
+  if (options.framesGiven || options.frames.kind != FrameSelection::Kind::All ||
+      shot.frameCount <= kMaxDefaultFrames)
+    return;
+  const std::string why = shot.animation >= 0 ? "animation " + std::to_string(shot.animation) +
+                                                    " at " + formatNumber(shot.fps) + " fps"
+                                              : "the log's keys";
+  throw Error("--frames: not given, and the shot has " + std::to_string(shot.frameCount) +
+              " frames (" + why + "), more than the " + std::to_string(kMaxDefaultFrames) +
+              " a run renders by default: give --frames all to render every one, or a range "
+              "such as --frames 0-" +
+              std::to_string(kMaxDefaultFrames - 1) +
+              " (a render farm splits a long shot into chunks: docs/farm.md)");
 }
 
 void prepareOutputFolder(const ReplayOptions& options, const std::vector<int>& frames,
@@ -222,7 +242,11 @@ ReplayResult runReplay(const ReplayOptions& options) {
 
   // Everything that can be refused is checked before anything is written.
   const edit::StrokeLog log = edit::loadStrokeLog(options.strokes);
-  const scene::Scene scene = scene::load(options.scene);
+  // The budget is checked from what the scene declares, before it is decoded.
+  const scene::Scene scene =
+      session::loadScene(options.scene, options.maxMemory,
+                         {options.width, options.height, options.format == ImageFormat::Exr,
+                          options.view == View::BeforeAfter});
   result.strokesSha256 = io::sha256File(options.strokes);
   result.sceneSha256 = io::sha256File(options.scene);
 
@@ -246,6 +270,7 @@ ReplayResult runReplay(const ReplayOptions& options) {
   result.frameCount = shot.frameCount;
   describeSources(shot, result);
   const std::string logName = options.strokes.string();
+  checkDefaultFrames(shot, options);
   session.checkLog(log, logName);
   warnAboutFrames(shot, log, logName, options, result);
   result.loadMs = msSince(start);
@@ -253,7 +278,12 @@ ReplayResult runReplay(const ReplayOptions& options) {
   // Strokes replay in full, in log order, whatever frames are rendered: a
   // chunk of a shot renders exactly what the whole shot would.
   const auto strokesStart = Clock::now();
-  result.strokes = session.applyLog(log, logName);
+  std::function<void(std::size_t)> applied;
+  if (options.strokeProgress && log.strokes.size() >= kAnnounceStrokes) {
+    options.strokeProgress(0, log.strokes.size());
+    applied = [&](std::size_t done) { options.strokeProgress(done, log.strokes.size()); };
+  }
+  result.strokes = session.applyLog(log, logName, applied);
   result.strokesMs = msSince(strokesStart);
   result.keyframes = session.keyframes();
 

@@ -17,6 +17,7 @@
 #include "render/renderer.h"
 #include "render/view.h"
 #include "replay/frames.h"
+#include "session/memory.h"
 #include "session/record.h"
 #include "session/settings.h"
 #include "session/views.h"
@@ -24,6 +25,18 @@
 namespace locshade::replay {
 
 enum class ImageFormat { Png, Exr };
+
+// Strokes from which a replay announces how many it is about to apply and
+// shows their progress (ReplayOptions::strokeProgress): about 2 to 15 s of
+// strokes, where a run would otherwise sit silent before its first frame.
+inline constexpr std::size_t kAnnounceStrokes = 1000;
+
+// The most frames a run renders without an explicit --frames: over an hour
+// of 24 fps animation, about 30 min of rendering at 720p here. A longer shot
+// (a 1 KB glTF may hold a 27-hour animation) is refused with a message
+// naming --frames: a render farm splits such a shot (docs/farm.md), and
+// --frames all renders it whole when that is meant.
+inline constexpr int kMaxDefaultFrames = 100'000;
 // The views of --view (session/views.h: one table for the replay and the painter).
 using session::View;
 
@@ -42,6 +55,9 @@ struct ReplayOptions {
   std::filesystem::path scene;    // .gltf or .glb
   std::filesystem::path outDir = "locshade-out";
   FrameSelection frames;  // default: every frame of the animation
+  // Whether --frames was given. Without it, a shot of more than
+  // kMaxDefaultFrames frames is refused rather than rendered whole.
+  bool framesGiven = false;
   std::uint32_t width = 1280;
   std::uint32_t height = 720;
   ImageFormat format = ImageFormat::Png;
@@ -59,8 +75,13 @@ struct ReplayOptions {
   // The default camera's up axis (no camera in the log or the scene):
   // nullopt detects it from the scene's bounds (render::detectUpAxis).
   std::optional<render::UpAxis> up;
-  bool strict = false;     // every warning is an error (Kind::InvalidInput)
-  bool overwrite = false;  // remove frames of another run from outDir (see runReplay)
+  // The memory the run may need, estimated before the scene is decoded
+  // (--max-memory, session/memory.h); a scene past it is refused.
+  std::uint64_t maxMemory = session::kDefaultMaxMemory;
+  bool strict = false;  // every warning is an error (Kind::InvalidInput)
+  // Remove frames of another run from outDir (see runReplay), and let the
+  // export replace a file that is not an earlier export (replay/export_target.h).
+  bool overwrite = false;
   // One chunk of a render-farm split (--chunk, docs/farm.md): the report is
   // named by the range (chunkReportFileName in replay/output_folder.h) and
   // records each frame's SHA-256; frames of other chunks in outDir are left
@@ -74,6 +95,9 @@ struct ReplayOptions {
   std::function<void(const gpu::DeviceInfo&)> onDevice;  // once the device is open
   std::function<void(const std::string&)> onWarning;     // each warning as it is found
   std::function<void(const Progress&)> progress;         // called after every frame
+  // A log of at least kAnnounceStrokes strokes: called with (0, total)
+  // before the first is applied and (done, total) after each.
+  std::function<void(std::size_t done, std::size_t total)> strokeProgress;
 };
 
 // Per stroke: what the paper's Table 1 reports, and more (session/record.h).

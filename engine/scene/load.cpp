@@ -4,18 +4,22 @@
 #include <array>
 #include <cstring>
 #include <exception>
+#include <optional>
 #include <span>
 #include <string_view>
+#include <vector>
 
 #include "error.h"
 #include "scene/load_accessor.h"
 #include "scene/load_animation.h"
 #include "scene/load_context.h"
+#include "scene/load_declared.h"
 #include "scene/load_files.h"
 #include "scene/load_image.h"
 #include "scene/load_json.h"
 #include "scene/load_mesh.h"
 #include "scene/load_nodes.h"
+#include "text.h"
 
 namespace locshade::scene {
 
@@ -51,7 +55,8 @@ std::string trimmed(std::string text) {
                               const detail::FileGate& gate) {
   std::string message = err.empty() ? "not a valid glTF file" : trimmed(err);
   for (const auto& refusal : gate.refusals) message += "; " + refusal;
-  throw Error(name + ": " + detail::abbreviated(message));  // tinygltf quotes a data: URI whole
+  // tinygltf quotes a data: URI whole, and a name with whatever it holds
+  throw Error(escapeControls(name + ": " + detail::abbreviated(message)));
 }
 
 // tinygltf parses the JSON and reads external files through `gate`; images
@@ -65,14 +70,19 @@ tinygltf::Model parseModel(std::span<const unsigned char> bytes, const std::stri
   loader.SetImageLoader(&detail::captureImageBytes, nullptr);
   tinygltf::Model model;
   std::string err, warn;
-  const auto size = static_cast<unsigned int>(bytes.size());  // <= kMaxFileBytes
   bool ok = false;
+  // Unknown chunks are ignored, as the spec says (tinygltf would refuse one).
+  const std::optional<std::vector<unsigned char>> known =
+      isGlb(bytes) ? detail::glbKnownChunks(bytes) : std::nullopt;
+  if (known) bytes = *known;
   try {
-    ok = isGlb(bytes)
-             ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), size, gate.baseDir)
-             : loader.LoadASCIIFromString(&model, &err, &warn,
-                                          reinterpret_cast<const char*>(bytes.data()), size,
-                                          gate.baseDir);
+    ok = isGlb(bytes) ? loader.LoadBinaryFromMemory(
+                            &model, &err, &warn, bytes.data(),
+                            static_cast<unsigned int>(bytes.size()),  // <= kMaxFileBytes
+                            gate.baseDir)
+                      : loader.LoadASCIIFromString(
+                            &model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
+                            static_cast<unsigned int>(bytes.size()), gate.baseDir);
   } catch (const std::exception& e) {
     parseFailed(name, std::string("parser failed: ") + e.what(), gate);
   }
@@ -89,26 +99,32 @@ void checkShape(std::span<const unsigned char> bytes, const std::string& name) {
   if (isGlb(bytes)) {
     if (auto problem = detail::glbLayoutProblem(bytes)) throw Error(name + ": " + *problem);
   }
-  if (auto problem = detail::jsonShapeProblem(isGlb(bytes) ? detail::glbJsonChunk(bytes) : bytes)) {
-    throw Error(name + ": " + *problem);
-  }
+  const auto json = isGlb(bytes) ? detail::glbJsonChunk(bytes) : bytes;
+  if (auto problem = detail::jsonShapeProblem(json)) throw Error(name + ": " + *problem);
+  if (const auto view = detail::zeroByteStride(json))
+    throw Error(name + ": bufferViews[" + std::to_string(*view) +
+                "].byteStride: 0 is not a stride (4 .. 252, a multiple of 4; omit it for "
+                "tightly packed elements)");
 }
 
 void checkRequiredExtensions(const LoadContext& ctx) {
   for (const auto& ext : ctx.model.extensionsRequired) {
     if (std::find(kSupportedRequired.begin(), kSupportedRequired.end(), ext) ==
         kSupportedRequired.end()) {
-      ctx.fail("extensionsRequired", "'" + ext + "' is not supported");
+      ctx.fail("extensionsRequired", quote(ext) + " is not supported");
     }
   }
 }
 
-Scene convert(const LoadContext& ctx, const fs::path& file) {
+Scene convert(const LoadContext& ctx, const fs::path& file, const LoadOptions& options) {
   checkRequiredExtensions(ctx);
   detail::checkAccessorTotal(ctx);
   for (std::size_t i = 0; i < ctx.model.bufferViews.size(); ++i) {
     detail::bufferViewBytes(ctx, static_cast<int>(i), "bufferViews");
   }
+  // What it declares, before anything is decoded: a budget refuses here.
+  const DeclaredScene declared = detail::declareScene(ctx, detail::checkImages(ctx));
+  if (options.beforeDecoding) options.beforeDecoding(declared);
   Scene scene;
   scene.source = file;
   const auto textures = detail::loadBaseColorTextures(ctx);
@@ -127,15 +143,15 @@ Scene convert(const LoadContext& ctx, const fs::path& file) {
 
 // The shared path of load and loadFromMemory: `gate` holds the folder.
 Scene loadBytes(std::span<const unsigned char> bytes, const std::string& name,
-                detail::FileGate& gate, const fs::path& source) {
+                detail::FileGate& gate, const fs::path& source, const LoadOptions& options) {
   const tinygltf::Model model = parseModel(bytes, name, gate);
   const LoadContext ctx{model, name, gate.refusals};
-  return convert(ctx, source);
+  return convert(ctx, source, options);
 }
 
 }  // namespace
 
-Scene load(const fs::path& file) {
+Scene load(const fs::path& file, const LoadOptions& options) {
   const std::string name = file.string();
   const auto bytes = readMainFile(file, name);
   checkShape(bytes, name);
@@ -145,11 +161,11 @@ Scene load(const fs::path& file) {
   } catch (const fs::filesystem_error& e) {
     throw Error(name + ": cannot resolve its folder: " + e.what(), Error::Kind::Runtime);
   }
-  return loadBytes(bytes, name, gate, file);
+  return loadBytes(bytes, name, gate, file, options);
 }
 
 Scene loadFromMemory(std::span<const unsigned char> bytes, const std::string& name,
-                     const fs::path& folder) {
+                     const fs::path& folder, const LoadOptions& options) {
   checkShape(bytes, name);
   detail::FileGate gate;
   try {
@@ -158,7 +174,7 @@ Scene loadFromMemory(std::span<const unsigned char> bytes, const std::string& na
     throw Error(name + ": cannot resolve the folder " + folder.string() + ": " + e.what(),
                 Error::Kind::Runtime);
   }
-  return loadBytes(bytes, name, gate, name);
+  return loadBytes(bytes, name, gate, name, options);
 }
 
 }  // namespace locshade::scene

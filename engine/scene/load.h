@@ -4,12 +4,49 @@
 // are read only from inside the asset's own folder.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "scene/scene.h"
 
 namespace locshade::scene {
+
+// What a file declares it holds, read from its JSON after its references and
+// byte ranges are checked and before any accessor or image is decoded: enough
+// to say what loading it and building from it will cost (session/memory.h)
+// and refuse it first. Accessors without a bufferView (zeros) count like any
+// other: their count is what is decoded.
+struct DeclaredPrimitive {
+  std::string where;           // "meshes[0].primitives[1]"
+  std::string position;        // "meshes[0].primitives[1].attributes.POSITION (accessors[3])"
+  std::uint64_t vertices = 0;  // POSITION's count
+  std::uint64_t indices = 0;   // the indices' count, or `vertices` when non-indexed
+  bool texcoords = false;      // TEXCOORD_0 (or the set a base colour texture reads)
+  bool skinned = false;        // JOINTS_0 / WEIGHTS_0
+  std::uint64_t morphPositions = 0, morphNormals = 0;  // targets with POSITION, NORMAL deltas
+  std::uint64_t instances = 0;  // nodes that draw its mesh (an upper bound of the instances)
+};
+struct DeclaredScene {
+  std::vector<DeclaredPrimitive> primitives;  // the triangle primitives of every mesh
+  std::uint64_t imageBytes = 0;               // base colour textures decoded to RGBA8
+  std::uint64_t otherValues = 0;              // decoded values of animations and skins
+  std::uint64_t nodes = 0;
+};
+
+// The bytes the loader holds at its peak for `declared`: the Scene's arrays
+// (per vertex: positions, normals, base colours, texture coordinates, skin
+// attributes, morph deltas; 4 per index), the decoded images and animations,
+// plus the largest transient (one accessor decoded as doubles, or normals
+// summed in double).
+std::uint64_t decodedBytes(const DeclaredScene& declared);
+
+struct LoadOptions {
+  // Called once with what the file declares, before anything is decoded; a
+  // budget throws from it to refuse the file (session::checkMemory).
+  std::function<void(const DeclaredScene&)> beforeDecoding;
+};
 
 // Loads `file`, a .gltf (buffers and images external or in data: URIs) or a
 // .glb (told apart by the "glTF" magic, not by the extension).
@@ -51,7 +88,7 @@ namespace locshade::scene {
 // Throws locshade::Error naming the file, the field and the value for any
 // malformed or refused input (Kind::Runtime when `file` itself cannot be
 // read). Never prints. Assumes a little-endian host, as glTF data is.
-Scene load(const std::filesystem::path& file);
+Scene load(const std::filesystem::path& file, const LoadOptions& options = {});
 
 // The same load from bytes in memory (load(file) is this on the file's bytes
 // and folder; .gltf and .glb told apart by the magic). `name` stands for the
@@ -60,7 +97,7 @@ Scene load(const std::filesystem::path& file);
 // external URI is refused (data: URIs and the GLB BIN chunk still load).
 // Throws as load; Kind::Runtime when `folder` cannot be resolved.
 Scene loadFromMemory(std::span<const unsigned char> bytes, const std::string& name,
-                     const std::filesystem::path& folder = {});
+                     const std::filesystem::path& folder = {}, const LoadOptions& options = {});
 
 // Caps that keep a hostile file from exhausting memory.
 inline constexpr std::uint64_t kMaxFileBytes = std::uint64_t{1} << 30;  // any file read: 1 GiB

@@ -139,7 +139,25 @@ struct View {
   std::uint64_t length = 0;
   std::uint64_t stride = 0;  // 0: tightly packed
   std::size_t index = 0;
+  std::uint64_t offset = 0;  // the view's byteOffset into its buffer
 };
+
+// The spec: an accessor's offset into its bufferView, and into the buffer
+// (plus the view's byteOffset), are multiples of its component size, and so
+// is a vertex stride (a misaligned FLOAT is read as garbage by GPUs).
+void checkAlignment(const LoadContext& ctx, const std::string& where, std::uint64_t offset,
+                    std::uint64_t stride, std::uint64_t componentSize, const View& view) {
+  if (componentSize <= 1) return;
+  if (offset % componentSize != 0 || (view.offset + offset) % componentSize != 0)
+    ctx.fail(where, "byteOffset " + std::to_string(offset) + " (bufferView " +
+                        std::to_string(view.index) + " at byte " + std::to_string(view.offset) +
+                        ") is not a multiple of the component size " +
+                        std::to_string(componentSize));
+  if (stride % componentSize != 0)
+    ctx.fail(where, "bufferView " + std::to_string(view.index) + " byteStride " +
+                        std::to_string(stride) + " is not a multiple of the component size " +
+                        std::to_string(componentSize));
+}
 
 View checkedView(const LoadContext& ctx, int index, const std::string& where) {
   const auto& model = ctx.model;
@@ -157,6 +175,7 @@ View checkedView(const LoadContext& ctx, int index, const std::string& where) {
   view.data = data.data() + bv.byteOffset;
   view.length = bv.byteLength;
   view.stride = bv.byteStride;
+  view.offset = bv.byteOffset;
   return view;
 }
 
@@ -204,6 +223,7 @@ DenseLayout checkDense(const LoadContext& ctx, const tinygltf::Accessor& a,
                         std::to_string(elementSize));
   }
   const std::uint64_t stride = view.stride != 0 ? view.stride : elementSize;
+  checkAlignment(ctx, where, a.byteOffset, stride, componentBytes(a.componentType), view);
   checkRange(ctx, where, a.byteOffset, stride, a.count, elementSize, view);
   return {view.data + a.byteOffset, stride};
 }
@@ -220,6 +240,7 @@ std::vector<std::size_t> readSparseIndices(const LoadContext& ctx, const tinyglt
   const View view = checkedView(ctx, s.bufferView, field);
   const std::uint64_t bytes = componentBytes(s.componentType);
   const auto offset = static_cast<std::uint64_t>(s.byteOffset);
+  checkAlignment(ctx, field, offset, bytes, bytes, view);
   checkRange(ctx, field, offset, bytes, sparseCount, bytes, view);
   std::vector<std::size_t> indices(sparseCount);
   for (std::size_t i = 0; i < sparseCount; ++i) {
@@ -249,6 +270,7 @@ void applySparse(const LoadContext& ctx, const tinygltf::Accessor& a, const std:
   const auto components = static_cast<std::size_t>(out.components);
   const std::uint64_t elementSize = componentBytes(a.componentType) * components;
   const auto offset = static_cast<std::uint64_t>(s.byteOffset);
+  checkAlignment(ctx, field, offset, elementSize, componentBytes(a.componentType), view);
   checkRange(ctx, field, offset, elementSize, sparseCount, elementSize, view);
   for (std::size_t i = 0; i < sparseCount; ++i) {
     readElements(view.data + offset + i * elementSize, elementSize, 1, out.components,
@@ -291,6 +313,21 @@ void checkAccessorTotal(const LoadContext& ctx) {
     }
     total += a.count * components;
   }
+}
+
+std::uint64_t checkAccessorSize(const LoadContext& ctx, int index, const std::string& where) {
+  const std::size_t i = ctx.ref(index, ctx.model.accessors.size(), where, "accessors");
+  const auto& a = ctx.model.accessors[i];
+  const std::string name = where + ": " + item("accessors", i);
+  const auto components = static_cast<std::uint64_t>(typeComponents(a.type));
+  if (components == 0) ctx.fail(name, "type " + typeName(a.type) + " is not an accessor type");
+  if (a.bufferView < -1) ctx.fail(name + ".bufferView", std::to_string(a.bufferView) + " < 0");
+  if (a.bufferView >= 0) checkDense(ctx, a, name, typeComponents(a.type));
+  if (a.count > kMaxAccessorValues / components) {
+    ctx.fail(name, "count " + std::to_string(a.count) + " exceeds the cap of " +
+                       std::to_string(kMaxAccessorValues) + " values");
+  }
+  return a.count * components;
 }
 
 AccessorValues readAccessor(const LoadContext& ctx, int index, const std::string& where, int type,

@@ -2,6 +2,7 @@
 // Internal to scene::load: decoding accessors (dense and sparse) with every
 // reference, byte range and float checked.
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
@@ -38,6 +39,11 @@ std::span<const unsigned char> bufferViewBytes(const LoadContext& ctx, int index
 // bufferView (zeros, then sparse values) hold at most kMaxTotalAccessorValues
 // values in all.
 void checkAccessorTotal(const LoadContext& ctx);
+
+// The byte-range and value-cap checks of readAccessor, without decoding
+// (for counting what a file declares before anything is decoded); returns
+// count * components.
+std::uint64_t checkAccessorSize(const LoadContext& ctx, int index, const std::string& where);
 
 // Decodes accessor `index`, referenced from field `where` (e.g.
 // "meshes[0].primitives[1].attributes.POSITION"). `type` is a TINYGLTF_TYPE_*

@@ -20,7 +20,7 @@ Sampler::Interpolation interpolation(const LoadContext& ctx, const std::string& 
   if (name == "LINEAR") return Sampler::Interpolation::Linear;
   if (name == "STEP") return Sampler::Interpolation::Step;
   if (name == "CUBICSPLINE") return Sampler::Interpolation::CubicSpline;
-  ctx.fail(where + ".interpolation", "'" + name + "' is not LINEAR, STEP or CUBICSPLINE");
+  ctx.fail(where + ".interpolation", quote(name) + " is not LINEAR, STEP or CUBICSPLINE");
 }
 
 std::vector<float> readTimes(const LoadContext& ctx, int accessor, const std::string& where) {
@@ -71,7 +71,7 @@ Channel::Path channelPath(const LoadContext& ctx, const std::string& path,
   if (path == "rotation") return Channel::Path::Rotation;
   if (path == "scale") return Channel::Path::Scale;
   if (path == "weights") return Channel::Path::Weights;
-  ctx.fail(where, "'" + path + "' is not translation, rotation, scale or weights");
+  ctx.fail(where, quote(path) + " is not translation, rotation, scale or weights");
 }
 
 // The output type and component count a channel's path needs.

@@ -10,7 +10,7 @@
 namespace locshade::scene::detail {
 
 void LoadContext::fail(const std::string& where, const std::string& what) const {
-  throw Error(file + ": " + abbreviated(where + ": " + what));
+  throw Error(escapeControls(file + ": " + abbreviated(where + ": " + what)));
 }
 
 std::size_t LoadContext::ref(int value, std::size_t count, const std::string& where,

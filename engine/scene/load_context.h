@@ -8,6 +8,8 @@
 
 #include <tiny_gltf.h>
 
+#include "text.h"  // quote(): names and URIs in messages
+
 namespace locshade::scene::detail {
 
 struct LoadContext {

@@ -4,7 +4,10 @@
 #include <array>
 #include <climits>
 #include <cmath>
+#include <cstdint>
+#include <optional>
 #include <span>
+#include <utility>
 
 #include <stb/stb_image.h>
 
@@ -32,26 +35,64 @@ std::span<const unsigned char> encodedBytes(const LoadContext& ctx, std::size_t 
   if (image.image.empty()) {
     std::string why;
     for (const auto& refusal : ctx.refusals) why += "; " + refusal;
-    ctx.fail(name + ".uri", "'" + image.uri + "' could not be read" + why);
+    ctx.fail(name + ".uri", quote(image.uri) + " could not be read" + why);
   }
   return image.image;
 }
 
-// Checks the header (and size) of image `index` without decoding pixels.
-void checkImageHeader(const LoadContext& ctx, std::size_t index) {
+std::uint32_t bigEndian(std::span<const unsigned char> b, std::size_t at, int bytes) {
+  std::uint32_t v = 0;
+  for (int i = 0; i < bytes; ++i) v = (v << 8) | b[at + static_cast<std::size_t>(i)];
+  return v;
+}
+
+// Width and height from a PNG's IHDR or a JPEG's start-of-frame marker, read
+// here because stb_image refuses the header of an image too large for it to
+// decode with "unknown image type" (a valid 30000x30000 PNG), which would
+// hide that the pixel cap is what refuses it.
+std::optional<std::pair<std::uint64_t, std::uint64_t>> headerSize(
+    std::span<const unsigned char> b) {
+  static constexpr unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (b.size() >= 24 && std::equal(kPng, kPng + 8, b.begin()) && b[12] == 'I' && b[13] == 'H' &&
+      b[14] == 'D' && b[15] == 'R')
+    return std::pair{bigEndian(b, 16, 4), bigEndian(b, 20, 4)};
+  if (b.size() < 4 || b[0] != 0xFF || b[1] != 0xD8) return std::nullopt;
+  for (std::size_t at = 2; at + 9 <= b.size();) {
+    if (b[at] != 0xFF) return std::nullopt;
+    const unsigned char marker = b[at + 1];
+    if (marker == 0xFF) {  // fill byte
+      ++at;
+      continue;
+    }
+    const bool frame =
+        marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC;
+    if (frame) return std::pair{bigEndian(b, at + 7, 2), bigEndian(b, at + 5, 2)};
+    at += 2 + bigEndian(b, at + 2, 2);
+  }
+  return std::nullopt;
+}
+
+// Checks the header (and size) of image `index` without decoding pixels;
+// returns its pixel count.
+std::uint64_t checkImageHeader(const LoadContext& ctx, std::size_t index) {
   const auto bytes = encodedBytes(ctx, index);
   const std::string name = item("images", index);
   if (bytes.size() > static_cast<std::size_t>(INT_MAX)) ctx.fail(name, "is over 2 GiB");
+  const auto capped = [&](std::uint64_t width, std::uint64_t height) {
+    if (width == 0 || height == 0 || width * height > kMaxImagePixels)
+      ctx.fail(name, std::to_string(width) + "x" + std::to_string(height) +
+                         " pixels exceed the cap of " + std::to_string(kMaxImagePixels));
+  };
   int width = 0, height = 0, channels = 0;
   if (!stbi_info_from_memory(bytes.data(), static_cast<int>(bytes.size()), &width, &height,
                              &channels)) {
-    ctx.fail(name, "cannot be decoded: " + stbReason());
+    const std::string reason = stbReason();
+    if (const auto size = headerSize(bytes)) capped(size->first, size->second);
+    ctx.fail(name, "cannot be decoded: " + reason);
   }
-  if (width <= 0 || height <= 0 ||
-      static_cast<std::uint64_t>(width) * static_cast<std::uint64_t>(height) > kMaxImagePixels) {
-    ctx.fail(name, std::to_string(width) + "x" + std::to_string(height) +
-                       " pixels exceed the cap of " + std::to_string(kMaxImagePixels));
-  }
+  capped(static_cast<std::uint64_t>(std::max(width, 0)),
+         static_cast<std::uint64_t>(std::max(height, 0)));
+  return static_cast<std::uint64_t>(width) * static_cast<std::uint64_t>(height);
 }
 
 std::shared_ptr<const DecodedImage> decodeImage(const LoadContext& ctx, std::size_t index) {
@@ -181,11 +222,29 @@ bool captureImageBytes(tinygltf::Image* image, int, std::string*, std::string*, 
   return true;
 }
 
-std::vector<BaseColorTexture> loadBaseColorTextures(const LoadContext& ctx) {
+std::uint64_t checkImages(const LoadContext& ctx) {
   const auto& model = ctx.model;
   for (std::size_t i = 0; i < model.textures.size(); ++i) checkTexture(ctx, i);
   for (std::size_t i = 0; i < model.materials.size(); ++i) checkMaterialTextures(ctx, i);
-  for (std::size_t i = 0; i < model.images.size(); ++i) checkImageHeader(ctx, i);
+  std::vector<std::uint64_t> pixels(model.images.size());
+  for (std::size_t i = 0; i < model.images.size(); ++i) pixels[i] = checkImageHeader(ctx, i);
+  // The images baseColorTexture will decode, each once.
+  std::vector<bool> used(model.images.size(), false);
+  for (const auto& m : model.materials) {
+    const int t = m.pbrMetallicRoughness.baseColorTexture.index;
+    if (t < 0) continue;
+    const int source = model.textures[static_cast<std::size_t>(t)].source;
+    if (source >= 0) used[static_cast<std::size_t>(source)] = true;
+  }
+  std::uint64_t bytes = 0;
+  for (std::size_t i = 0; i < pixels.size(); ++i)
+    if (used[i]) bytes += 4 * pixels[i];
+  return bytes;
+}
+
+std::vector<BaseColorTexture> loadBaseColorTextures(const LoadContext& ctx) {
+  const auto& model = ctx.model;
+  checkImages(ctx);
   std::vector<std::shared_ptr<const DecodedImage>> cache(model.images.size());
   std::vector<BaseColorTexture> out;
   out.reserve(model.materials.size());

@@ -1,6 +1,7 @@
 #pragma once
 // Internal to scene::load: images (decoded here with stb_image, never by
 // tinygltf), texture references and base colour texture sampling.
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -33,6 +34,10 @@ struct BaseColorTexture {
   int wrapT = TINYGLTF_TEXTURE_WRAP_REPEAT;
   int texCoord = 0;  // which TEXCOORD_n
 };
+
+// The checks of loadBaseColorTextures without decoding anything: returns
+// the bytes the base colour images will take decoded (RGBA8, each once).
+std::uint64_t checkImages(const LoadContext& ctx);
 
 // Checks every texture, sampler and image reference of materials and
 // textures, that every image's bytes are present (a failed external image is

@@ -3,6 +3,9 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "scene/load.h"
 
@@ -24,28 +27,43 @@ std::uint32_t read32(std::span<const unsigned char> bytes, std::size_t at) {
   return value;
 }
 
-// Chunk `index` (0 JSON, 1 BIN) at byte `at`: its header and data must lie
-// inside the file. Sets `next` to the byte after it.
-std::optional<std::string> glbChunkProblem(std::span<const unsigned char> glb, int index,
-                                           std::size_t at, std::size_t& next) {
+constexpr std::uint32_t kBinChunk = 0x004E4942;
+
+std::string hexType(std::uint32_t type) {
+  char hex[11];
+  std::snprintf(hex, sizeof hex, "0x%08x", type);
+  return hex;
+}
+
+// Chunk `index` at byte `at`: its header and data must lie inside the file;
+// chunk 0 is a non-empty JSON chunk, a BIN chunk is 4-byte aligned, and only
+// chunk 1 may be BIN (a GLB has at most one). Sets `type` and `next` (the
+// byte after it).
+std::optional<std::string> glbChunkProblem(std::span<const unsigned char> glb, std::size_t index,
+                                           std::size_t at, bool binSeen, std::uint32_t& type,
+                                           std::size_t& next) {
   const std::string chunk = "GLB chunk " + std::to_string(index);
   const std::string size = " (file " + std::to_string(glb.size()) + " bytes)";
   if (glb.size() - at < 8)
     return chunk + ": header at byte " + std::to_string(at) + " cut off" + size;
   const std::uint32_t length = read32(glb, at);
-  const std::uint32_t type = read32(glb, at + 4);
-  const std::string named = chunk + (index == 0 ? " (JSON)" : " (BIN)");
+  type = read32(glb, at + 4);
+  const std::string named = chunk + (type == kJsonChunk  ? " (JSON)"
+                                     : type == kBinChunk ? " (BIN)"
+                                                         : " (type " + hexType(type) + ")");
   if (length > glb.size() - at - 8) {  // 64-bit: no wrap at 0xFFFFFFFF
     return named + ": chunkLength " + std::to_string(length) + " at byte " + std::to_string(at) +
            " overruns the file" + size;
   }
-  if (index == 0 && type != kJsonChunk) {
-    char hex[11];
-    std::snprintf(hex, sizeof hex, "0x%08x", type);
-    return chunk + ": type " + hex + " is not JSON (0x4e4f534a)";
-  }
+  if (index == 0 && type != kJsonChunk)
+    return chunk + ": type " + hexType(type) + " is not JSON (0x4e4f534a)";
   if (index == 0 && length == 0) return named + ": is empty";
-  if (index == 1 && length % 4 != 0) {
+  if (index > 0 && type == kJsonChunk)
+    return named + ": a second JSON chunk (a GLB has exactly one, chunk 0)";
+  if (index > 1 && type == kBinChunk)
+    return named + (binSeen ? ": a second BIN chunk (a GLB has at most one, chunk 1)"
+                            : ": the BIN chunk must be chunk 1, right after the JSON chunk");
+  if (index > 0 && length % 4 != 0) {
     return named + ": chunkLength " + std::to_string(length) + " is not a multiple of 4";
   }
   next = at + 8 + length;
@@ -108,11 +126,102 @@ std::optional<std::string> glbLayoutProblem(std::span<const unsigned char> glb) 
     return "GLB header: length " + std::to_string(length) + " disagrees with the file size " +
            std::to_string(glb.size());
   }
-  std::size_t next = 0;
-  if (auto problem = glbChunkProblem(glb, 0, kGlbHeader, next)) return problem;
-  if (next == glb.size()) return std::nullopt;  // no BIN chunk
-  std::size_t end = 0;
-  return glbChunkProblem(glb, 1, next, end);
+  std::size_t at = kGlbHeader;
+  bool bin = false;
+  for (std::size_t index = 0; index == 0 || at < glb.size(); ++index) {
+    std::uint32_t type = 0;
+    if (auto problem = glbChunkProblem(glb, index, at, bin, type, at)) return problem;
+    bin = bin || type == kBinChunk;
+  }
+  return std::nullopt;
+}
+
+std::optional<std::vector<unsigned char>> glbKnownChunks(std::span<const unsigned char> glb) {
+  // The layout is checked (glbLayoutProblem): every chunk lies in the file.
+  std::vector<std::pair<std::size_t, std::size_t>> kept;  // [begin, end) of JSON and BIN
+  bool unknown = false;
+  for (std::size_t at = kGlbHeader; at + 8 <= glb.size();) {
+    const std::size_t end = at + 8 + read32(glb, at);
+    const std::uint32_t type = read32(glb, at + 4);
+    if (type == kJsonChunk || type == kBinChunk)
+      kept.emplace_back(at, end);
+    else
+      unknown = true;
+    at = end;
+  }
+  if (!unknown) return std::nullopt;
+  const auto header = glb.first(kGlbHeader);
+  std::vector<unsigned char> out(header.begin(), header.end());
+  for (const auto& [begin, end] : kept) {
+    const auto chunk = glb.subspan(begin, end - begin);
+    out.insert(out.end(), chunk.begin(), chunk.end());
+  }
+  const auto total = static_cast<std::uint32_t>(out.size());
+  std::memcpy(out.data() + 8, &total, sizeof total);
+  return out;
+}
+
+std::optional<std::size_t> zeroByteStride(std::span<const unsigned char> json) {
+  // A small structural walk: per open container, whether it is an object and
+  // the key it was opened under; the byteStride of bufferViews[i] is the
+  // member of an object at depth 3 whose array was opened under "bufferViews".
+  struct Open {
+    bool object;
+    std::string key;
+    std::size_t items = 0;  // arrays: elements begun
+  };
+  std::vector<Open> open;
+  std::string lastString;
+  bool inString = false, escaped = false, expectValue = false;
+  std::size_t start = 0;
+  const auto skipSpace = [&](std::size_t i) {
+    while (i < json.size() &&
+           (json[i] == ' ' || json[i] == '\t' || json[i] == '\n' || json[i] == '\r'))
+      ++i;
+    return i;
+  };
+  for (std::size_t i = 0; i < json.size(); ++i) {
+    const unsigned char c = json[i];
+    if (inString) {
+      if (escaped) {
+        escaped = false;
+      } else if (c == '\\') {
+        escaped = true;
+      } else if (c == '"') {
+        inString = false;
+        lastString.assign(json.begin() + static_cast<std::ptrdiff_t>(start) + 1,
+                          json.begin() + static_cast<std::ptrdiff_t>(i));
+        const std::size_t colon = skipSpace(i + 1);
+        const bool isKey =
+            !open.empty() && open.back().object && colon < json.size() && json[colon] == ':';
+        if (!isKey) continue;
+        if (lastString == "byteStride" && open.size() == 3 && !open[1].object &&
+            open[1].key == "bufferViews") {
+          const std::size_t value = skipSpace(colon + 1);
+          const bool zero =
+              value < json.size() && json[value] == '0' &&
+              (value + 1 >= json.size() ||
+               (json[value + 1] != '.' && json[value + 1] != 'e' && json[value + 1] != 'E' &&
+                !(json[value + 1] >= '0' && json[value + 1] <= '9')));
+          if (zero) return open[1].items - 1;
+        }
+        expectValue = true;
+      }
+    } else if (c == '"') {
+      inString = true;
+      start = i;
+    } else if (c == '[' || c == '{') {
+      std::string key = expectValue ? lastString : std::string();
+      if (!open.empty() && !open.back().object) ++open.back().items;
+      open.push_back({c == '{', std::move(key)});
+      expectValue = false;
+    } else if (c == ']' || c == '}') {
+      if (!open.empty()) open.pop_back();
+    } else if (c == ',') {
+      expectValue = false;
+    }
+  }
+  return std::nullopt;
 }
 
 }  // namespace locshade::scene::detail

@@ -47,7 +47,7 @@ Light::Type lightType(const LoadContext& ctx, const std::string& type, const std
   if (type == "directional") return Light::Type::Directional;
   if (type == "point") return Light::Type::Point;
   if (type == "spot") return Light::Type::Spot;
-  ctx.fail(where + ".type", "'" + type + "' is not directional, point or spot");
+  ctx.fail(where + ".type", quote(type) + " is not directional, point or spot");
 }
 
 Light loadLight(const LoadContext& ctx, const tinygltf::Light& source, const std::string& where) {
@@ -125,7 +125,7 @@ std::vector<Camera> loadCameras(const LoadContext& ctx, std::vector<int>& remap)
     const std::string where = item("cameras", i);
     if (source.type == "orthographic") continue;  // not supported: skipped, nodes get -1
     if (source.type != "perspective") {
-      ctx.fail(where + ".type", "'" + source.type + "' is not perspective or orthographic");
+      ctx.fail(where + ".type", quote(source.type) + " is not perspective or orthographic");
     }
     remap[i] = static_cast<int>(cameras.size());
     cameras.push_back(loadPerspective(ctx, source, where));

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 
@@ -16,6 +17,7 @@
 #include "shaders/layout.h"
 #include "shaders/scatter_comp.h"
 #include "shaders/smooth_comp.h"
+#include "text.h"
 
 namespace locshade::session {
 namespace {
@@ -442,8 +444,24 @@ std::unique_ptr<PreparedStroke> prepareBoundary(BrushPasses& passes, const Strok
   return std::make_unique<BoundaryStroke>(passes, in, std::move(points), rec);
 }
 
-std::unique_ptr<PreparedStroke> prepareIntensity(BrushPasses& passes, const StrokeInputs&,
+// The offsets are 32-bit floats: a magnitude near the float range added to
+// an offset near it would write +inf (and export it). Checked on the CPU
+// twin's increments before anything changes.
+std::unique_ptr<PreparedStroke> prepareIntensity(BrushPasses& passes, const StrokeInputs& in,
                                                  StrokeRecord&) {
+  const edit::Footprint& fp = in.footprint;
+  const double magnitude = *in.stroke.magnitude;
+  const std::vector<double> increment = edit::intensityIncrements(fp, magnitude);
+  for (std::size_t i = 0; i < fp.size(); ++i) {
+    if (!fp.inC[i]) continue;
+    const std::uint32_t v = in.topology.representative[fp.vertices[i]];
+    const double before = in.before.at(v), after = before + increment[i];
+    if (!(std::abs(after) <= double(edit::kMaxFloat)))
+      throw Error(field(in.index, "magnitude") + ": " + formatNumber(magnitude) +
+                  " added to the offset " + formatNumber(before) + " of vertex " +
+                  std::to_string(v) + " gives " + formatNumber(after) +
+                  ", past the 32-bit float range of the offsets (nothing changed)");
+  }
   return std::make_unique<IntensityStroke>(passes);
 }
 

@@ -1,10 +1,14 @@
 #include "session/editor.h"
 
+#include <algorithm>
+#include <cmath>
 #include <utility>
 
 #include "clock.h"
+#include "edit/constraints.h"
 #include "edit/footprint.h"
 #include "error.h"
+#include "text.h"
 
 namespace locshade::session {
 namespace {
@@ -162,7 +166,7 @@ void Editor::resolve(Draft& d, StrokeRecord& rec) {
       if (rec.morphTarget < 0) {
         const std::string name = resolver_.targetName(instance);
         throw Error(field(d.index, "expression") + ": the painted primitive (" +
-                    (name.empty() ? "instance " + std::to_string(instance) : "\"" + name + "\"") +
+                    (name.empty() ? "instance " + std::to_string(instance) : quote(name)) +
                     ") has no morph target " + edit::describe(*stroke.expression) +
                     " (the scene's morph targets: " + shot_.expressionNames() + ")");
       }
@@ -172,12 +176,40 @@ void Editor::resolve(Draft& d, StrokeRecord& rec) {
   }
 }
 
+// A brush smaller than edit::kMinRadiusFraction of the scene's size reaches
+// no point between vertices that its 32-bit float positions tell apart, and
+// its constraint points (merged within kConstraintMergeTolerance of the
+// radius) would not be either: refused by the field that makes it so.
+void Editor::checkRadius(const Draft& d, double radius) const {
+  const scene::Bounds& b = shot_.bounds0;
+  const double size =
+      std::max({b.diagonal(), std::abs(b.min.x), std::abs(b.min.y), std::abs(b.min.z),
+                std::abs(b.max.x), std::abs(b.max.y), std::abs(b.max.z)});
+  const double smallest = edit::kMinRadiusFraction * size;
+  const bool diagonal = shot_.lengthUnit != 1.0;
+  const std::string given =
+      formatNumber(d.stroke.radius) +
+      (diagonal ? " of the diagonal (" + formatNumber(radius) + " scene units)" : " scene units");
+  if (!(radius <= edit::kMaxCoordinate))
+    throw Error(field(d.index, "radius") + ": " + given + " is past " +
+                formatNumber(edit::kMaxCoordinate) +
+                " scene units, the largest coordinate a log may name");
+  if (radius >= smallest) return;
+  throw Error(field(d.index, "radius") + ": " + given +
+              " is below the smallest brush this scene resolves, " +
+              formatNumber(edit::kMinRadiusFraction) + " of its size " + formatNumber(size) + " (" +
+              formatNumber(smallest) +
+              " scene units): points closer than that are one point in its 32-bit float "
+              "coordinates");
+}
+
 // C and D around the stroke's centreline (paper section 3.2).
 edit::Footprint Editor::footprint(const Draft& d, StrokeRecord& rec) const {
   const edit::Stroke& stroke = d.stroke;
   const std::size_t instance = d.resolved.instance;
   const double radius = stroke.radius * shot_.lengthUnit;
   const double band = edit::isBoundary(stroke.brush) ? stroke.band * shot_.lengthUnit : 0.0;
+  checkRadius(d, radius);
   const auto t = Clock::now();
   edit::Footprint fp =
       edit::computeFootprint(resolver_.topology(instance), resolver_.positions(instance),
@@ -262,6 +294,16 @@ void Editor::write(Draft& d, StrokeInputs& in, PreparedStroke* prepared, StrokeC
     throw;
   }
   change.after = readValues(change);
+  // Finite by construction in every build (the GPU passes' own checks run
+  // only with validation): a stroke whose result is not is put back.
+  for (std::size_t i = 0; i < change.after.size(); ++i) {
+    if (std::isfinite(change.after[i])) continue;
+    const float value = change.after[i];
+    undo(change);
+    throw Error(field(d.index, "brush") + ": the " + edit::describe(d.stroke.brush) +
+                " stroke's offset at vertex " + std::to_string(change.vertices[i]) + " is " +
+                formatNumber(value) + ", not finite (nothing changed)");
+  }
 }
 
 void Editor::undo(StrokeChange& change) {

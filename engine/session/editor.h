@@ -108,6 +108,7 @@ class Editor {
   // apply's steps, in order: check -> resolve -> footprint -> base ->
   // prepare (the brush's) -> commit -> write.
   void resolve(Draft& draft, StrokeRecord& rec);
+  void checkRadius(const Draft& draft, double radius) const;
   edit::Footprint footprint(const Draft& draft, StrokeRecord& rec) const;
   void base(Draft& draft);
   StrokeChange commit(Draft& draft, const edit::Footprint& fp);

@@ -6,6 +6,7 @@
 #include "render/view.h"
 #include "scene/pose.h"
 #include "session/screen.h"
+#include "text.h"
 
 namespace locshade::session {
 namespace {
@@ -61,17 +62,15 @@ std::string SurfaceResolver::targetNames() const {
     add(scene_.nodes[static_cast<std::size_t>(inst.node)].name);
   for (const scene::Instance& inst : scene_.instances)
     add(scene_.meshes[static_cast<std::size_t>(inst.mesh)].name);
-  std::string text;
-  for (const std::string& name : names) text += (text.empty() ? "\"" : ", \"") + name + "\"";
-  return text.empty() ? "none (no node or mesh has a name)" : text;
+  return names.empty() ? "none (no node or mesh has a name)" : quoteList(names);
 }
 
 int SurfaceResolver::indexedInstance(const edit::Stroke& stroke, std::size_t index) const {
   if (stroke.target) {
     const int i = findTarget(*stroke.target);
     if (i < 0)
-      throw Error(field(index, "target") + ": no node or mesh named \"" + *stroke.target +
-                  "\" (the scene has " + targetNames() + ")");
+      throw Error(field(index, "target") + ": no node or mesh named " + quote(*stroke.target) +
+                  " (the scene has " + targetNames() + ")");
     return i;
   }
   if (scene_.instances.size() == 1) return 0;
@@ -85,8 +84,8 @@ void SurfaceResolver::check(const edit::Stroke& stroke, std::size_t index) const
   if (scene_.instances.empty())
     throw Error(field(index, "samples") + ": the scene has no triangles to paint on");
   if (stroke.target && findTarget(*stroke.target) < 0)
-    throw Error(field(index, "target") + ": no node or mesh named \"" + *stroke.target +
-                "\" (the scene has " + targetNames() + ")");
+    throw Error(field(index, "target") + ": no node or mesh named " + quote(*stroke.target) +
+                " (the scene has " + targetNames() + ")");
   for (std::size_t s = 0; s < stroke.samples.size(); ++s) {
     const edit::Sample& sample = stroke.samples[s];
     const std::string where = field(index, "samples[" + std::to_string(s) + "]");

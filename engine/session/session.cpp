@@ -56,15 +56,22 @@ void Session::checkLog(const edit::StrokeLog& log, const std::string& source) co
     inSource(source, [&] { core_->editor.check(log.strokes[i], core_->applied.size() + i); });
 }
 
-std::vector<StrokeRecord> Session::applyLog(const edit::StrokeLog& log, const std::string& source) {
+std::vector<StrokeRecord> Session::applyLog(const edit::StrokeLog& log, const std::string& source,
+                                            const std::function<void(std::size_t)>& applied) {
   std::vector<StrokeRecord> records;
-  for (const edit::Stroke& stroke : log.strokes)
+  for (const edit::Stroke& stroke : log.strokes) {
     inSource(source, [&] { records.push_back(apply(stroke)); });
+    if (applied) applied(records.size());
+  }
   return records;
 }
 
 StrokeRecord Session::apply(const edit::Stroke& stroke) {
   Core& c = *core_;
+  // What a log may hold (the log's own cap), so a saved log loads again.
+  if (c.applied.size() >= edit::kMaxStrokes)
+    throw Error("strokes[" + std::to_string(c.applied.size()) + "]: a log holds at most " +
+                std::to_string(edit::kMaxStrokes) + " strokes (nothing changed)");
   Entry entry{stroke, {}, {}};
   entry.record = c.editor.apply(stroke, c.applied.size(), &entry.change);
   c.applied.push_back(std::move(entry));
@@ -167,12 +174,31 @@ std::vector<render::OffsetBinding> Session::offsetsAt(const PosedFrame& frame) {
 }
 
 int Session::timelineFrames() const {
-  const Shot& s = shot();
-  int frames = settings_.timeline.value_or(s.animation >= 0 ? s.frameCount : kStaticTimelineFrames);
+  int frames = baseTimeline();
   // undone strokes too: a frame a redo returns to stays on the timeline
   for (const auto* entries : {&core_->applied, &core_->undone})
     for (const Entry& e : *entries) frames = std::max(frames, e.stroke.frame + 1);
   return frames;
+}
+
+int Session::timelineFramesWith(const edit::Stroke& next) const {
+  // Applying clears what could be redone.
+  int frames = std::max(baseTimeline(), next.frame + 1);
+  for (const Entry& e : core_->applied) frames = std::max(frames, e.stroke.frame + 1);
+  return frames;
+}
+
+// The front end's length (--frames), or the animation's frames (a static
+// scene's kStaticTimelineFrames), and always every frame the replay moves
+// (Shot::lastMovingFrame: the animation, then the log's light, camera and
+// expression keys), so a timeline never ends before a frame the replay of
+// the same log renders differently. Frames are at most edit::kMaxFrame, so
+// the + 1s cannot overflow.
+int Session::baseTimeline() const {
+  const Shot& s = shot();
+  const int base =
+      settings_.timeline.value_or(s.animation >= 0 ? s.frameCount : kStaticTimelineFrames);
+  return std::max(base, s.lastMovingFrame() + 1);
 }
 
 // ---- what front ends ask ----

@@ -8,6 +8,7 @@
 // a point), and writes the log of what is applied now (a version-1 stroke log
 // that locshade-replay replays to the same offsets, bit for bit).
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -30,7 +31,8 @@ namespace locshade::session {
 
 // A scene without animation still has a timeline, so offsets can be
 // keyframed (the paper animates shading between keyframes on any mesh):
-// 2 s at the default 24 fps. Later frames hold the rest pose.
+// 2 s at the default 24 fps, longer when the log's keys go further. Later
+// frames hold the rest pose.
 inline constexpr int kStaticTimelineFrames = 48;
 
 struct SessionSettings {
@@ -79,7 +81,9 @@ class Session {
   // Every stroke of `log` applied in order (each checked as it is applied;
   // checkLog first refuses a bad stroke before any is posed); a refusal
   // names `source` first and leaves the strokes before it applied.
-  std::vector<StrokeRecord> applyLog(const edit::StrokeLog& log, const std::string& source);
+  // `applied`, when given, is called after each stroke with how many are done.
+  std::vector<StrokeRecord> applyLog(const edit::StrokeLog& log, const std::string& source,
+                                     const std::function<void(std::size_t)>& applied = {});
   // Applies `stroke` as the next stroke of the log. Refused (throws
   // locshade::Error naming strokes[N] and the field), it changes nothing.
   // Applied, it clears what could be redone.
@@ -139,9 +143,15 @@ class Session {
   }
   // The raster pass's offsets at `frame` (Editor::offsetsAt).
   std::vector<render::OffsetBinding> offsetsAt(const PosedFrame& frame);
-  // Frames on a front end's timeline: SessionSettings::timeline, extended to
-  // cover the applied strokes and those a redo would apply again.
+  // Frames on a front end's timeline: SessionSettings::timeline (else the
+  // animation's frames, kStaticTimelineFrames without one), extended to
+  // every frame the shot moves (Shot::lastMovingFrame: the log's light,
+  // camera and expression keys too, as the replay poses them) and to the
+  // applied strokes and those a redo would apply again.
   int timelineFrames() const;
+  // The timeline once `next` is applied (which also clears what could be
+  // redone): what a request that carries a stroke checks its frame against.
+  int timelineFramesWith(const edit::Stroke& next) const;
 
   // ---- what front ends ask ----
   const scene::Scene& scene() const { return scene_; }
@@ -197,6 +207,7 @@ class Session {
   };
 
   void reopen(edit::StrokeLog header, const std::string& request);
+  int baseTimeline() const;
 
   gpu::Context& context_;
   const scene::Scene& scene_;

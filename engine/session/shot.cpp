@@ -7,6 +7,7 @@
 #include "scene/pose.h"
 #include "scene/reference.h"
 #include "shaders/layout.h"
+#include "text.h"
 
 namespace locshade::session {
 namespace {
@@ -27,11 +28,25 @@ int resolveAnimation(const edit::StrokeLog& log, const scene::Scene& scene) {
   const std::string& name = std::get<std::string>(*log.animation);
   for (std::size_t i = 0; i < scene.animations.size(); ++i)
     if (scene.animations[i].name == name) return static_cast<int>(i);
-  std::string names;
-  for (const auto& a : scene.animations)
-    names += (names.empty() ? "" : ", ") + ("\"" + a.name + "\"");
-  throw Error("animation: no animation named \"" + name +
-              "\" (the scene has: " + (names.empty() ? "none" : names) + ")");
+  std::vector<std::string> names;
+  for (const auto& a : scene.animations) names.push_back(a.name);
+  throw Error("animation: no animation named " + quote(name) +
+              " (the scene has: " + (names.empty() ? "none" : quoteList(names)) + ")");
+}
+
+// floor(duration * fps) + 1 frames, counted in double and refused past
+// edit::kMaxFrame before it becomes an int (a 1e9 s animation, or an fps of
+// 1e300, would not fit one).
+int animationFrames(const scene::Scene& scene, int animation, double fps) {
+  const scene::Animation& a = scene.animations[static_cast<std::size_t>(animation)];
+  const double frames = std::floor(double(a.duration) * fps + 1e-9) + 1.0;
+  if (!(frames <= double(edit::kMaxFrame) + 1.0))
+    throw Error("animation: " + std::to_string(animation) +
+                (a.name.empty() ? "" : " (" + quote(a.name) + ")") + " lasts " +
+                formatNumber(a.duration) + " s, " + formatNumber(frames) + " frames at fps " +
+                formatNumber(fps) + ", past the " + std::to_string(edit::kMaxFrame + 1) +
+                " frames a shot may have (a lower fps, or a shorter animation)");
+  return static_cast<int>(frames);
 }
 
 render::LightState fromSpec(const edit::LightSpec& spec, int frame) {
@@ -101,10 +116,14 @@ std::vector<edit::ExpressionRef> Shot::morphTargets() const {
 
 std::string Shot::expressionNames() const {
   std::string text;
-  for (const edit::ExpressionRef& ref : morphTargets())
-    text +=
-        (text.empty() ? "" : ", ") +
-        (std::holds_alternative<int>(ref) ? "target " + edit::describe(ref) : edit::describe(ref));
+  std::size_t count = 0;
+  for (const edit::ExpressionRef& ref : morphTargets()) {
+    if (count++ < kMaxListedNames)
+      text += (text.empty() ? "" : ", ") + (std::holds_alternative<int>(ref)
+                                                ? "target " + edit::describe(ref)
+                                                : edit::describe(ref));
+  }
+  if (count > kMaxListedNames) text += ", ... (" + std::to_string(count) + " in all)";
   return text.empty() ? "none" : text;
 }
 
@@ -202,8 +221,7 @@ Shot resolveShot(const edit::StrokeLog& log, const scene::Scene& scene, double a
   shot.aspect = aspect;
   shot.animation = resolveAnimation(log, scene);
   if (shot.animation >= 0) {
-    const double duration = scene.animations[static_cast<std::size_t>(shot.animation)].duration;
-    shot.frameCount = static_cast<int>(std::floor(duration * log.fps + 1e-9)) + 1;
+    shot.frameCount = animationFrames(scene, shot.animation, log.fps);
   } else {
     // A static scene's shot lasts to the last key the log animates (lights,
     // camera, expression weights): a turntable of a static head is a shot.

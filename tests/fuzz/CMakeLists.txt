@@ -2,6 +2,8 @@
 #   fuzz_stroke_log  edit::parseStrokeLog
 #   fuzz_gltf        scene::loadFromMemory (the whole of scene::load: tinygltf, GLB,
 #                    external files through the gate, image headers and decoding)
+#   fuzz_paint_protocol  paint::Painter::handle (every painter message, over one
+#                    session on a small scene, on lavapipe)
 # Every project target in this build is compiled with coverage, ASan and UBSan.
 # Debian's libtinygltf.so and libstb.so are not instrumented, so tinygltf and
 # stb_image are compiled here from their headers and replace them.
@@ -9,11 +11,14 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "LOCSHADE_FUZZ needs clang: configure with CC=clang-14 CXX=clang++-14")
 endif()
 
-set(fuzz_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined
-                    -fno-omit-frame-pointer)
+# float-cast-overflow and signed-integer-overflow named although clang's
+# "undefined" has them, and nothing recovers: every finding stops the run.
+set(fuzz_sanitizers -fsanitize=address,undefined,float-cast-overflow,signed-integer-overflow
+                    -fno-sanitize-recover=all -fno-omit-frame-pointer)
 target_compile_options(locshade_options INTERFACE ${fuzz_sanitizers} -fsanitize=fuzzer-no-link)
 target_compile_definitions(locshade_options INTERFACE _GLIBCXX_ASSERTIONS)
-target_link_options(locshade_options INTERFACE -fsanitize=address,undefined)
+target_link_options(locshade_options INTERFACE
+                    -fsanitize=address,undefined,float-cast-overflow,signed-integer-overflow)
 
 find_path(STB_IMAGE_DIR stb_image.h PATHS /usr/include/stb REQUIRED)
 add_library(locshade_fuzz_thirdparty STATIC third_party.cpp)
@@ -33,7 +38,7 @@ foreach(property LINK_LIBRARIES INTERFACE_LINK_LIBRARIES)
 endforeach()
 
 set(fuzz_dir ${CMAKE_CURRENT_SOURCE_DIR})
-foreach(target stroke_log gltf)
+foreach(target stroke_log gltf paint_protocol)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
   # The saved corpus and every past crash must run clean (scripts/fuzz.sh
@@ -44,8 +49,12 @@ endforeach()
 # The parser's own source rather than all of locshade_edit, whose Eigen code
 # takes minutes to compile under the sanitizers.
 target_sources(fuzz_stroke_log PRIVATE ${PROJECT_SOURCE_DIR}/engine/edit/stroke_log.cpp
+                                       ${PROJECT_SOURCE_DIR}/engine/edit/json_reader.cpp
                                        ${PROJECT_SOURCE_DIR}/engine/edit/spelling.cpp)
 target_include_directories(fuzz_stroke_log PRIVATE ${PROJECT_SOURCE_DIR}/engine)
 target_link_libraries(fuzz_stroke_log PRIVATE locshade_options glm::glm
                       nlohmann_json::nlohmann_json)
 target_link_libraries(fuzz_gltf PRIVATE locshade_scene)
+# The painter's protocol over a session on lavapipe: the whole engine, built
+# with the same instrumentation (the slowest target to build).
+target_link_libraries(fuzz_paint_protocol PRIVATE locshade_paint)
