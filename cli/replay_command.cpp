@@ -180,7 +180,7 @@ int runReplayCommand(int argc, char** argv) {
                  "the memory the run may need, estimated from the sizes the scene declares "
                  "before it is decoded (the mesh, what is built from it, the frames at "
                  "--size); a scene past it is refused. A fixed default, so a scene is accepted "
-                 "alike on every machine: 4 GiB holds about 4 million vertices")
+                 "alike on every machine: 4 GiB holds about 2.5 million vertices")
       ->default_str("4GiB");
   app.add_flag("--strict", options.strict,
                "make every warning an error (exit 2), e.g. a stroke past the animation's end");

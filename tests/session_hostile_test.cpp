@@ -108,6 +108,33 @@ TEST_F(SessionHostileTest, ARadiusBelowWhatTheSceneResolvesIsRefusedByName) {
       "strokes[0].radius: 1e+30 of the diagonal");
 }
 
+// Offsets are built too: a log at the stroke cap with a keyframe per stroke
+// would hold a key buffer per stroke. What --max-memory leaves beside the
+// scene bounds them; the stroke past it is undone and refused.
+TEST_F(SessionHostileTest, StrokesPastTheMemoryLeftForThemAreRefused) {
+  const scene::Scene scene = scene::load(testing::asset("static/spot.glb"));
+  SessionSettings settings = testing::smallFrames();
+  const std::uint64_t keyBytes = scene.primitive(scene.instances[0]).vertexCount() * 4;
+  settings.strokeMemory = 5 * keyBytes + keyBytes / 2;
+  Session s(context(), scene, edit::StrokeLog{}, settings);
+  std::string message;
+  int frame = 0;
+  for (; frame < 10 && message.empty(); ++frame) {
+    const edit::Stroke stroke = strokeOf(R"({"frame":)" + std::to_string(frame) +
+                                         R"(,"brush":"intensity","magnitude":0.1,"radius":0.05,)"
+                                         R"("samples":[{"vertex":5}]})");
+    message = messageOf([&] { s.apply(stroke); });
+    if (message == "<no error>") message.clear();
+  }
+  EXPECT_EQ(frame, 6) << message;  // five keyframes fit, the sixth does not
+  EXPECT_EQ(s.strokeCount(), 5u);
+  EXPECT_EQ(s.keyframes().size(), 5u);
+  EXPECT_CONTAINS(message, "strokes[5]: the edit would hold ");
+  EXPECT_CONTAINS(message, " of offsets and undo records, past the ");
+  EXPECT_CONTAINS(message, "that --max-memory leaves beside the scene (nothing changed;");
+  EXPECT_LE(s.offsets().bytes() + s.undoBytes(), settings.strokeMemory);
+}
+
 // What the file declares, costed: a few hundred bytes asking for 44.7
 // million zero vertices are refused, naming the accessor; every bundled
 // asset fits the default budget many times over.

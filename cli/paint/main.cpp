@@ -136,9 +136,12 @@ int serve(const Arguments& a) {
   edit::StrokeLog log;
   if (settings.logPath && fs::exists(*settings.logPath)) log = edit::loadStrokeLog(a.logPath);
   // Frames at --size, the before-after view twice as wide.
+  const std::uint64_t budget = cli::parseMemorySize("--max-memory", a.maxMemory);
+  session::MemoryEstimate estimate;
   const scene::Scene scene = session::loadScene(
-      a.scenePath, cli::parseMemorySize("--max-memory", a.maxMemory),
-      {settings.session.render.width, settings.session.render.height, false, true});
+      a.scenePath, budget,
+      {settings.session.render.width, settings.session.render.height, false, true}, &estimate);
+  settings.session.strokeMemory = session::strokeMemory(budget, estimate);
   gpu::Context context(contextOptions);
   paint::Painter painter(context, scene, log, std::move(settings));
 

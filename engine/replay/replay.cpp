@@ -243,10 +243,12 @@ ReplayResult runReplay(const ReplayOptions& options) {
   // Everything that can be refused is checked before anything is written.
   const edit::StrokeLog log = edit::loadStrokeLog(options.strokes);
   // The budget is checked from what the scene declares, before it is decoded.
+  session::MemoryEstimate estimate;
   const scene::Scene scene =
       session::loadScene(options.scene, options.maxMemory,
                          {options.width, options.height, options.format == ImageFormat::Exr,
-                          options.view == View::BeforeAfter});
+                          options.view == View::BeforeAfter},
+                         &estimate);
   result.strokesSha256 = io::sha256File(options.strokes);
   result.sceneSha256 = io::sha256File(options.scene);
 
@@ -264,6 +266,7 @@ ReplayResult runReplay(const ReplayOptions& options) {
   settings.render.background = options.background;
   settings.editor = options.editor;
   settings.up = options.up;
+  settings.strokeMemory = session::strokeMemory(options.maxMemory, estimate);
   session::Session session(context, scene, log, settings);
   const session::Shot& shot = session.shot();
   result.notes = shot.notes;

@@ -46,10 +46,11 @@ constexpr std::uint64_t kGpuMorphedPerVertex = 12 + 12;
 // two of them being encoded.
 constexpr std::uint64_t kFramesHeld = 3 + 2 + 4 + 2;
 
-// The process with the Vulkan loader, lavapipe and LLVM, the validation
-// layer when on, and the compiled pipelines: measured at 150-250 MB for a
-// one-triangle scene here (/usr/bin/time -v, maximum resident set size).
-constexpr std::uint64_t kFixedBytes = std::uint64_t{320} << 20;
+// The process with the Vulkan loader, lavapipe and LLVM and the compiled
+// pipelines: a replay of LeePerrySmith (18k vertices) peaked at 121 MB here
+// (/usr/bin/time -v, maximum resident set size); room left for the
+// validation layer when on.
+constexpr std::uint64_t kFixedBytes = std::uint64_t{192} << 20;
 
 // One primitive's share of every stage but the loader's.
 MemoryEstimate primitiveCost(const scene::DeclaredPrimitive& p) {
@@ -137,10 +138,11 @@ void checkMemory(const scene::DeclaredScene& declared, const FrameMemory& frames
 }
 
 scene::Scene loadScene(const std::filesystem::path& file, std::uint64_t budget,
-                       const FrameMemory& frames) {
+                       const FrameMemory& frames, MemoryEstimate* estimate) {
   scene::LoadOptions options;
   options.beforeDecoding = [&](const scene::DeclaredScene& declared) {
     checkMemory(declared, frames, budget, file.string());
+    if (estimate) *estimate = estimateMemory(declared, frames);
   };
   return scene::load(file, options);
 }

@@ -11,9 +11,13 @@
 //
 // The estimate is an upper bound per stage, from the layouts of each
 // stage's data (the constants in memory.cpp, each with the structure it
-// counts); replay_stress_test checks it against the peak resident memory of
-// a 1M-vertex replay. Not counted: the offsets strokes add (a key is 4 bytes
-// per vertex and column of the instance it edits), which the log sizes.
+// counts). Measured here (/usr/bin/time -v): a 1M-vertex, 2M-triangle grid is
+// estimated at 1.6 GiB (BVHs of kBvhFrames frames 1.0 of it) and peaked at
+// 0.43 GB replayed without strokes, 0.70 GB with a stroke (one BVH); a 90k-vertex
+// grid 0.36 GiB against 0.36 GB; LeePerrySmith 0.25 GiB against 0.12 GB. Not
+// counted: what strokes add, which the log sizes (a key is 4 bytes per
+// vertex and column of the instance it edits; a stroke's RBF solve grows
+// with its constraint points).
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -27,9 +31,9 @@ namespace locshade::session {
 // The default --max-memory: a fixed 4 GiB rather than a share of this
 // machine's RAM, so that a scene is accepted or refused alike on every
 // machine (a farm's chunks on small and large workers, a laptop); 4 GiB holds
-// about 4 million vertices with everything built from them (the bundled
-// assets need at most about 0.3 GiB) and fits the 8 GB machines artists
-// paint on. Raise it with --max-memory for larger scenes.
+// about 2.5 million vertices with everything built from them (the bundled
+// assets are estimated at 0.25 GiB at most) and fits the 8 GB machines
+// artists paint on. Raise it with --max-memory for larger scenes.
 inline constexpr std::uint64_t kDefaultMaxMemory = std::uint64_t{4} << 30;
 
 // What frames cost: the size and format rendered.
@@ -60,9 +64,16 @@ MemoryEstimate estimateMemory(const scene::DeclaredScene& declared, const FrameM
 void checkMemory(const scene::DeclaredScene& declared, const FrameMemory& frames,
                  std::uint64_t budget, const std::string& file);
 
-// scene::load with checkMemory before anything is decoded.
+// scene::load with checkMemory before anything is decoded; `estimate`, when
+// given, receives the estimate.
 scene::Scene loadScene(const std::filesystem::path& file, std::uint64_t budget,
-                       const FrameMemory& frames);
+                       const FrameMemory& frames, MemoryEstimate* estimate = nullptr);
+
+// What `budget` leaves for strokes (SessionSettings::strokeMemory) beside
+// the scene's `estimate`.
+inline std::uint64_t strokeMemory(std::uint64_t budget, const MemoryEstimate& estimate) {
+  return budget > estimate.total() ? budget - estimate.total() : 0;
+}
 
 // "4 GiB", "512 MiB", "1.5 GiB" for messages.
 std::string describeBytes(std::uint64_t bytes);

@@ -30,6 +30,14 @@ gpu::Buffer OffsetStore::newBuffer(std::size_t instance) const {
   return newBuffer(instance, columns_.size());
 }
 
+std::uint64_t OffsetStore::bytes() const {
+  std::uint64_t floats = 0;
+  for (std::size_t i = 0; i < edited_.size(); ++i)
+    if (edited_[i]) floats += (time_.size() + lights_.size()) * floatsPerKeyframe(i);
+  for (const KeyRef& d : deltas_.keys()) floats += floatsPerKeyframe(d.instance);
+  return floats * sizeof(float);
+}
+
 gpu::Buffer OffsetStore::newBuffer(std::size_t instance, std::size_t columns) const {
   const std::size_t floats =
       std::size_t{vertexCounts_[instance]} * std::max<std::size_t>(columns, 1);

@@ -37,6 +37,10 @@ class OffsetStore {
   bool edited(std::size_t instance) const { return edited_[instance]; }
   // Floats in one key buffer of `instance`: vertices × max(columns, 1).
   std::size_t floatsPerKeyframe(std::size_t instance) const;
+  // The bytes of every key buffer: time and light keys on each edited
+  // instance, each expression delta on its own (what the memory budget
+  // counts for strokes, session/memory.h).
+  std::uint64_t bytes() const;
   // A new key buffer of `instance` in the current layout: uninitialised, or 0.
   gpu::Buffer newBuffer(std::size_t instance) const;
   gpu::Buffer zeroBuffer(std::size_t instance) const;

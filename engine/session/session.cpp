@@ -4,6 +4,7 @@
 
 #include "error.h"
 #include "scene/pose.h"
+#include "session/memory.h"
 #include "session/screen.h"
 #include "session/tracks.h"
 #include "shaders/layout.h"
@@ -74,6 +75,17 @@ StrokeRecord Session::apply(const edit::Stroke& stroke) {
                 std::to_string(edit::kMaxStrokes) + " strokes (nothing changed)");
   Entry entry{stroke, {}, {}};
   entry.record = c.editor.apply(stroke, c.applied.size(), &entry.change);
+  // What could be redone goes with the stroke: the rest is what counts.
+  std::uint64_t held = c.editor.offsets().bytes() + entry.change.bytes();
+  for (const Entry& e : c.applied) held += e.change.bytes();
+  if (held > settings_.strokeMemory) {
+    c.editor.undo(entry.change);
+    throw Error("strokes[" + std::to_string(c.applied.size()) + "]: the edit would hold " +
+                describeBytes(held) + " of offsets and undo records, past the " +
+                describeBytes(settings_.strokeMemory) +
+                " that --max-memory leaves beside the scene (nothing changed; raise "
+                "--max-memory, or paint fewer keyframes)");
+  }
   c.applied.push_back(std::move(entry));
   c.undone.clear();
   return c.applied.back().record;

@@ -8,6 +8,7 @@
 // a point), and writes the log of what is applied now (a version-1 stroke log
 // that locshade-replay replays to the same offsets, bit for bit).
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -46,6 +47,10 @@ struct SessionSettings {
   // Frames on a front end's timeline (the painter's --frames); nullopt: the
   // animation's frames, or kStaticTimelineFrames for a scene without one.
   std::optional<int> timeline;
+  // Bytes the strokes' offsets and undo records may hold: what --max-memory
+  // leaves beside the scene's estimate (session/memory.h). A stroke past it
+  // is undone and refused (its own growth, one key at most, is the overshoot).
+  std::uint64_t strokeMemory = UINT64_MAX;
 };
 
 // The shading of one light at a surface point, interpolated from the

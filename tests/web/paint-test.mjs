@@ -14,6 +14,7 @@
 import { spawn, spawnSync } from 'node:child_process';
 import { mkdirSync, readFileSync, rmSync, existsSync, writeFileSync } from 'node:fs';
 import http from 'node:http';
+import net from 'node:net';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
@@ -74,6 +75,33 @@ function rawRequest(url, { method = 'GET', path, headers = {}, body } = {}) {
   });
 }
 
+// Bytes sent as they are on a new connection; the status line's code (0 on none).
+function rawBytes(url, text) {
+  const u = new URL(url);
+  return new Promise((resolve) => {
+    const socket = net.connect(Number(u.port), u.hostname, () => socket.write(text));
+    let reply = '';
+    socket.on('data', (d) => { reply += d; });
+    socket.on('close', () => resolve(Number((/^HTTP\/1\.1 (\d+)/.exec(reply) || [0, 0])[1])));
+    socket.on('error', () => resolve(0));
+  });
+}
+
+// 32 connections that never send a byte (the cap) once locked a page out for about
+// 11 s: a client now takes the longest-idle one's slot at once.
+async function idleConnectionChecks(url, host, base) {
+  const u = new URL(url);
+  const idle = await Promise.all(Array.from({ length: 32 }, () => new Promise((resolve) => {
+    const socket = net.connect(Number(u.port), u.hostname, () => resolve(socket));
+    socket.on('error', () => resolve(socket));
+  })));
+  const start = Date.now();
+  const r = await rawRequest(url, { path: `${base}paint.css`, headers: { Host: host } });
+  const ms = Date.now() - start;
+  check(r.status === 200 && ms < 2000, `HTTP: a client after 32 idle connections: ${r.status} in ${ms} ms (want 200 at once)`);
+  for (const socket of idle) socket.destroy();
+}
+
 async function protocolChecks(url, page) {
   const u = new URL(url);
   const host = u.host;
@@ -102,6 +130,12 @@ async function protocolChecks(url, page) {
     const r = await rawRequest(url, request);
     check(r.status === status, `HTTP: ${what}: ${r.status}${r.text ? ` "${r.text.trim().replace(/\s+/g, ' ').slice(0, 70)}"` : ''} (want ${status})`);
   }
+  // A second Host header (only the first was checked) and a second Origin.
+  const twice = await rawBytes(url, `GET ${base} HTTP/1.1\r\nHost: ${host}\r\nHost: evil.example\r\n\r\n`);
+  check(twice === 400, `HTTP: a repeated Host header: ${twice} (want 400)`);
+  const origins = await rawBytes(url, `GET ${base} HTTP/1.1\r\nHost: ${host}\r\nOrigin: http://${host}\r\nOrigin: http://evil.example\r\n\r\n`);
+  check(origins === 400, `HTTP: a repeated Origin header: ${origins} (want 400)`);
+  await idleConnectionChecks(url, host, base);
   // Bad messages on a WebSocket of the page's own origin.
   const replies = await page.evaluate(async () => {
     const messages = [
@@ -114,6 +148,7 @@ async function protocolChecks(url, page) {
       ['an undo with nothing to undo', '{"type":"undo"}'],
       ['a redo with nothing to redo', '{"type":"redo"}'],
       ['a frame out of range', '{"type":"render","frame":100000}'],
+      ['a key given twice', '{"type":"apply","stroke":{"frame":0,"brush":"dark","radius":0.16,"radius":0.5,"samples":[{"vertex":1}]}}'],
       ['a point off the image', '{"type":"paint","frame":0,"points":[[0.5,"x"]],"stroke":{"brush":"dark","radius":0.2}}'],
     ];
     const socket = new WebSocket(new URL('ws', location.href).href.replace(/^http/, 'ws'));
