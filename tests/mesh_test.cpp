@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <random>
@@ -520,6 +521,38 @@ TEST(Bvh, TiesGoToTheLowestTriangle) {
     ASSERT_TRUE(hit.has_value());
     EXPECT_LT(hit->triangle, count) << "ray " << q;
   }
+}
+
+// Binning converted (centroid - lo) * bins / extent to an int in float: a
+// denormal extent made the scale inf and the product NaN or inf (undefined
+// to convert; in Release, INT_MIN indexed the bins), as did centroids of
+// coordinates near the float range (3e38 + 3e38 overflows).
+TEST(Bvh, BuildsOverDenormalExtentsAndCoordinatesNearTheFloatRange) {
+  TestMesh tiny;
+  const float d = std::numeric_limits<float>::denorm_min();
+  for (int k = 0; k < 64; ++k) {
+    const float x = static_cast<float>(k) * d;
+    const auto first = static_cast<std::uint32_t>(tiny.positions.size());
+    tiny.positions.insert(tiny.positions.end(), {{x, 0, 0}, {x, 1, 0}, {x, 0, 1}});
+    tiny.indices.insert(tiny.indices.end(), {first, first + 1, first + 2});
+  }
+  const Bvh denormal(tiny.positions, tiny.indices);
+  const auto hit = denormal.raycast({1, 0.2, 0.2}, {-1, 0, 0});
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_EQ(hit->triangle, 0u);  // all 64 at distance 1 in double: the lowest index
+
+  TestMesh far;
+  constexpr float kFar = 3e38f;
+  for (int k = 0; k < 64; ++k) {
+    const float x = k % 2 ? kFar : static_cast<float>(k);
+    const auto first = static_cast<std::uint32_t>(far.positions.size());
+    far.positions.insert(far.positions.end(), {{x, 0, 0}, {x, 1, 0}, {x, 0, 1}});
+    far.indices.insert(far.indices.end(), {first, first + 1, first + 2});
+  }
+  const Bvh wide(far.positions, far.indices);
+  const auto near = wide.raycast({-1, 0.2, 0.2}, {1, 0, 0});
+  ASSERT_TRUE(near.has_value());
+  EXPECT_EQ(near->triangle, 0u);
 }
 
 }  // namespace

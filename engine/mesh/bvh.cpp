@@ -155,10 +155,15 @@ std::uint32_t splitRange(std::vector<BuildRef>& refs, std::uint32_t begin, std::
   }
   // Small ranges get fewer bins: the sweeps, not the binning, dominate there.
   const int bins = std::min(kBins, static_cast<int>(count));
-  const float lo = centroidBounds.lo[axis];
-  const float scale = static_cast<float>(bins) / extent[axis];
+  const double lo = centroidBounds.lo[axis];
+  const double scale = static_cast<double>(bins) / static_cast<double>(extent[axis]);
+  // In double and clamped before the conversion: a denormal extent made the
+  // float scale inf (and 0 * inf a NaN), and centroids of coordinates near
+  // the float range overflow; converting either to int is undefined.
   const auto binOf = [&](const BuildRef& r) {
-    return std::min(bins - 1, static_cast<int>((r.centroid[axis] - lo) * scale));
+    const double t = (static_cast<double>(r.centroid[axis]) - lo) * scale;
+    if (!(t > 0.0)) return 0;
+    return t >= static_cast<double>(bins - 1) ? bins - 1 : static_cast<int>(t);
   };
   std::array<Box, kBins> boxes{};
   std::array<std::uint32_t, kBins> counts{};

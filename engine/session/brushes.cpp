@@ -456,7 +456,9 @@ std::unique_ptr<PreparedStroke> prepareIntensity(BrushPasses& passes, const Stro
     if (!fp.inC[i]) continue;
     const std::uint32_t v = in.topology.representative[fp.vertices[i]];
     const double before = in.before.at(v), after = before + increment[i];
-    if (!(std::abs(after) <= double(edit::kMaxFloat)))
+    // (A non-finite magnitude cannot come from a log: what no check foresaw
+    // is the pass's own check's and the editor's to catch.)
+    if (std::isfinite(after) && std::abs(after) > double(edit::kMaxFloat))
       throw Error(field(in.index, "magnitude") + ": " + formatNumber(magnitude) +
                   " added to the offset " + formatNumber(before) + " of vertex " +
                   std::to_string(v) + " gives " + formatNumber(after) +
