@@ -747,6 +747,16 @@ TEST(StrokeLog, framesAreCappedBelowIntegerOverflow) {
             kMaxFrame);
 }
 
+// A log at the cap replays in minutes, not hours (a stroke takes 2 to 15 ms):
+// 100,000 strokes, not a million.
+TEST(StrokeLog, strokesPastTheCapAreRefused) {
+  std::string strokes;
+  const std::string one = R"({"frame":0,"brush":"dark","radius":1,"samples":[[0,0,0]]})";
+  for (std::size_t i = 0; i < kMaxStrokes; ++i) strokes += (i ? "," : "") + one;
+  EXPECT_EQ(parse(withStrokes(strokes)).strokes.size(), 100'000u);
+  EXPECT_ERROR(withStrokes(strokes + "," + one), "t.json: strokes: more than 100000 strokes");
+}
+
 // Past the 32-bit float range a number would be +inf on the GPU and in an
 // export (a magnitude of 1e39 exported +inf offsets): refused where it enters.
 TEST(StrokeLog, numbersPastTheFloatRangeAreRefusedByName) {

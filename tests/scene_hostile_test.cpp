@@ -606,6 +606,19 @@ TEST(SceneHostile, NamesInMessagesAreQuotedEscapedAndCut) {
   EXPECT_LT(message.size(), 400u);
 }
 
+// Each within the float range, their product (the shader's and the export's
+// light colour) is not: refused where it enters.
+TEST(SceneHostile, LightColourTimesIntensityBeyondTheFloatRangeIsRefused) {
+  json doc = triangleBuilder().gltf();
+  doc["extensionsUsed"] = {"KHR_lights_punctual"};
+  doc["extensions"] = {
+      {"KHR_lights_punctual",
+       {{"lights", {{{"type", "directional"}, {"color", {1.0, 2e20, 1.0}}, {"intensity", 1e20}}}}}}};
+  doc["nodes"][0]["extensions"] = {{"KHR_lights_punctual", {{"light", 0}}}};
+  expectGltfError(doc, {"KHR_lights_punctual.lights[0]",
+                        "color[1] x intensity = 2e+40 is beyond the 32-bit float range"});
+}
+
 // ---- glTF conformance ------------------------------------------------------------
 
 // A PNG header of 30000 x 30000: stb_image refuses to read its header at all

@@ -163,9 +163,18 @@ TEST(SessionHostile, MemoryEstimateRefusesWhatIsBuiltNotOnlyWhatIsDecoded) {
   const std::uint64_t one = estimateMemory(many, FrameMemory{}).total();
   many.primitives[0].instances = 10'000;
   EXPECT_GT(estimateMemory(many, FrameMemory{}).total(), 100 * one);
-  // Frames: 16384 x 16384 half-float frames are gigabytes each.
-  EXPECT_GT(estimateMemory(scene::DeclaredScene{}, FrameMemory{16384, 16384, true, false}).frames,
-            kDefaultMaxMemory);
+  // Frames: 16384 x 16384 half-float frames are gigabytes each; the message
+  // names what costs most.
+  const FrameMemory huge{16384, 16384, true, false};
+  EXPECT_GT(estimateMemory(scene::DeclaredScene{}, huge).frames, kDefaultMaxMemory);
+  scene::DeclaredScene small = many;
+  small.primitives[0].instances = 1;
+  EXPECT_CONTAINS(messageOf([&] { checkMemory(small, huge, kDefaultMaxMemory, "s.glb"); }),
+                  "s.glb: the frames at 16384x16384 (half-float) take 22 GiB; the scene would "
+                  "need about 22");
+  small.imageBytes = std::uint64_t{4} << 30;
+  EXPECT_CONTAINS(messageOf([&] { checkMemory(small, FrameMemory{}, kDefaultMaxMemory, "s.glb"); }),
+                  "s.glb: the base colour images take 8 GiB decoded");
   for (const char* asset : {"LeePerrySmith/LeePerrySmith.glb", "CesiumMan/CesiumMan.gltf",
                             "RobotExpressive/RobotExpressive.glb", "static/spot.glb"}) {
     scene::LoadOptions options;

@@ -45,6 +45,21 @@ ordered_json vec3(const glm::dvec3& v) {
   return {v.x, v.y, v.z};
 }
 
+// Temporaries a killed Save or Export left beside the log and the export
+// (io/atomic_file.h: only those of these files' names, of no live process).
+void removeStaleSaves(const PainterSettings& settings) {
+  for (const auto& path : {settings.logPath, settings.exportPath}) {
+    if (!path) continue;
+    const std::filesystem::path file = std::filesystem::absolute(*path);
+    const std::string name = file.filename().string();
+    const std::string bin =
+        std::filesystem::path(file).replace_extension(".bin").filename().string();
+    const bool gltf = replay::isGltfJsonPath(file);
+    io::removeStaleTemporaries(file.parent_path(),
+                               [&](std::string_view n) { return n == name || (gltf && n == bin); });
+  }
+}
+
 ordered_json nameOrNull(const std::string& name) {
   return name.empty() ? ordered_json(nullptr) : ordered_json(name);
 }
@@ -96,25 +111,6 @@ const std::vector<Painter::Handler>& Painter::handlers() {
   };
   return table;
 }
-
-namespace {
-
-// Temporaries a killed Save or Export left beside the log and the export
-// (io/atomic_file.h: only those of these files' names, of no live process).
-void removeStaleSaves(const PainterSettings& settings) {
-  for (const auto& path : {settings.logPath, settings.exportPath}) {
-    if (!path) continue;
-    const std::filesystem::path file = std::filesystem::absolute(*path);
-    const std::string name = file.filename().string();
-    const std::string bin =
-        std::filesystem::path(file).replace_extension(".bin").filename().string();
-    const bool gltf = replay::isGltfJsonPath(file);
-    io::removeStaleTemporaries(file.parent_path(),
-                               [&](std::string_view n) { return n == name || (gltf && n == bin); });
-  }
-}
-
-}  // namespace
 
 Painter::Painter(gpu::Context& context, const scene::Scene& scene, const edit::StrokeLog& log,
                  PainterSettings settings)

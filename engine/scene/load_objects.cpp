@@ -1,5 +1,6 @@
 // Skins, cameras and lights (declared in load_nodes.h).
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <glm/gtc/type_ptr.hpp>
@@ -65,6 +66,14 @@ Light loadLight(const LoadContext& ctx, const tinygltf::Light& source, const std
   requireRange(ctx, source.range, 0.0, kHuge, false, where + ".range");
   light.intensity = static_cast<float>(source.intensity);
   light.range = static_cast<float>(source.range);
+  // The shader's light colour is the product, in 32-bit float (and exports
+  // write it: an overflow was exported as [null, null, null]).
+  for (int c = 0; c < 3; ++c) {
+    const double product = double(light.color[c]) * double(light.intensity);
+    if (product > double(std::numeric_limits<float>::max()))
+      ctx.fail(where, "color[" + std::to_string(c) + "] x intensity = " + number(product) +
+                          " is beyond the 32-bit float range");
+  }
   if (light.type == Light::Type::Spot) {
     const auto& spot = source.spot;
     requireRange(ctx, spot.outerConeAngle, 0.0, std::numbers::pi / 2.0, true,

@@ -124,8 +124,18 @@ void checkMemory(const scene::DeclaredScene& declared, const FrameMemory& frames
       most = cost;
     }
   }
+  // Named by what costs most: a primitive (its accessor), the decoded
+  // images, or the frames at this size.
   std::string what = "the scene";
-  if (costliest)
+  const std::uint64_t images = 2 * declared.imageBytes;
+  if (e.frames >= most && e.frames >= images)
+    what = "the frames at " + std::to_string(frames.width) + "x" + std::to_string(frames.height) +
+           (frames.floatColor ? " (half-float)" : "") + " take " + describeBytes(e.frames) +
+           "; the scene";
+  else if (images >= most)
+    what = "the base colour images take " + describeBytes(images) +
+           " decoded (RGBA8, with stb_image's copy); the scene";
+  else if (costliest)
     what = costliest->position + ": " + std::to_string(costliest->vertices) + " vertices and " +
            std::to_string(costliest->indices / 3) + " triangles (" +
            std::to_string(std::max<std::uint64_t>(costliest->instances, 1)) +
