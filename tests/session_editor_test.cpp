@@ -206,7 +206,7 @@ TEST_F(EditorTest, SeededKeyframeIsTheFp64BlendOfItsNeighbours) {
 
 // A stroke on a light the shot has but the renderer does not shade (the
 // fifth of five) is refused, saying so; so a keyframe buffer never holds more
-// columns than the raster pass's slots (OffsetStore::blendFrame).
+// columns than the raster pass's slots (FrameComposer::blendFrame).
 TEST_F(EditorTest, StrokeOnALightBeyondTheShadedOnesIsRefused) {
   std::string lights;
   for (int l = 0; l < 5; ++l)

@@ -238,7 +238,7 @@ export class LocshadeShot {
   }
 
   // Per light key, its weight at the frame's direction of its light (0 when
-  // that light is not directional): OffsetStore::lightWeights.
+  // that light is not directional): FrameComposer::lightWeights.
   lightKeyWeights(view) {
     const weights = new Array(this.meta.lightKeys.length).fill(0);
     view.lights.forEach((light, l) => {
@@ -281,7 +281,7 @@ export class LocshadeShot {
     u.uKeyB.value = key.b;
     u.uBlend.value = Math.fround(key.t);
     if (draw.offsets && draw.extraKeys > 0) {
-      // the weights as the engine passes them: fp32 (OffsetStore::lightKeyWeights)
+      // the weights as the engine passes them: fp32 (FrameComposer::lightKeyWeights)
       const columns = this.meta.columns;
       let e = 0;
       const set = (keyIndex, perColumn) => {
