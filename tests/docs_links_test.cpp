@@ -9,7 +9,6 @@
 #include <cctype>
 #include <filesystem>
 #include <map>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -59,14 +58,45 @@ std::vector<std::pair<int, std::string>> proseLines(const std::string& text) {
   return out;
 }
 
+// The targets of "](target)" in a line: no parentheses or white space inside.
+// (Scanned by hand: std::regex trips GCC 12's -Wmaybe-uninitialized in the
+// sanitizer build.)
+std::vector<std::string> targetsIn(const std::string& prose) {
+  std::vector<std::string> out;
+  for (std::size_t at = prose.find("]("); at != std::string::npos; at = prose.find("](", at + 1)) {
+    const std::size_t begin = at + 2;
+    std::size_t end = begin;
+    while (end < prose.size() && prose[end] != ')' && prose[end] != '(' &&
+           !std::isspace(static_cast<unsigned char>(prose[end])))
+      ++end;
+    if (end > begin && end < prose.size() && prose[end] == ')')
+      out.push_back(prose.substr(begin, end - begin));
+  }
+  return out;
+}
+
 std::vector<Link> linksOf(const std::string& text) {
-  static const std::regex link(R"(\]\(([^()\s]+)\))");
   std::vector<Link> out;
-  for (const auto& [number, line] : proseLines(text)) {
-    const std::string prose = withoutCodeSpans(line);
-    for (auto it = std::sregex_iterator(prose.begin(), prose.end(), link);
-         it != std::sregex_iterator(); ++it)
-      out.push_back({number, (*it)[1].str()});
+  for (const auto& [number, line] : proseLines(text))
+    for (std::string& target : targetsIn(withoutCodeSpans(line)))
+      out.push_back({number, std::move(target)});
+  return out;
+}
+
+// `text` with each inline link [label](target) replaced by its label.
+std::string withoutLinkTargets(const std::string& text) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size();) {
+    const std::size_t close = text[i] == '[' ? text.find(']', i) : std::string::npos;
+    if (close != std::string::npos && close + 1 < text.size() && text[close + 1] == '(') {
+      const std::size_t end = text.find(')', close + 2);
+      if (end != std::string::npos) {
+        out += text.substr(i + 1, close - i - 1);
+        i = end + 1;
+        continue;
+      }
+    }
+    out += text[i++];
   }
   return out;
 }
@@ -100,8 +130,7 @@ void appendUtf8(std::string& out, char32_t c) {
 // Greek letters are kept (GitHub keeps every letter and digit, and drops
 // symbols such as × and →; the documents use no other letters).
 std::string slug(std::string heading) {
-  static const std::regex inlineLink(R"(\[([^\]]*)\]\([^)]*\))");
-  heading = std::regex_replace(heading, inlineLink, "$1");
+  heading = withoutLinkTargets(heading);
   std::string out;
   for (std::size_t i = 0; i < heading.size();) {
     const char32_t c = nextCodePoint(heading, i);
