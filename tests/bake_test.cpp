@@ -341,6 +341,8 @@ replay::ReplayOptions bakeOptions(const fs::path& dir, const fs::path& strokes,
   o.validation = testing::validationFromEnvironment();
   MToonOptions mtoon;
   mtoon.texture.size = size;
+  // the specification's encoding, whose levels the tests read back linearly
+  mtoon.encoding = TextureEncoding::Linear;
   o.mtoon = mtoon;
   return o;
 }

@@ -76,6 +76,19 @@ std::vector<std::string> unbakedNotes(const std::vector<edit::ColumnKey>& column
   return notes;
 }
 
+// Which readers decode the texture as it is encoded, and how to choose the other.
+std::string encodingNote(TextureEncoding encoding) {
+  return encoding == TextureEncoding::Srgb
+             ? "--bake mtoon: shading-shift textures are sRGB-encoded (--bake-encoding srgb, the "
+               "default), as three-vrm 3.5 decodes them; UniVRM and other readers that follow the "
+               "MToon specification decode them as linear and misplace the band: "
+               "--bake-encoding linear for those"
+             : "--bake mtoon: shading-shift textures are linear (--bake-encoding linear), as the "
+               "MToon specification and UniVRM read them; three-vrm 3.5 decodes them as sRGB "
+               "(unless the page sets the texture's colorSpace to NoColorSpace): "
+               "--bake-encoding srgb for it";
+}
+
 // The column of light 0's diffuse offsets in instance i's binding, or -1
 // (slot 0 is light 0's diffuse offset: FrameComposer::blendFrame).
 std::int32_t editedColumn(const std::vector<render::OffsetBinding>& bindings, std::size_t i) {
@@ -193,6 +206,7 @@ MToonBake bakeMToon(gpu::Context& context, session::Session& session, const MToo
   const bool continuous = shot.shading.continuous;
   const double centre = continuous ? kContinuousCentre : shot.shading.threshold;
   out.notes = unbakedNotes(session.offsets().columns().keys());
+  out.notes.push_back(encodingNote(options.encoding));
   for (const auto& [material, group] : materialGroups(scene, bindings)) {
     MaterialShift m;
     m.material = material;

@@ -31,7 +31,12 @@ enum class TextureEncoding {
 struct MToonOptions {
   int frame = 0;  // the frame whose blended offsets are baked
   UvBakeOptions texture;
-  TextureEncoding encoding = TextureEncoding::Linear;
+  // sRGB by default: three-vrm (3.5.5, the web's VRM player) decodes the
+  // texture as sRGB whatever the file says, and a linear file read that way
+  // agreed with the engine on as little as 38 % of pixels; readers that
+  // follow the specification (UniVRM's VRM 1.0 importer) want Linear, and
+  // the bake's note says so (docs/mtoon.md).
+  TextureEncoding encoding = TextureEncoding::Srgb;
 };
 
 // What one material of the scene gets.
