@@ -79,7 +79,12 @@ int runAssembleCommand(int argc, char** argv) {
     if (!exportPath.empty()) options.exportPath = exportPath;
     if (!strokes.empty()) options.strokes = strokes;
     if (!scene.empty()) options.scene = scene;
-    options.mtoon = bakeFrom(bakeArguments);
+    const BakeRequest bake = bakeFrom(bakeArguments);
+    if (bake.faceMap)
+      throw Error(
+          "--bake face-map: not in assemble; bake it from the shot's log and scene: "
+          "locshade-replay LOG SCENE --frames F --bake face-map --bake-frame F");
+    options.mtoon = bake.mtoon;
     options.onWarning = [](const std::string& w) { printWarning(w); };
     const replay::AssembleResult result = replay::assemble(options);
     if (!quiet) {

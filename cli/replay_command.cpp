@@ -189,7 +189,9 @@ int runReplayCommand(int argc, char** argv) {
     options.up = parseUpAxis(up);
     options.device = device;
     if (!exportPath.empty()) options.exportPath = exportPath;
-    options.mtoon = bakeFrom(bakeArguments);
+    const BakeRequest bake = bakeFrom(bakeArguments);
+    options.mtoon = bake.mtoon;
+    options.faceMap = bake.faceMap;
     if (!quiet)
       options.onDevice = [](const gpu::DeviceInfo& d) {
         std::printf("device: %s\n", d.describe().c_str());

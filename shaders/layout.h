@@ -50,10 +50,10 @@ struct GpuLight {
 // Everything a frame's shading needs besides per-vertex data.
 struct FrameData {
   GpuLight lights[kMaxLights];
-  vec4 eye;        // xyz: camera position, world space
-  uvec4 counts;    // x: light count, y: tone, z: view mode
-  vec4 shading;    // x: threshold d0, y: specular threshold, z: shininess, w: shade level
-  vec4 specular;   // rgb: highlight colour, a: unused
+  vec4 eye;       // xyz: camera position, world space
+  uvec4 counts;   // x: light count, y: tone, z: view mode
+  vec4 shading;   // x: threshold d0, y: specular threshold, z: shininess, w: shade level
+  vec4 specular;  // rgb: highlight colour, a: unused
 };
 
 // Joint matrices a skin may have for deform.comp to read them from a uniform
@@ -66,14 +66,14 @@ LOCSHADE_CONST kSkinStorage = 2;
 
 // deform.comp push constants.
 struct DeformPush {
-  mat4 model;       // applied when not skinned (morph-only primitives)
-  uvec4 counts;     // x: vertices, y: morph targets, z: kSkin*, w: has normal deltas
+  mat4 model;    // applied when not skinned (morph-only primitives)
+  uvec4 counts;  // x: vertices, y: morph targets, z: kSkin*, w: has normal deltas
 };
 
 // terms.comp push constants.
 struct TermsPush {
-  mat4 model;       // positions/normals to world (identity for deformed input)
-  uvec4 counts;     // x: vertices, y: light count
+  mat4 model;    // positions/normals to world (identity for deformed input)
+  uvec4 counts;  // x: vertices, y: light count
 };
 
 // Where the raster pass's vertex stage takes positions and normals from
@@ -114,10 +114,10 @@ LOCSHADE_CONST kRbfCentresPerChunk = 1024;
 // maps the positions buffer to world space minus that origin, composed in
 // double, so a rigid instance far from the world origin loses no precision.
 struct RbfPush {
-  mat4 model;   // u = model * p: positions buffer -> world - origin
-  vec4 poly;    // P(u) = poly.x + poly.y * u.x + poly.z * u.y + poly.w * u.z, u = p - origin
-  uvec4 counts; // x: target entries, y: centres in this chunk, z: offset column, w: offset columns
-  uvec4 flags;  // x: 1 = add to the column's value (a chunk after the first)
+  mat4 model;    // u = model * p: positions buffer -> world - origin
+  vec4 poly;     // P(u) = poly.x + poly.y * u.x + poly.z * u.y + poly.w * u.z, u = p - origin
+  uvec4 counts;  // x: target entries, y: centres in this chunk, z: offset column, w: offset columns
+  uvec4 flags;   // x: 1 = add to the column's value (a chunk after the first)
 };
 
 // intensity.comp push constants: o += magnitude * (1 - smoothstep(0, radius, d)).
@@ -183,7 +183,41 @@ struct BakeRasterPush {
 // neighbours (8-connected), for counts.x x counts.y texels.
 struct BakeTexelPush {
   vec4 params;   // x: the largest max - min that is not a conflict
-  uvec4 counts;  // x: width, y: height
+  uvec4 counts;  // x: width, y: height, z: 1 = bake_resolve.comp also writes max - min
+};
+
+// The face-map bake (bake/face_map.h, docs/face-map.md). face_sweep.comp
+// reads per texel a vector x of `channels` floats, planar [channel][texel]:
+// the world normal (3), the offset of the key light's diffuse channel
+// without its light keys, then each of its light keys' offsets; and rows of
+// the same channels padded with zeros to a multiple of 4 floats, [row][channel]:
+// (L.x, L.y, L.z, 1, w_0 .. w_K-1), L the
+// unit vector towards the light at one angle of the sweep and w_k the light
+// keys' blend weights there, so that row . x - d0 = L.N + o - d0, lit where
+// >= 0. The rows are six sets: right and left at the sweep's elevation
+// (counts.z angles 0..pi each), then right above, right below, left above,
+// left below it (counts.w angles each).
+LOCSHADE_CONST kFaceMaxKeys = 24;
+LOCSHADE_CONST kFaceMaxChannels = 4 + kFaceMaxKeys;
+// Bits of a texel's flags (outFlags).
+LOCSHADE_CONST kFaceCovered = 1u;
+LOCSHADE_CONST kFaceRightFlipsTwice = 2u;  // lit, shade, lit (or more) as the light goes round
+LOCSHADE_CONST kFaceRightTurnsLit = 4u;    // shade at the front, lit further round
+LOCSHADE_CONST kFaceLeftFlipsTwice = 8u;
+LOCSHADE_CONST kFaceLeftTurnsLit = 16u;
+LOCSHADE_CONST kFaceOverlap = 32u;         // overlapping UVs carry different normals or offsets
+LOCSHADE_CONST kFaceRightElevation = 64u;  // the edit's angle moves with the light's elevation
+LOCSHADE_CONST kFaceLeftElevation = 128u;
+// A texel without an edit (every offset 0) is swept in closed form instead:
+// L(angle).N - d0 = cos(e) (cos(angle) F.N + side sin(angle) R.N) + sin(e) U.N - d0,
+// from the head's frame (forward, right, up) and the sets' elevations e.
+struct FaceSweepPush {
+  vec4 params;   // x: main step (rad), y: elevation step (rad), z: elevation tolerance (rad), w: d0
+  uvec4 counts;  // x: texels, y: channels, z: angles per main set, w: angles per elevation set
+  vec4 forward;  // xyz: the head's forward (world)
+  vec4 right;    // xyz: its right
+  vec4 up;       // xyz: its up
+  vec4 elevations;  // x: the sweep's, y: above, z: below (radians)
 };
 
 #ifdef __cplusplus

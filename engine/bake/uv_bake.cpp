@@ -100,7 +100,7 @@ gpu::GraphicsPipelineDesc rasterDesc() {
 // offset), the resolve into `ping` with the range and conflicts in `stats`,
 // and dilation between `ping` and `pong`.
 struct BakePasses {
-  BakePasses(gpu::Context& context, std::uint32_t texelsPerSide)
+  BakePasses(gpu::Context& context, std::uint32_t texelsPerSide, bool withSpread)
       : size(texelsPerSide),
         texels(std::size_t{texelsPerSide} * texelsPerSide),
         rasterLayout(context, 2, sizeof(layout::BakeRasterPush),
@@ -108,13 +108,16 @@ struct BakePasses {
         raster(context, rasterLayout, rasterDesc()),
         low(context, texelsPerSide, texelsPerSide, kTexelFormat),
         high(context, texelsPerSide, texelsPerSide, kTexelFormat),
-        resolve(context.computePipeline(locshade_spv_bake_resolve_comp, 4,
+        resolve(context.computePipeline(locshade_spv_bake_resolve_comp, 5,
                                         sizeof(layout::BakeTexelPush), "bake_resolve")),
         dilate(context.computePipeline(locshade_spv_bake_dilate_comp, 2,
                                        sizeof(layout::BakeTexelPush), "bake_dilate")),
         ping(context, texels * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "bake ping"),
         pong(context, texels * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "bake pong"),
-        stats(context, 32, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "bake stats") {}
+        stats(context, 32, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "bake stats"),
+        spread(context, withSpread ? texels * sizeof(float) : 16,
+               VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "bake spread"),
+        keepSpread(withSpread) {}
 
   void resetStats() {
     const std::uint32_t init[8] = {0xFFFFFFFFu, 0u, 0u, 0xFFFFFFFFu, 0u, 0u, 0u, 0u};
@@ -151,8 +154,8 @@ struct BakePasses {
   void recordResolve(VkCommandBuffer cb, double tolerance) {
     layout::BakeTexelPush push{};
     push.params.x = static_cast<float>(tolerance);
-    push.counts = {size, size, 0, 0};
-    resolve.dispatch(cb, {&low.readback(), &high.readback(), &ping, &stats}, &push,
+    push.counts = {size, size, keepSpread ? 1u : 0u, 0};
+    resolve.dispatch(cb, {&low.readback(), &high.readback(), &ping, &stats, &spread}, &push,
                      gpu::groupsFor(texels, layout::kGroupSize));
     computeBarrier(cb);
   }
@@ -178,16 +181,19 @@ struct BakePasses {
   gpu::RenderTarget low, high;
   const gpu::ComputePipeline &resolve, &dilate;
   gpu::Buffer ping, pong, stats;
+  gpu::Buffer spread;  // max - min per texel (keepSpread), else 16 unused bytes
+  bool keepSpread;
 };
 
 }  // namespace
 
-UvTexture bakeUv(gpu::Context& context, std::span<const UvDraw> draws,
-                 const UvBakeOptions& options) {
-  checkBakeSize(options.size);
-  const DeviceDraws device = uploadDraws(context, draws);
-  BakePasses passes(context, options.size);
+namespace {
 
+// One texture through passes already made for its size (the raster, the
+// range, the conflicts against it, dilation): two submits.
+UvTexture bakeWith(gpu::Context& context, BakePasses& passes, std::span<const UvDraw> draws,
+                   const UvBakeOptions& options) {
+  const DeviceDraws device = uploadDraws(context, draws);
   // First submit: the raster passes and the covered range.
   passes.resetStats();
   context.submit([&](VkCommandBuffer cb) {
@@ -216,6 +222,30 @@ UvTexture bakeUv(gpu::Context& context, std::span<const UvDraw> draws,
   out.firstConflict = s[3];
   const auto values = result->as<float>();
   out.texels.assign(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(passes.texels));
+  if (options.keepSpread) {
+    const auto spread = passes.spread.as<float>();
+    out.spread.assign(spread.begin(), spread.begin() + static_cast<std::ptrdiff_t>(passes.texels));
+  }
+  return out;
+}
+
+}  // namespace
+
+UvTexture bakeUv(gpu::Context& context, std::span<const UvDraw> draws,
+                 const UvBakeOptions& options) {
+  checkBakeSize(options.size);
+  BakePasses passes(context, options.size, options.keepSpread);
+  return bakeWith(context, passes, draws, options);
+}
+
+std::vector<UvTexture> bakeUvChannels(gpu::Context& context,
+                                      std::span<const std::vector<UvDraw>> channels,
+                                      const UvBakeOptions& options) {
+  checkBakeSize(options.size);
+  BakePasses passes(context, options.size, options.keepSpread);
+  std::vector<UvTexture> out;
+  for (const std::vector<UvDraw>& draws : channels)
+    out.push_back(bakeWith(context, passes, draws, options));
   return out;
 }
 

@@ -5,8 +5,8 @@
 // largest value where triangles overlap; a resolve pass takes their mean and
 // finds texels where overlapping UVs carry different offsets; dilation
 // passes then grow every island by one texel each across its seams. The
-// MToon bake (bake/mtoon.h) is its user; the fp64 twins are in
-// tests/bake_test.cpp.
+// MToon bake (bake/mtoon.h) and the face map (bake/face_map.h) are its
+// users; the fp64 twins are in tests/bake_test.cpp.
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -44,6 +44,9 @@ struct UvBakeOptions {
   // Overlapping triangles whose offsets at a texel differ by more than this
   // fraction of the covered range (including 0) are a conflict.
   double conflictFraction = 1.0 / 508.0;
+  // Also hand back max - min of every texel (UvTexture::spread), which the
+  // face map flags texel by texel; off, the bake holds no buffer for it.
+  bool keepSpread = false;
 };
 
 // Texel value of uncovered texels (shaders/layout.h, kBakeUncoveredBits).
@@ -60,11 +63,20 @@ struct UvTexture {
   double conflictTolerance = 0.0;   // what `conflicts` counted against
   std::uint32_t conflicts = 0;      // texels where overlapping offsets differ
   std::uint32_t firstConflict = 0;  // texel index of the first of them
+  // With keepSpread: per texel, the largest minus the smallest value that
+  // overlapping triangles carry there (0 where one triangle or none covers
+  // it), before dilation; else empty.
+  std::vector<float> spread;
 };
 
 // Draws `draws` into one texture (two submits: the raster passes and the
 // range, then the conflicts and dilation).
 UvTexture bakeUv(gpu::Context& context, std::span<const UvDraw> draws,
                  const UvBakeOptions& options);
+// The same for several textures of one size (one per entry of `channels`),
+// through one set of targets and pipelines: what bakeUv of each would give.
+std::vector<UvTexture> bakeUvChannels(gpu::Context& context,
+                                      std::span<const std::vector<UvDraw>> channels,
+                                      const UvBakeOptions& options);
 
 }  // namespace locshade::bake

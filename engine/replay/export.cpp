@@ -20,6 +20,7 @@
 #include "error.h"
 #include "io/atomic_file.h"
 #include "io/glb.h"
+#include "replay/export_face_map.h"
 #include "replay/export_metadata.h"
 #include "replay/export_mtoon.h"
 #include "replay/gltf_source.h"
@@ -290,7 +291,8 @@ bool isGltfJsonPath(const fs::path& path) {
 }
 
 void writeEditedScene(const fs::path& path, const scene::Scene& scene, const session::Shot& shot,
-                      const session::OffsetStore& store, const bake::MToonBake* mtoon) {
+                      const session::OffsetStore& store, const bake::MToonBake* mtoon,
+                      const bake::FaceMap* faceMap) {
   GltfSource src = detail::readGltfSource(scene.source);
   detail::requireSameMeshes(src, scene);
   const std::vector<InstanceOffsets> offsets = gatherOffsets(scene, store);
@@ -302,6 +304,7 @@ void writeEditedScene(const fs::path& path, const scene::Scene& scene, const ses
     stripOldOffsets(src.json);
     addEdits(src, bin, scene, offsets, store.columns().size());
     if (mtoon) addMToonMaterials(src.json, bin, *mtoon);
+    const json faceMapMeta = faceMap ? addFaceMapImages(src.json, bin, *faceMap) : json();
     const bool withBin = hadBuffers || !bin.bytes.empty();
     src.json.erase("buffers");
     const bool glb = !isGltfJsonPath(path);
@@ -313,6 +316,7 @@ void writeEditedScene(const fs::path& path, const scene::Scene& scene, const ses
     }
     json metadata = exportMetadata(shot, store, defaultSceneIndex(src.json));
     if (mtoon) metadata["mtoon"] = mtoonJson(*mtoon);
+    if (faceMap) metadata["face_map"] = faceMapMeta;
     attachMetadata(src.json, std::move(metadata));
     createParent(path);
     if (glb) {

@@ -14,6 +14,7 @@
 #include "io/atomic_file.h"
 #include "io/image_queue.h"
 #include "io/sha256.h"
+#include "replay/export_face_map.h"
 #include "replay/output_folder.h"
 #include "replay/report.h"
 #include "scene/load.h"
@@ -42,10 +43,15 @@ void checkOptions(const ReplayOptions& o) {
   if (o.mtoon && o.mtoon->frame < 0)
     throw Error("--bake-frame: expected a frame >= 0, got " + std::to_string(o.mtoon->frame));
   if (o.mtoon) bake::checkBakeSize(o.mtoon->texture.size);
+  if (o.faceMap && o.faceMap->frame < 0)
+    throw Error("--bake-frame: expected a frame >= 0, got " + std::to_string(o.faceMap->frame));
+  if (o.faceMap) bake::checkBakeSize(o.faceMap->texture.size);
+  if (o.faceMap && o.faceMap->bits != 8 && o.faceMap->bits != 16)
+    throw Error("--face-bits: 8 or 16, got " + std::to_string(o.faceMap->bits));
   if (o.chunk && o.frames.kind != FrameSelection::Kind::Range)
     throw Error("--chunk: expected --frames A-B (or A), the chunk's range, got --frames " +
                 describeFrames(o.frames));
-  if (o.chunk && (o.exportPath || o.mtoon))
+  if (o.chunk && (o.exportPath || o.mtoon || o.faceMap))
     throw Error(
         "--chunk: a chunk writes no --export or --bake (every chunk would write it); pass them "
         "to the assemble step: locshade-replay assemble DIR --export PATH");
@@ -108,9 +114,12 @@ void warnAboutFrames(const session::Shot& shot, const edit::StrokeLog& log,
                " is past " + lastText + "; the pose of frame " + std::to_string(last) +
                " is held, and the stroke edits it");
   }
-  if (options.mtoon && options.mtoon->frame > last)
+  const int bakeFrame = options.mtoon     ? options.mtoon->frame
+                        : options.faceMap ? options.faceMap->frame
+                                          : 0;
+  if ((options.mtoon || options.faceMap) && bakeFrame > last)
     warn(options, result,
-         "--bake-frame: " + std::to_string(options.mtoon->frame) + " is past " + lastText +
+         "--bake-frame: " + std::to_string(bakeFrame) + " is past " + lastText +
              "; the bake blends the keyframes at that frame as the frames would");
   if (options.frames.kind == FrameSelection::Kind::Range && options.frames.last > last)
     warn(options, result,
@@ -262,6 +271,10 @@ ReplayResult runReplay(const ReplayOptions& options) {
     result.mtoon = bake::bakeMToon(context, session, *options.mtoon);
     for (const std::string& note : result.mtoon->notes) result.notes.push_back(note);
   }
+  if (options.faceMap) {
+    result.faceMap = bake::bakeFaceMap(context, session, *options.faceMap);
+    for (const std::string& note : result.faceMap->notes) result.notes.push_back(note);
+  }
   const std::vector<int> frames = selectFrames(options.frames, shot.frameCount, result.keyframes);
   if (options.writeFrames) {
     prepareOutputFolder(options, frames, result);
@@ -271,9 +284,13 @@ ReplayResult runReplay(const ReplayOptions& options) {
 
   if (options.exportPath) {
     writeEditedScene(*options.exportPath, scene, shot, session.offsets(),
-                     result.mtoon ? &*result.mtoon : nullptr);
+                     result.mtoon ? &*result.mtoon : nullptr,
+                     result.faceMap ? &*result.faceMap : nullptr);
     result.outputs.push_back(*options.exportPath);
   }
+  if (result.faceMap)
+    for (const auto& path : writeFaceMapFiles(options.outDir, *result.faceMap))
+      result.outputs.push_back(path);
   result.totalMs = msSince(start);
   if (options.writeReport && (options.writeFrames || options.exportPath)) {
     std::filesystem::create_directories(options.outDir);

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "bake/face_map.h"
 #include "bake/mtoon.h"
 #include "gpu/context.h"
 #include "render/renderer.h"
@@ -50,6 +51,10 @@ struct ReplayOptions {
   // --bake mtoon: the export's materials also get VRMC_materials_mtoon with
   // the offsets of mtoon->frame baked (bake/mtoon.h); needs exportPath.
   std::optional<bake::MToonOptions> mtoon;
+  // --bake face-map: the face threshold map of faceMap->face at
+  // faceMap->frame (bake/face_map.h), written into outDir as face-map.*
+  // and, with exportPath, into the export too.
+  std::optional<bake::FaceMapOptions> faceMap;
   std::string device;              // device name substring, empty: by capability
   session::EditorSettings editor;  // --cpu-reference, --skip-noop-strokes
   // Where no surface is drawn, sRGB and alpha (--background): opaque by
@@ -114,6 +119,7 @@ struct ReplayResult {
   std::string upAxis;                     // of the default camera: "y" or "z"
   std::vector<ViewRange> views;
   std::optional<bake::MToonBake> mtoon;  // --bake mtoon: what was baked
+  std::optional<bake::FaceMap> faceMap;  // --bake face-map: what was baked
   // Messages of the Vulkan validation layer (only with options.validation).
   std::vector<std::string> validationMessages;
   double loadMs = 0.0, strokesMs = 0.0, framesMs = 0.0, totalMs = 0.0;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "replay/export_face_map.h"
 #include "replay/export_mtoon.h"
 #include "replay/version.h"
 
@@ -203,8 +204,12 @@ std::string reportJson(const ReplayResult& r, const ReplayOptions& o) {
                    {"format", o.format == ImageFormat::Exr ? "exr" : "png"},
                    {"background", describeBackground(o.background)},
                    {"export", o.exportPath ? json(o.exportPath->string()) : json(nullptr)},
-                   {"bake", o.mtoon ? json("mtoon") : json(nullptr)},
-                   {"bake_frame", o.mtoon ? json(o.mtoon->frame) : json(nullptr)},
+                   {"bake", o.mtoon     ? json("mtoon")
+                            : o.faceMap ? json("face-map")
+                                        : json(nullptr)},
+                   {"bake_frame", o.mtoon     ? json(o.mtoon->frame)
+                                  : o.faceMap ? json(o.faceMap->frame)
+                                              : json(nullptr)},
                    {"up", o.up ? json(*o.up == render::UpAxis::Z ? "z" : "y") : json("auto")},
                    {"strict", o.strict},
                    {"overwrite", o.overwrite},
@@ -216,6 +221,7 @@ std::string reportJson(const ReplayResult& r, const ReplayOptions& o) {
                  {"keyframes", r.keyframes},
                  {"views", views},
                  {"mtoon", r.mtoon ? mtoonReportJson(*r.mtoon) : json(nullptr)},
+                 {"face_map", r.faceMap ? faceMapReportJson(*r.faceMap) : json(nullptr)},
                  {"warnings", r.warnings},
                  {"notes", r.notes},
                  {"files", paths(r.outputs)},

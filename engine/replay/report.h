@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bake/face_map.h"
 #include "bake/mtoon.h"
 #include "replay/replay.h"
 #include "session/offset_store.h"
@@ -31,12 +32,14 @@ std::string describeFrames(const FrameSelection& frames);
 // painter sends the same object).
 nlohmann::json strokeJson(const session::StrokeRecord& record);
 
-// The input scene plus the edits as vertex attributes and extras (docs/export-metadata.md), written atomically: one .glb, or, when `path`
-// ends in .gltf (any case), the JSON with its buffer in a .bin of the same
-// name beside it (images embedded in that buffer either way).
-// With `mtoon`, the baked materials too (replay/export_mtoon.h).
+// The input scene plus the edits as vertex attributes and extras (docs/export-metadata.md), written
+// atomically: one .glb, or, when `path` ends in .gltf (any case), the JSON with its buffer in a
+// .bin of the same name beside it (images embedded in that buffer either way). With `mtoon`, the
+// baked materials too (replay/export_mtoon.h); with `faceMap`, its images and
+// extras.locshade.face_map (replay/export_face_map.h).
 void writeEditedScene(const std::filesystem::path& path, const scene::Scene& scene,
                       const session::Shot& shot, const session::OffsetStore& offsets,
-                      const bake::MToonBake* mtoon = nullptr);
+                      const bake::MToonBake* mtoon = nullptr,
+                      const bake::FaceMap* faceMap = nullptr);
 
 }  // namespace locshade::replay

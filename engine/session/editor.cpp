@@ -309,4 +309,12 @@ std::vector<render::OffsetBinding> Editor::offsetsAt(const PosedFrame& frame, do
   return bindings;
 }
 
+std::vector<render::OffsetBinding> Editor::offsetsWithoutLightKeysAt(const PosedFrame& frame) {
+  if (!store_.layered()) return composer_.blendFrame(frame.frame());
+  FrameLayers layers = frameLayersAt(*shot_.scene, frame.state());
+  // A light without a direction contributes no light key (FrameLayers).
+  for (auto& direction : layers.lightDirections) direction.reset();
+  return composer_.blendFrame(frame.frame(), layers);
+}
+
 }  // namespace locshade::session

@@ -89,6 +89,9 @@ class Editor {
   // expression deltas the frame's offsets composed by a pass
   // (FrameComposer::blendFrame). blendMs: its wall time.
   std::vector<render::OffsetBinding> offsetsAt(const PosedFrame& frame, double* blendMs = nullptr);
+  // The same without the light keys' layer (the keyframe blend and the
+  // expression deltas only): what a light-swept bake adds its keys to.
+  std::vector<render::OffsetBinding> offsetsWithoutLightKeysAt(const PosedFrame& frame);
   std::vector<render::OffsetBinding> offsetsAt(int frame) { return offsetsAt(shot_.frame(frame)); }
   // Shorthands for the store.
   const std::vector<int>& keyframes() const { return store_.keyframes(); }

@@ -133,6 +133,10 @@ const gpu::Buffer& SurfaceResolver::positionBuffer(std::size_t instance) const {
   return renderer_.gpuScene().instances()[instance].shadedPos();
 }
 
+const gpu::Buffer& SurfaceResolver::normalBuffer(std::size_t instance) const {
+  return renderer_.gpuScene().instances()[instance].shadedNrm();
+}
+
 glm::dmat4 SurfaceResolver::positionModel(std::size_t instance) const {
   const render::InstanceBuffers& b = renderer_.gpuScene().instances()[instance];
   if (b.deforms()) return glm::dmat4(1.0);  // deformed positions are world space

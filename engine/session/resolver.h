@@ -89,6 +89,9 @@ class SurfaceResolver {
   // The GPU buffer of positions() and the matrix from it to world space.
   const gpu::Buffer& positionBuffer(std::size_t instance) const;
   glm::dmat4 positionModel(std::size_t instance) const;
+  // The normals the shading passes read (3 floats per vertex), taken to
+  // world space by positionModel's linear part as terms.comp does.
+  const gpu::Buffer& normalBuffer(std::size_t instance) const;
 
   // Resolves the samples of `stroke` (the log's stroke `index`) at its
   // frame, posing it first. Throws locshade::Error naming the sample (a ray

@@ -166,6 +166,16 @@ std::vector<render::OffsetBinding> Session::offsetsAt(const PosedFrame& frame) {
   return core_->editor.offsetsAt(frame);
 }
 
+std::vector<render::OffsetBinding> Session::offsetsWithoutLightKeysAt(const PosedFrame& frame) {
+  return core_->editor.offsetsWithoutLightKeysAt(frame);
+}
+
+Session::PosedNormals Session::posedNormals(int frame, std::size_t instance) {
+  SurfaceResolver& resolver = core_->editor.resolver();
+  resolver.pose(frame);
+  return {&resolver.normalBuffer(instance), resolver.positionModel(instance)};
+}
+
 int Session::timelineFrames() const {
   const Shot& s = shot();
   int frames = settings_.timeline.value_or(s.animation >= 0 ? s.frameCount : kStaticTimelineFrames);

@@ -139,6 +139,21 @@ class Session {
   }
   // The raster pass's offsets at `frame` (Editor::offsetsAt).
   std::vector<render::OffsetBinding> offsetsAt(const PosedFrame& frame);
+  // The same without the light keys' layer: the keyframe blend and the
+  // expression deltas (Editor::offsetsWithoutLightKeysAt). The bindings
+  // (offsetsAt's too) stay valid until the next call of either.
+  std::vector<render::OffsetBinding> offsetsWithoutLightKeysAt(const PosedFrame& frame);
+  // The normals the shading passes read for `instance` at `frame`, posing it
+  // first (deform and shading-term passes), and the matrix whose linear part
+  // takes them to world space as terms.comp does (identity for deformed
+  // instances, whose normals are world space already). The buffer holds 3
+  // floats per glTF vertex and stays valid until another frame is posed or
+  // rendered.
+  struct PosedNormals {
+    const gpu::Buffer* buffer = nullptr;
+    glm::dmat4 model{1.0};
+  };
+  PosedNormals posedNormals(int frame, std::size_t instance);
   // Frames on a front end's timeline: SessionSettings::timeline, extended to
   // cover the applied strokes and those a redo would apply again.
   int timelineFrames() const;
