@@ -3,12 +3,13 @@
 # and the 20-keyframe one are replayed by ./build/cli/locshade-replay and
 # played by web/player; frames must agree (tests/web/browser-test.mjs says
 # how). Then the painter: ./build/cli/locshade-paint driven through its page
-# (tests/web/paint-test.mjs). Needs ./build (scripts/build.sh), Debian's chromium and Node.js with
+# (tests/web/paint-test.mjs), the MToon bake in three-vrm (tests/web/mtoon-test.mjs)
+# and the face map in the reference face-map shader (tests/web/facemap-test.mjs). Needs ./build (scripts/build.sh), Debian's chromium and Node.js with
 # npm (scripts/install-deps.sh); installs the pinned playwright-core
 # (tests/web/package-lock.json) with npm ci when it is missing or stale.
 # Output in ./build/browser-test (side-by-side images, summary.json).
-# Usage: scripts/browser-test.sh [--images]   (--images: rewrite docs/images/player-*.png
-#        and docs/images/paint-page.png)
+# Usage: scripts/browser-test.sh [--images]   (--images: rewrite docs/images/player-*.png,
+#        paint-page.png, mtoon-*.png and face-map-*.png)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 images=()
@@ -40,3 +41,4 @@ node tests/web/browser-test.mjs --replay build/cli/locshade-replay --out build/b
 node tests/web/paint-test.mjs --paint build/cli/locshade-paint --replay build/cli/locshade-replay \
   --out build/paint-test "${images[@]}"
 node tests/web/mtoon-test.mjs --replay build/cli/locshade-replay --out build/mtoon-test "${images[@]}"
+node tests/web/facemap-test.mjs --replay build/cli/locshade-replay --out build/facemap-test "${images[@]}"

@@ -514,6 +514,16 @@ TEST_F(FaceMapTest, ReplayWritesTheMapsTheirConventionAndTheExportsImages) {
   EXPECT_GT(checked, 1000u);
   EXPECT_EQ(fs::exists(run / "face-map-left.png"), !map.mirrored);
   EXPECT_TRUE(fs::exists(run / "face-map-flags.png"));
+  // the mask holds every texel's flag bits
+  const auto maskPng = fileBytes(run / "face-map-mask.png");
+  unsigned char* mask =
+      stbi_load_from_memory(maskPng.data(), static_cast<int>(maskPng.size()), &w, &h, &channels, 1);
+  ASSERT_NE(mask, nullptr);
+  EXPECT_EQ(channels, 1);
+  for (std::size_t t = 0; t < map.flags.size(); ++t)
+    ASSERT_EQ(mask[t], map.flags[t]) << "texel " << t;
+  stbi_image_free(mask);
+  EXPECT_EQ(meta.at("mask_bits").at("right_flips_more_than_once"), layout::kFaceRightFlipsTwice);
 
   // the export carries the same PNG and the same convention
   const std::string glb = testing::readFile(*options.exportPath);

@@ -666,6 +666,8 @@ FaceMap bakeFaceMap(gpu::Context& context, session::Session& session,
   map.rightPng = mapPng(map.right, map.size, map.bits);
   if (!map.mirrored) map.leftPng = mapPng(map.left, map.size, map.bits);
   map.flagsPng = flagsPng(map);
+  std::vector<std::uint8_t> bits(map.flags.begin(), map.flags.end());  // kFace* fit in 8 bits
+  map.maskPng = io::greyPng(map.size, map.size, bits);
   addNotes(map, options.sides);
   map.encodeMs = msSince(stage);
   map.ms = msSince(started);

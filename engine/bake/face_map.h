@@ -101,7 +101,9 @@ struct FaceMap {
   // dilation; uncoveredTexel() where nothing reached.
   std::vector<float> right, left;
   std::vector<std::uint32_t> flags;  // kFace* bits per texel (before dilation)
-  std::vector<unsigned char> rightPng, leftPng, flagsPng;  // leftPng empty when mirrored
+  // The maps (leftPng empty when mirrored); the flags for people (colours)
+  // and for tools (an 8-bit grey PNG whose value is the texel's kFace* bits).
+  std::vector<unsigned char> rightPng, leftPng, flagsPng, maskPng;
   std::uint64_t covered = 0;
   FaceRegion flipsTwice, turnsLit, overlap, elevation;
   // Covered texels whose left angle differs from the right one at the mirrored

@@ -7,11 +7,13 @@
 #include <string_view>
 
 #include "io/atomic_file.h"
+#include "shaders/layout.h"
 
 namespace locshade::replay {
 namespace {
 
 using nlohmann::json;
+namespace layout = gpu::layout;
 
 constexpr double kDegrees = 180.0 / std::numbers::pi;
 
@@ -80,6 +82,15 @@ json faceMapJson(const bake::FaceMap& map) {
         {"overlapping_uvs", regionJson(map.overlap)},
         {"depends_on_elevation", regionJson(map.elevation)}}},
       {"mirror_mismatch", regionJson(map.asymmetric)},
+      {"mask_bits",
+       {{"covered", layout::kFaceCovered},
+        {"right_flips_more_than_once", layout::kFaceRightFlipsTwice},
+        {"right_turns_lit", layout::kFaceRightTurnsLit},
+        {"left_flips_more_than_once", layout::kFaceLeftFlipsTwice},
+        {"left_turns_lit", layout::kFaceLeftTurnsLit},
+        {"overlapping_uvs", layout::kFaceOverlap},
+        {"right_depends_on_elevation", layout::kFaceRightElevation},
+        {"left_depends_on_elevation", layout::kFaceLeftElevation}}},
       {"notes", std::move(notes)}};
 }
 
@@ -99,13 +110,15 @@ std::vector<std::filesystem::path> writeFaceMapFiles(const std::filesystem::path
     io::writeFileAtomically(written.back(), asText(bytes));
   };
   json meta = faceMapJson(map);
-  meta["files"] = {{"map", "face-map.png"}, {"flags", "face-map-flags.png"}};
+  meta["files"] = {
+      {"map", "face-map.png"}, {"flags", "face-map-flags.png"}, {"mask", "face-map-mask.png"}};
   write("face-map.png", map.rightPng);
   if (!map.mirrored) {
     meta["files"]["left"] = "face-map-left.png";
     write("face-map-left.png", map.leftPng);
   }
   write("face-map-flags.png", map.flagsPng);
+  write("face-map-mask.png", map.maskPng);
   written.push_back(dir / "face-map.json");
   io::writeFileAtomically(written.back(), meta.dump(1) + "\n");
   return written;
@@ -124,7 +137,7 @@ json addFaceMapImages(json& gltf, io::BinBuilder& bin, const bake::FaceMap& map)
   const std::string frame = ", frame " + std::to_string(map.frame);
   meta["images"] = {{"map", add(map.rightPng, "locshade face map" + frame)}};
   if (!map.mirrored) meta["images"]["left"] = add(map.leftPng, "locshade face map, left" + frame);
-  meta["images"]["flags"] = add(map.flagsPng, "locshade face map flags" + frame);
+  meta["images"]["mask"] = add(map.maskPng, "locshade face map mask" + frame);
   return meta;
 }
 

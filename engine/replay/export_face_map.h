@@ -20,12 +20,13 @@ nlohmann::json faceMapJson(const bake::FaceMap& map);
 nlohmann::json faceMapReportJson(const bake::FaceMap& map);
 
 // The files of a face map in `dir`: face-map.png (the right map, or the one
-// mirrored map), face-map-left.png (two maps only), face-map-flags.png and
-// face-map.json, each written atomically; returns their paths.
+// mirrored map), face-map-left.png (two maps only), face-map-flags.png (for
+// people), face-map-mask.png (the flag bits, for tools) and face-map.json,
+// each written atomically; returns their paths.
 std::vector<std::filesystem::path> writeFaceMapFiles(const std::filesystem::path& dir,
                                                      const bake::FaceMap& map);
 
-// Adds the maps (and the flags image) to `gltf` as PNG images in `bin`;
+// Adds the maps and the mask to `gltf` as PNG images in `bin`;
 // returns extras.locshade.face_map, faceMapJson with their image indices.
 nlohmann::json addFaceMapImages(nlohmann::json& gltf, io::BinBuilder& bin,
                                 const bake::FaceMap& map);
