@@ -12,6 +12,7 @@
 #include <fstream>
 #include <functional>
 #include <iterator>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -28,6 +29,7 @@
 #include "render/renderer.h"
 #include "render/view.h"
 #include "replay/import.h"
+#include "replay/offset_checksum.h"
 #include "replay/replay.h"
 #include "replay/report.h"
 #include "replay/version.h"
@@ -641,6 +643,93 @@ TEST_F(ReplayExport, LightKeysAndExpressionDeltasRoundTripBitForBit) {
     EXPECT_TRUE(j == i || robotBack->offsets[j].empty()) << "instance " << j;
   const json r = glbJson(dir / "robot.glb");
   EXPECT_EQ(r.at("extras").at("locshade").at("expressions").at(0).at("expression"), "Angry");
+}
+
+// What the file carries, listed twice (the mesh's extras.locshade_primitives
+// and extras.locshade.offset_attributes): a reader finds a file whose offset
+// attributes another tool stripped (Blender's default export keeps the
+// extras and drops the attributes) or changed, and reads the delta table
+// from the mesh's extras where a tool dropped the primitive's.
+TEST_F(ReplayExport, StrippedOrChangedOffsetsAreRefusedAndDeltasSurviveInMeshExtras) {
+  const fs::path dir = freshDir();
+  const EditedShot robot(context(),
+                         locshade::testing::sourceDir() / "strokes/robot-angry-brow.json",
+                         locshade::testing::asset("RobotExpressive/RobotExpressive.glb"));
+  writeEditedScene(dir / "robot.glb", robot.scene, robot.shot, robot.editor->offsets());
+  const json gltf = glbJson(dir / "robot.glb");
+  const auto bin = glbBin(dir / "robot.glb");
+  const json& listing = gltf.at("extras").at("locshade").at("offset_attributes");
+  ASSERT_EQ(listing.at("attributes"), 1);
+  ASSERT_EQ(listing.at("primitives").size(), 1u);
+  const std::size_t mesh = listing.at("primitives")[0].at("mesh");
+  const json& listed = gltf.at("meshes").at(mesh).at("extras").at("locshade_primitives").at(0);
+  EXPECT_EQ(listed.at("checksum"), listing.at("primitives")[0].at("checksum"));
+  EXPECT_EQ(listed.at("deltas"), json::parse(R"([{"target": 0, "key": 0}])"));
+  EXPECT_EQ(gltf.at("scenes").at(0).at("extras").at("locshade").at("offset_attributes"), listing);
+
+  const auto write = [&](const json& changed, const std::string& name) {
+    std::ofstream(dir / name, std::ios::binary) << io::glbBytes(changed, bin, true, name);
+    return dir / name;
+  };
+  const auto importError = [&](const fs::path& path) {
+    try {
+      readEditedOffsets(scene::load(path));
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("imported");
+  };
+  // the primitive's table gone (Blender keeps mesh extras, not primitive extras)
+  json noPrimitiveExtras = gltf;
+  json& prim = noPrimitiveExtras["meshes"][mesh]["primitives"][0];
+  prim["extras"].erase("locshade_deltas");
+  const auto back = readEditedOffsets(scene::load(write(noPrimitiveExtras, "mesh-extras.glb")));
+  ASSERT_TRUE(back.has_value());
+  const session::OffsetStore& faces = robot.editor->offsets();
+  EXPECT_EQ(back->deltaTargets[faces.deltas()[0].instance], std::vector<int>{0});
+
+  // every offset attribute stripped, the extras kept: refused, naming Blender's option
+  json stripped = noPrimitiveExtras;
+  stripped["meshes"][mesh]["primitives"][0]["attributes"].erase("_LOCSHADE_OFFSET_0");
+  std::string message = importError(write(stripped, "stripped.glb"));
+  EXPECT_NE(message.find("stripped.glb: meshes[" + std::to_string(mesh) +
+                         "].primitives[0]: 0 of the 1 offset attributes"),
+            std::string::npos)
+      << message;
+  EXPECT_NE(message.find("Include -> Attributes"), std::string::npos) << message;
+  // the same with the mesh's extras gone too: the metadata's total says so
+  stripped["meshes"][mesh].erase("extras");
+  message = importError(write(stripped, "stripped-all.glb"));
+  EXPECT_NE(message.find("extras.locshade.offset_attributes: the file should carry 1"),
+            std::string::npos)
+      << message;
+  EXPECT_NE(message.find("export_attributes=True"), std::string::npos) << message;
+
+  // a value changed: the checksum says so
+  json changed = gltf;
+  changed["meshes"][mesh]["extras"]["locshade_primitives"][0]["checksum"] = "fnv1a32:00000000";
+  message = importError(write(changed, "changed.glb"));
+  EXPECT_NE(message.find("hash to fnv1a32:"), std::string::npos) << message;
+  EXPECT_NE(message.find("were changed after locshade wrote them"), std::string::npos) << message;
+}
+
+// offsetChecksum({0: [0.5, -0.25, 0], 1: [1]}), also computed by hand in
+// Python from docs/export-metadata.md's definition.
+constexpr const char* kChecksumOfExample = "a0a3b8b4";
+
+TEST(OffsetChecksum, IgnoresOrderAndRepetitionAndSeesEveryValueAndAttribute) {
+  const std::map<std::size_t, std::vector<float>> a{{0, {0.5f, -0.25f, 0.0f}}, {1, {1.0f}}};
+  const std::string h = offsetChecksum(a);
+  EXPECT_EQ(h.size(), std::string("fnv1a32:").size() + 8);
+  // Blender reorders vertices and splits them at seams: same distinct values
+  EXPECT_EQ(offsetChecksum({{0, {0.0f, 0.5f, -0.25f, 0.5f}}, {1, {1.0f, 1.0f}}}), h);
+  EXPECT_NE(offsetChecksum({{0, {0.5f, -0.25f, 0.001f}}, {1, {1.0f}}}), h);
+  EXPECT_NE(offsetChecksum({{0, {0.5f, -0.25f, 0.0f}}}), h);
+  EXPECT_NE(offsetChecksum({{0, {0.5f, -0.25f, 0.0f}}, {2, {1.0f}}}), h);
+  // -0 and +0 are other bits (a reader that rewrites them changed the file)
+  EXPECT_NE(offsetChecksum({{0, {0.5f, -0.25f, -0.0f}}, {1, {1.0f}}}), h);
+  // the value the web player's twin (web/common/metadata.js) is checked against
+  EXPECT_EQ(h, "fnv1a32:" + std::string(kChecksumOfExample));
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <optional>
 #include <span>
 #include <string>
@@ -24,6 +25,7 @@
 #include "replay/export_metadata.h"
 #include "replay/export_mtoon.h"
 #include "replay/gltf_source.h"
+#include "replay/offset_checksum.h"
 #include "replay/report.h"
 
 namespace locshade::replay {
@@ -114,6 +116,8 @@ void stripOldOffsets(json& gltf) {
       if (prim.contains("extras") && prim["extras"].is_object())
         prim["extras"].erase(std::string(detail::kDeltasExtra));
     }
+    if (mesh.contains("extras") && mesh["extras"].is_object())
+      mesh["extras"].erase(std::string(detail::kPrimitivesExtra));
   }
 }
 
@@ -167,19 +171,29 @@ bool sameVariant(const Variant& a, const Variant& b) {
   return std::equal(a.begin(), a.end(), b.begin(), b.end(), sameOffsets);
 }
 
-// One float SCALAR attribute per (key, column) on glTF primitive `prim`; the
-// keys of its expression deltas listed in its extras.locshade_deltas.
-void addOffsetAttributes(json& gltf, BinBuilder& bin, json& prim, const InstanceOffsets& offsets,
-                         std::size_t columns) {
-  if (!offsets.deltaTargets.empty()) {
-    if (prim.contains("extras") && !prim["extras"].is_object())
-      prim["extras"] = json{{"original", prim["extras"]}};
-    json deltas = json::array();
-    const std::size_t first = offsets.keys.size() - offsets.deltaTargets.size();
-    for (std::size_t m = 0; m < offsets.deltaTargets.size(); ++m)
-      deltas.push_back({{"target", offsets.deltaTargets[m]}, {"key", first + m}});
-    prim["extras"][std::string(detail::kDeltasExtra)] = std::move(deltas);
-  }
+// owner.extras as an object: created when absent; any other value (glTF
+// allows one) is kept under "original".
+json& objectExtras(json& owner) {
+  if (owner.contains("extras") && !owner["extras"].is_object())
+    owner["extras"] = json{{"original", owner["extras"]}};
+  if (!owner.contains("extras")) owner["extras"] = json::object();
+  return owner["extras"];
+}
+
+// One float SCALAR attribute per (key, column) on primitive `gp` of glTF
+// mesh `mesh`; the keys of its expression deltas listed in its
+// extras.locshade_deltas, and what it carries (attributes, checksum, deltas)
+// in the mesh's extras.locshade_primitives, which survives tools that drop
+// primitive extras (Blender keeps mesh extras, not primitive extras).
+void addOffsetAttributes(json& gltf, BinBuilder& bin, json& mesh, std::size_t gp,
+                         const InstanceOffsets& offsets, std::size_t columns) {
+  json& prim = mesh["primitives"][gp];
+  json deltas = json::array();
+  const std::size_t first = offsets.keys.size() - offsets.deltaTargets.size();
+  for (std::size_t m = 0; m < offsets.deltaTargets.size(); ++m)
+    deltas.push_back({{"target", offsets.deltaTargets[m]}, {"key", first + m}});
+  if (!offsets.deltaTargets.empty()) objectExtras(prim)[std::string(detail::kDeltasExtra)] = deltas;
+  std::map<std::size_t, std::vector<float>> values;
   for (std::size_t k = 0; k < offsets.keys.size(); ++k) {
     const std::size_t vertices = offsets.keys[k].size() / columns;
     for (std::size_t c = 0; c < columns; ++c) {
@@ -197,8 +211,40 @@ void addOffsetAttributes(json& gltf, BinBuilder& bin, json& prim, const Instance
       json& accessors = gltf["accessors"];
       accessors.push_back(std::move(accessor));
       prim["attributes"][detail::offsetAttribute(n)] = accessors.size() - 1;
+      values.emplace(n, std::move(column));
     }
   }
+  json entry = {
+      {"primitive", gp}, {"attributes", values.size()}, {"checksum", offsetChecksum(values)}};
+  if (!deltas.empty()) entry["deltas"] = std::move(deltas);
+  json& listed = objectExtras(mesh)[std::string(detail::kPrimitivesExtra)];
+  if (!listed.is_array()) listed = json::array();
+  listed.push_back(std::move(entry));
+}
+
+// What the file carries, for the metadata: every mesh's listing, with the
+// mesh's index and name (another tool may renumber meshes), and the total.
+json offsetListing(const json& gltf) {
+  json primitives = json::array();
+  std::size_t total = 0;
+  if (!gltf.contains("meshes")) return {{"attributes", 0}, {"primitives", primitives}};
+  const json& meshes = gltf["meshes"];
+  for (std::size_t m = 0; m < meshes.size(); ++m) {
+    const json& mesh = meshes[m];
+    if (!mesh.contains("extras") || !mesh["extras"].is_object() ||
+        !mesh["extras"].contains(detail::kPrimitivesExtra))
+      continue;
+    for (const json& entry : mesh["extras"][detail::kPrimitivesExtra]) {
+      json item = {{"mesh", m},
+                   {"mesh_name", mesh.contains("name") ? mesh["name"] : json(nullptr)},
+                   {"primitive", entry["primitive"]},
+                   {"attributes", entry["attributes"]},
+                   {"checksum", entry["checksum"]}};
+      total += entry["attributes"].get<std::size_t>();
+      primitives.push_back(std::move(item));
+    }
+  }
+  return {{"attributes", total}, {"primitives", std::move(primitives)}};
 }
 
 // Per node, what it draws (all null for a node without edits).
@@ -249,7 +295,7 @@ void addEdits(GltfSource& src, BinBuilder& bin, const scene::Scene& scene,
       for (std::size_t p = 0; p < want.size(); ++p) {
         if (!want[p]) continue;
         const std::size_t gp = detail::gltfPrimitiveIndex(src.model, mesh, static_cast<int>(p));
-        addOffsetAttributes(src.json, bin, meshes[target]["primitives"][gp], *want[p], columns);
+        addOffsetAttributes(src.json, bin, meshes[target], gp, *want[p], columns);
       }
     }
     src.json["nodes"][n]["mesh"] = target;
@@ -315,6 +361,12 @@ void writeEditedScene(const fs::path& path, const scene::Scene& scene, const ses
       src.json["buffers"] = json::array({std::move(buffer)});
     }
     json metadata = exportMetadata(shot, store, defaultSceneIndex(src.json));
+    metadata["offset_attributes"] = offsetListing(src.json);
+    metadata["offset_attributes_rule"] =
+        "the file carries offset_attributes.attributes _LOCSHADE_OFFSET_<n> attributes in all; "
+        "each listed primitive carries `attributes` of them, whose values hash to `checksum` "
+        "(docs/export-metadata.md); a reader that finds fewer or other values than listed has "
+        "a file whose offsets were stripped or changed";
     if (mtoon) metadata["mtoon"] = mtoonJson(*mtoon);
     if (faceMap) metadata["face_map"] = faceMapMeta;
     attachMetadata(src.json, std::move(metadata));

@@ -42,6 +42,10 @@ inline constexpr const char* kOffsetPrefix = "_LOCSHADE_OFFSET_";
 // Per edited primitive with expression deltas: extras.locshade_deltas, the
 // offset key of each delta, [{"target": morph target, "key": key index}].
 inline constexpr const char* kDeltasExtra = "locshade_deltas";
+// Per edited mesh: extras.locshade_primitives, what each edited primitive
+// carries, [{"primitive", "attributes", "checksum", "deltas"}] (deltas as
+// kDeltasExtra's), where tools that drop primitive extras keep it.
+inline constexpr const char* kPrimitivesExtra = "locshade_primitives";
 std::string offsetAttribute(std::size_t n);
 
 }  // namespace locshade::replay::detail

@@ -4,12 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <sstream>
 #include <string>
 
 #include "edit/light_keys.h"
 #include "error.h"
 #include "replay/gltf_source.h"
+#include "replay/offset_checksum.h"
 #include "scene/load_accessor.h"
 #include "scene/load_context.h"
 
@@ -78,27 +80,97 @@ ImportedOffsets readHeader(const json& extras, const std::string& where) {
   return out;
 }
 
-// A primitive's extras.locshade_deltas: the morph target of each delta key
-// (which follow the keyframes and light keys, in order).
-std::vector<int> readDeltaTargets(const tinygltf::Primitive& prim, const std::string& where,
-                                  std::size_t firstKey) {
-  if (!prim.extras.IsObject() || !prim.extras.Has(detail::kDeltasExtra)) return {};
-  const tinygltf::Value& deltas = prim.extras.Get(detail::kDeltasExtra);
-  const std::string at = where + ".extras." + detail::kDeltasExtra;
-  if (!deltas.IsArray()) throw Error(at + ": must be an array");
+// The delta table [{"target", "key"}] at `at`: the morph target of each
+// delta key (which follow the keyframes and light keys, in order).
+std::vector<int> readDeltaTable(const json& deltas, const std::string& at, std::size_t firstKey) {
+  if (!deltas.is_array()) throw Error(at + ": must be an array");
   std::vector<int> targets;
-  for (std::size_t m = 0; m < deltas.ArrayLen(); ++m) {
-    const tinygltf::Value& d = deltas.Get(static_cast<int>(m));
+  for (std::size_t m = 0; m < deltas.size(); ++m) {
+    const json& d = deltas[m];
     const std::string item = at + "[" + std::to_string(m) + "]";
-    if (!d.IsObject() || !d.Get("target").IsInt() || !d.Get("key").IsInt() ||
-        d.Get("target").GetNumberAsInt() < 0)
+    const auto target = d.is_object() ? d.find("target") : d.end();
+    const auto key = d.is_object() ? d.find("key") : d.end();
+    if (!d.is_object() || target == d.end() || key == d.end() || !target->is_number_integer() ||
+        !key->is_number_integer() || target->get<long long>() < 0)
       throw Error(item + ": must be {\"target\": index, \"key\": index}");
-    if (static_cast<std::size_t>(d.Get("key").GetNumberAsInt()) != firstKey + m)
+    if (key->get<long long>() != static_cast<long long>(firstKey + m))
       throw Error(item + ".key: must be " + std::to_string(firstKey + m) +
                   " (after the keyframes and light keys, in order)");
-    targets.push_back(d.Get("target").GetNumberAsInt());
+    targets.push_back(target->get<int>());
   }
   return targets;
+}
+
+// meshes[mesh].extras.locshade_primitives's entry for primitive `p`, or null.
+const json* listedPrimitive(const json& gltf, std::size_t mesh, std::size_t p) {
+  const json* extras = nullptr;
+  if (const auto meshes = gltf.find("meshes");
+      meshes != gltf.end() && meshes->is_array() && mesh < meshes->size())
+    if (const auto e = (*meshes)[mesh].find("extras"); e != (*meshes)[mesh].end() && e->is_object())
+      extras = &*e;
+  if (!extras) return nullptr;
+  const auto listed = extras->find(detail::kPrimitivesExtra);
+  if (listed == extras->end() || !listed->is_array()) return nullptr;
+  for (const json& entry : *listed)
+    if (entry.is_object() && entry.value("primitive", -1) == static_cast<long long>(p))
+      return &entry;
+  return nullptr;
+}
+
+// A primitive's delta table: its extras.locshade_deltas (where exports put it
+// first), else its mesh's extras.locshade_primitives entry (where Blender
+// keeps it); empty without either.
+std::vector<int> readDeltaTargets(const json& gltf, const json* listed, std::size_t mesh,
+                                  std::size_t p, std::size_t firstKey) {
+  const std::string where =
+      "meshes[" + std::to_string(mesh) + "].primitives[" + std::to_string(p) + "]";
+  const json& prim = gltf.at("meshes").at(mesh).at("primitives").at(p);
+  if (const auto extras = prim.find("extras"); extras != prim.end() && extras->is_object())
+    if (const auto deltas = extras->find(detail::kDeltasExtra); deltas != extras->end())
+      return readDeltaTable(*deltas, where + ".extras." + detail::kDeltasExtra, firstKey);
+  if (listed && listed->contains("deltas"))
+    return readDeltaTable(listed->at("deltas"),
+                          "meshes[" + std::to_string(mesh) + "].extras." +
+                              detail::kPrimitivesExtra + " (primitive " + std::to_string(p) +
+                              ").deltas",
+                          firstKey);
+  return {};
+}
+
+std::size_t offsetAttributeCount(const tinygltf::Primitive& prim) {
+  return static_cast<std::size_t>(
+      std::count_if(prim.attributes.begin(), prim.attributes.end(),
+                    [](const auto& a) { return a.first.starts_with(detail::kOffsetPrefix); }));
+}
+
+// What the file says a primitive carries against what it has: a missing
+// attribute is a stripped file, other values a changed one.
+void checkListed(const json* listed, const std::vector<std::vector<float>>& offsets,
+                 std::size_t columns, std::size_t found, const std::string& where,
+                 const std::string& file) {
+  if (!listed) return;
+  const std::size_t expected = listed->value("attributes", std::size_t{0});
+  if (found < expected)
+    throw Error(file + ": " + where + ": " + std::to_string(found) + " of the " +
+                std::to_string(expected) +
+                " offset attributes its mesh's extras.locshade_primitives lists are in the "
+                "file: a tool stripped them and the edit would play as unedited; " +
+                kKeepAttributesHint);
+  std::map<std::size_t, std::vector<float>> values;
+  for (std::size_t k = 0; k < offsets.size(); ++k) {
+    const std::size_t vertices = columns ? offsets[k].size() / columns : 0;
+    for (std::size_t c = 0; c < columns; ++c) {
+      std::vector<float> column(vertices);
+      for (std::size_t v = 0; v < vertices; ++v) column[v] = offsets[k][v * columns + c];
+      values.emplace(k * columns + c, std::move(column));
+    }
+  }
+  const std::string checksum = offsetChecksum(values);
+  const std::string want = listed->value("checksum", std::string());
+  if (!want.empty() && checksum != want)
+    throw Error(file + ": " + where + ": its offset attributes hash to " + checksum +
+                ", its mesh's extras.locshade_primitives lists " + want +
+                ": their values were changed after locshade wrote them");
 }
 
 // The offsets of one primitive, or empty when it has no offset attribute.
@@ -156,6 +228,22 @@ const json* findMetadata(const json& gltf, std::string& where) {
   return locshadeOf((*scenes)[index]);
 }
 
+// The metadata's total against the file's: a tool that stripped every
+// offset attribute and kept the scene's extras (Blender's default export)
+// would otherwise play as the unedited scene.
+void checkAttributeTotal(const json& metadata, const std::string& field, std::size_t found,
+                         const std::string& file) {
+  const auto listing = metadata.find("offset_attributes");
+  if (listing == metadata.end() || !listing->is_object()) return;  // written before the field
+  const std::size_t expected = listing->value("attributes", std::size_t{0});
+  if (found < expected)
+    throw Error(file + ": " + field + ".offset_attributes: the file should carry " +
+                std::to_string(expected) + " _LOCSHADE_OFFSET_ attribute(s) and has " +
+                std::to_string(found) +
+                ": a tool stripped them and the edit would play as unedited; " +
+                kKeepAttributesHint);
+}
+
 }  // namespace
 
 std::optional<ImportedOffsets> readEditedOffsets(const scene::Scene& scene) {
@@ -171,20 +259,25 @@ std::optional<ImportedOffsets> readEditedOffsets(const scene::Scene& scene) {
     throw Error(src.name + ": " + field + ": " + e.what());
   }
   const sd::LoadContext ctx{src.model, src.name, src.refusals};
+  std::size_t found = 0;
   for (const scene::Instance& inst : scene.instances) {
+    const auto mesh = static_cast<std::size_t>(inst.mesh);
     const std::size_t p = detail::gltfPrimitiveIndex(src.model, inst.mesh, inst.primitive);
-    const std::string where = "meshes[" + std::to_string(inst.mesh) + "].primitives[" +
-                              std::to_string(p) + "].attributes";
-    const tinygltf::Primitive& prim =
-        src.model.meshes[static_cast<std::size_t>(inst.mesh)].primitives[p];
+    const std::string primitive =
+        "meshes[" + std::to_string(mesh) + "].primitives[" + std::to_string(p) + "]";
+    const tinygltf::Primitive& prim = src.model.meshes[mesh].primitives[p];
     const std::size_t firstDelta = out.keyframes.size() + out.lightKeys.size();
-    std::vector<int> targets = readDeltaTargets(
-        prim, "meshes[" + std::to_string(inst.mesh) + "].primitives[" + std::to_string(p) + "]",
-        firstDelta);
-    out.offsets.push_back(readPrimitive(ctx, prim, where, scene.primitive(inst).vertexCount(),
+    const json* listed = listedPrimitive(src.json, mesh, p);
+    std::vector<int> targets = readDeltaTargets(src.json, listed, mesh, p, firstDelta);
+    const std::size_t attributes = offsetAttributeCount(prim);
+    found += attributes;
+    out.offsets.push_back(readPrimitive(ctx, prim, primitive + ".attributes",
+                                        scene.primitive(inst).vertexCount(),
                                         firstDelta + targets.size(), out.columns.size()));
+    checkListed(listed, out.offsets.back(), out.columns.size(), attributes, primitive, src.name);
     out.deltaTargets.push_back(std::move(targets));
   }
+  checkAttributeTotal(*metadata, field, found, src.name);
   return out;
 }
 

@@ -6,7 +6,7 @@ import * as THREE from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 import { baseColorTexture, decodeImage, vertexBaseColors } from './base-color.js';
 import { floatTexture } from './data-texture.js';
-import { blendKey, frameView, lightKeyWeights, readMetadata, trackWeight } from './metadata.js';
+import { blendKey, frameView, lightKeyWeights, offsetChecksum, readMetadata, trackWeight } from './metadata.js';
 import { createToonMaterial, MAX_LIGHTS, VIEW_TOON } from './toon-shader.js';
 import { multiply, viewProjection } from './view.js';
 
@@ -62,20 +62,44 @@ function skinWeights(attribute) {
   return out;
 }
 
+// What every "missing attribute" message ends with (replay/offset_checksum.h).
+const KEEP_ATTRIBUTES_HINT = "Blender's glTF exporter keeps them only with Include -> Attributes checked (export_attributes=True)";
+
+// A mesh's extras.locshade_primitives entry for primitive `p` (what the file
+// says it carries), or undefined; `where` names the mesh.
+function listedPrimitive(meshDef, p, where) {
+  const listed = meshDef?.extras?.locshade_primitives;
+  if (listed === undefined) return undefined;
+  if (!Array.isArray(listed)) throw new Error(`${where}.extras.locshade_primitives: expected an array, got ${JSON.stringify(listed)}`);
+  const entry = listed.find((e) => e?.primitive === p);
+  if (entry !== undefined && !(Number.isInteger(entry.attributes) && entry.attributes >= 0)) {
+    throw new Error(`${where}.extras.locshade_primitives: primitive ${p}: attributes must be an integer >= 0, got ${JSON.stringify(entry.attributes)}`);
+  }
+  return entry;
+}
+
 // Light keys and expression deltas one primitive may blend (offsetTexture).
 const MAX_EXTRA_KEYS = 64;
 
 // The offset attributes of a primitive moved into one texture:
 // [keyframe][vertex][group] texels, group g holding columns 4g .. 4g+3.
 // three.js lowercases custom attribute names; both spellings are accepted.
-function offsetTexture(source, meta, vertexCount, maxTextureSize, where) {
+// `listed`: what the file says this primitive carries (its mesh's
+// extras.locshade_primitives entry), or undefined.
+function offsetTexture(source, meta, vertexCount, maxTextureSize, where, listed) {
   const lower = meta.prefix.toLowerCase();
   const names = Object.keys(source.attributes).filter((n) => n.startsWith(lower) || n.startsWith(meta.prefix));
+  if (listed && names.length < listed.attributes) {
+    throw new Error(`${where}: ${names.length} of the ${listed.attributes} offset attributes its mesh's extras.locshade_primitives lists are in the file: a tool stripped them and the edit would play as unedited; ${KEEP_ATTRIBUTES_HINT}`);
+  }
   if (names.length === 0) return null; // unedited: its offsets are zero
   const columns = meta.columns.length;
   // keys: the keyframes, then the light keys, then this primitive's
-  // expression deltas (extras.locshade_deltas, three.js: geometry.userData)
-  const deltas = readDeltas(source.userData?.locshade_deltas, meta, where);
+  // expression deltas (extras.locshade_deltas, three.js: geometry.userData;
+  // else its mesh's extras.locshade_primitives entry, which Blender keeps)
+  const deltas = source.userData?.locshade_deltas !== undefined
+    ? readDeltas(source.userData.locshade_deltas, meta, `${where}.extras.locshade_deltas`)
+    : readDeltas(listed?.deltas, meta, `${where} (its mesh's extras.locshade_primitives).deltas`);
   const keyframes = meta.keyframes.length + meta.lightKeys.length + deltas.length;
   const expected = keyframes * columns;
   // Each light key and delta takes three of the vertex stage's uniform vectors (a key index
@@ -88,6 +112,7 @@ function offsetTexture(source, meta, vertexCount, maxTextureSize, where) {
   }
   const groups = Math.ceil(columns / 4);
   const data = new Float32Array(keyframes * vertexCount * groups * 4);
+  const values = new Map(); // n -> the attribute's values, for the checksum
   for (let k = 0; k < keyframes; ++k) {
     for (let c = 0; c < columns; ++c) {
       const n = k * columns + c;
@@ -96,25 +121,31 @@ function offsetTexture(source, meta, vertexCount, maxTextureSize, where) {
       if (attribute.count !== vertexCount || attribute.itemSize !== 1) {
         throw new Error(`${where}.attributes.${meta.prefix}${n}: ${attribute.count} x ${attribute.itemSize} values for ${vertexCount} vertices, expected SCALAR`);
       }
+      const column = new Float32Array(vertexCount);
       for (let v = 0; v < vertexCount; ++v) {
         const value = attribute.getX(v);
         if (!Number.isFinite(value)) throw new Error(`${where}.attributes.${meta.prefix}${n}: vertex ${v} is ${value}`);
         data[(k * vertexCount + v) * groups * 4 + c] = value;
+        column[v] = value;
       }
+      values.set(n, column);
     }
   }
+  if (listed?.checksum !== undefined && offsetChecksum(values) !== listed.checksum) {
+    throw new Error(`${where}: its offset attributes hash to ${offsetChecksum(values)}, its mesh's extras.locshade_primitives lists ${listed.checksum}: their values were changed after locshade wrote them`);
+  }
   for (const n of names) source.deleteAttribute(n);
-  return { groups, deltas, firstName: names.sort()[0], ...floatTexture(data, keyframes * vertexCount * groups, maxTextureSize, `${where} offsets`) };
+  return { groups, deltas, attributes: names.length, firstName: names.sort()[0], ...floatTexture(data, keyframes * vertexCount * groups, maxTextureSize, `${where} offsets`) };
 }
 
-// extras.locshade_deltas: [{target, key}], keys after the light keys.
+// A delta table [{target, key}] (named `where`), keys after the light keys.
 function readDeltas(raw, meta, where) {
   if (raw === undefined) return [];
-  if (!Array.isArray(raw)) throw new Error(`${where}.extras.locshade_deltas: expected an array, got ${JSON.stringify(raw)}`);
+  if (!Array.isArray(raw)) throw new Error(`${where}: expected an array, got ${JSON.stringify(raw)}`);
   const first = meta.keyframes.length + meta.lightKeys.length;
   return raw.map((d, m) => {
     if (!Number.isInteger(d?.target) || d.target < 0 || d.key !== first + m) {
-      throw new Error(`${where}.extras.locshade_deltas[${m}]: expected {"target": index, "key": ${first + m}}, got ${JSON.stringify(d)}`);
+      throw new Error(`${where}[${m}]: expected {"target": index, "key": ${first + m}}, got ${JSON.stringify(d)}`);
     }
     return { target: d.target, key: d.key };
   });
@@ -139,7 +170,7 @@ function morphTexture(source, vertexCount, maxTextureSize, where) {
 
 // What the player draws for one glTF primitive (shared by the nodes that
 // draw the same three.js geometry).
-async function preparePrimitive(source, primDef, json, meta, images, maxTextureSize, where) {
+async function preparePrimitive(source, primDef, json, meta, images, maxTextureSize, where, listed) {
   const position = source.getAttribute('position');
   const vertexCount = position.count;
   const geometry = new THREE.BufferGeometry();
@@ -161,7 +192,7 @@ async function preparePrimitive(source, primDef, json, meta, images, maxTextureS
   return {
     geometry,
     vertexCount,
-    offsets: offsetTexture(source, meta, vertexCount, maxTextureSize, where),
+    offsets: offsetTexture(source, meta, vertexCount, maxTextureSize, where, listed),
     morphs: morphTexture(source, vertexCount, maxTextureSize, where),
   };
 }
@@ -384,6 +415,7 @@ export async function loadShot(buffer, name, { maxTextureSize }) {
     if (object.isMesh) objects.push(object);
   });
   const draws = [];
+  let found = 0; // offset attributes of the primitives drawn
   for (const object of objects) {
     const ref = parser.associations.get(object);
     if (ref?.meshes === undefined || ref.primitives === undefined) continue;
@@ -392,7 +424,9 @@ export async function loadShot(buffer, name, { maxTextureSize }) {
     if ((primDef.mode ?? TRIANGLES) !== TRIANGLES) continue;
     const where = `${name}: meshes[${ref.meshes}].primitives[${ref.primitives}]`;
     if (!prepared.has(object.geometry)) {
-      prepared.set(object.geometry, await preparePrimitive(object.geometry, primDef, json, meta, images, maxTextureSize, where));
+      const listed = listedPrimitive(json.meshes[ref.meshes], ref.primitives, `${name}: meshes[${ref.meshes}]`);
+      prepared.set(object.geometry, await preparePrimitive(object.geometry, primDef, json, meta, images, maxTextureSize, where, listed));
+      found += prepared.get(object.geometry).offsets?.attributes ?? 0;
     }
     const p = prepared.get(object.geometry);
     const skinned = object.isSkinnedMesh === true && p.geometry.getAttribute('skinIndex') !== undefined;
@@ -412,6 +446,9 @@ export async function loadShot(buffer, name, { maxTextureSize }) {
     mesh.matrixAutoUpdate = false;
     mesh.renderOrder = draws.length; // the engine's instance order decides depth ties
     draws.push({ object, mesh, joints, offsets: p.offsets, morphs: p.morphs, extraKeys: p.offsets ? meta.lightKeys.length + p.offsets.deltas.length : 0 });
+  }
+  if (meta.offsetAttributes !== null && found < meta.offsetAttributes) {
+    throw new Error(`${meta.where}.offset_attributes: the file should carry ${meta.offsetAttributes} offset attribute(s) and its drawn primitives have ${found}: a tool stripped them and the edit would play as unedited; ${KEEP_ATTRIBUTES_HINT}`);
   }
   return new LocshadeShot(gltf, meta, draws, trackSamplers(gltf, meta, name));
 }

@@ -147,9 +147,14 @@ export function readMetadata(json, sceneUserData, name) {
     if (!(typeof ref === 'string' && ref !== '') && !Number.isInteger(ref)) fail(`${at}.expression`, `expected a morph target name or index, got ${show(ref)}`);
     return { expression: ref, keys: keys(e.keys, `${at}.keys`, (key, kat) => ({ weight: number(key.weight, `${kat}.weight`) })) };
   });
+  // What the file says it carries (optional: exports before the field have none).
+  const listing = raw.offset_attributes;
+  if (listing !== undefined && (typeof listing !== 'object' || listing === null)) fail(`${where}.offset_attributes`, `expected an object, got ${show(listing)}`);
+  const offsetAttributes = listing === undefined ? null : integer(listing.attributes, `${where}.offset_attributes.attributes`);
   return {
     where,
     prefix,
+    offsetAttributes,
     fps: number(raw.fps, `${where}.fps`, { above: 0 }),
     animation,
     frameCount: integer(raw.frame_count, `${where}.frame_count`, 1),
@@ -249,4 +254,28 @@ export function frameView(meta, frame) {
     return { type: light.type, cosOuter: light.cosOuter, cosInner: light.cosInner, color: key.color, direction: Number.isInteger(frame) ? key.direction : normalize(key.direction), position: key.position };
   });
   return { camera, lights };
+}
+
+// The checksum of a primitive's offset attributes (engine/replay/
+// offset_checksum.cpp, offsetChecksum): FNV-1a (32-bit) over, for each
+// attribute n ascending, n and the number of its distinct values, then its
+// distinct float32 bit patterns ascending, each as 4 little-endian bytes.
+// `attributes`: Map n -> Float32Array.
+export function offsetChecksum(attributes) {
+  let h = 0x811c9dc5;
+  const add = (word) => {
+    for (let b = 0; b < 4; ++b) {
+      h ^= (word >>> (8 * b)) & 0xff;
+      h = Math.imul(h, 16777619) >>> 0;
+    }
+  };
+  for (const n of [...attributes.keys()].sort((a, b) => a - b)) {
+    const values = attributes.get(n);
+    const bits = new Uint32Array(values.buffer, values.byteOffset, values.length);
+    const distinct = [...new Set(bits)].sort((a, b) => a - b);
+    add(n);
+    add(distinct.length);
+    for (const b of distinct) add(b);
+  }
+  return `fnv1a32:${h.toString(16).padStart(8, '0')}`;
 }
