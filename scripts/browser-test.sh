@@ -42,3 +42,5 @@ node tests/web/paint-test.mjs --paint build/cli/locshade-paint --replay build/cl
   --out build/paint-test "${images[@]}"
 node tests/web/mtoon-test.mjs --replay build/cli/locshade-replay --out build/mtoon-test "${images[@]}"
 node tests/web/facemap-test.mjs --replay build/cli/locshade-replay --out build/facemap-test "${images[@]}"
+# Exports as other tools leave them: the player reads the mesh's delta table and refuses stripped offsets.
+node tests/web/roundtrip-test.mjs --replay build/cli/locshade-replay --out build/roundtrip-test

@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -730,6 +732,96 @@ TEST(OffsetChecksum, IgnoresOrderAndRepetitionAndSeesEveryValueAndAttribute) {
   EXPECT_NE(offsetChecksum({{0, {0.5f, -0.25f, -0.0f}}, {1, {1.0f}}}), h);
   // the value the web player's twin (web/common/metadata.js) is checked against
   EXPECT_EQ(h, "fnv1a32:" + std::string(kChecksumOfExample));
+}
+
+}  // namespace
+}  // namespace locshade::replay
+
+namespace locshade::replay {
+namespace {
+
+// An expression-keyed export through Blender and back (scripts/blender-test.sh
+// sets LOCSHADE_BLENDER_ROUND_TRIP to a folder with export.glb, Blender's
+// re-export kept.glb (Include -> Attributes) and stripped.glb (its defaults);
+// elsewhere the test is skipped). Blender renumbers meshes, reorders and
+// splits vertices and drops primitive extras: the importer still reads every
+// offset bit for bit (each of Blender's vertices has the offsets of the
+// export's vertex at the same position) and the delta table from the mesh's
+// extras, and refuses the stripped file naming Blender's option.
+TEST(BlenderRoundTrip, OffsetsAndDeltasReadBackBitForBitAndStrippedIsRefused) {
+  const char* env = std::getenv("LOCSHADE_BLENDER_ROUND_TRIP");
+  if (!env)
+    GTEST_SKIP() << "LOCSHADE_BLENDER_ROUND_TRIP is not set (scripts/blender-test.sh sets it)";
+  const fs::path dir = env;
+  const scene::Scene original = scene::load(dir / "export.glb");
+  const scene::Scene kept = scene::load(dir / "kept.glb");
+  const auto a = readEditedOffsets(original);
+  const auto b = readEditedOffsets(kept);
+  ASSERT_TRUE(a.has_value());
+  ASSERT_TRUE(b.has_value());
+  EXPECT_EQ(b->keyframes, a->keyframes);
+  EXPECT_EQ(b->columns, a->columns);
+  // the edited primitives, matched by their positions' bits
+  using Key = std::array<std::uint32_t, 3>;
+  const auto keyOf = [](glm::vec3 p) {
+    return Key{std::bit_cast<std::uint32_t>(p.x), std::bit_cast<std::uint32_t>(p.y),
+               std::bit_cast<std::uint32_t>(p.z)};
+  };
+  std::size_t editedA = 0, editedB = 0, compared = 0, ambiguous = 0;
+  std::map<Key, std::vector<float>> at;  // position -> the export's offsets there (all keys)
+  std::set<Key> differing;               // positions whose export vertices disagree
+  std::vector<int> targets;              // the export's delta table (one edited primitive)
+  for (std::size_t i = 0; i < original.instances.size(); ++i) {
+    if (a->offsets[i].empty()) continue;
+    ++editedA;
+    targets = a->deltaTargets[i];
+    EXPECT_FALSE(targets.empty());
+    const scene::Primitive& prim = original.primitive(original.instances[i]);
+    const std::size_t columns = a->columns.size();
+    for (std::size_t v = 0; v < prim.vertexCount(); ++v) {
+      std::vector<float> values;
+      for (const auto& key : a->offsets[i])
+        values.insert(values.end(), key.begin() + static_cast<std::ptrdiff_t>(v * columns),
+                      key.begin() + static_cast<std::ptrdiff_t>((v + 1) * columns));
+      const auto [it, fresh] = at.emplace(keyOf(prim.positions[v]), values);
+      if (!fresh && !bitEqual(it->second, values)) differing.insert(it->first);
+    }
+  }
+  for (std::size_t i = 0; i < kept.instances.size(); ++i) {
+    if (b->offsets[i].empty()) continue;
+    ++editedB;
+    EXPECT_EQ(b->deltaTargets[i], targets)
+        << "instance " << i << ": the delta table from the mesh's extras";
+    const scene::Primitive& prim = kept.primitive(kept.instances[i]);
+    const std::size_t columns = b->columns.size();
+    for (std::size_t v = 0; v < prim.vertexCount(); ++v) {
+      const Key key = keyOf(prim.positions[v]);
+      const auto found = at.find(key);
+      ASSERT_NE(found, at.end()) << "Blender's vertex " << v << " is at no position of the export";
+      if (differing.count(key)) {
+        ++ambiguous;
+        continue;
+      }
+      std::vector<float> values;
+      for (const auto& k : b->offsets[i])
+        values.insert(values.end(), k.begin() + static_cast<std::ptrdiff_t>(v * columns),
+                      k.begin() + static_cast<std::ptrdiff_t>((v + 1) * columns));
+      EXPECT_TRUE(bitEqual(values, found->second)) << "Blender's vertex " << v;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(editedB, editedA);
+  EXPECT_GT(compared, 100u);
+  EXPECT_LE(ambiguous, compared / 100);
+  // Blender's defaults drop the attributes and keep the extras
+  try {
+    readEditedOffsets(scene::load(dir / "stripped.glb"));
+    ADD_FAILURE() << "stripped.glb was read as an export";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("Include -> Attributes"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("0 of the 1 offset attributes"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

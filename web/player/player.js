@@ -129,6 +129,6 @@ const loaded = src ? openSource(src) : Promise.resolve(null);
 // exact size as base64 RGBA, top row first.
 window.locshadePlayer = {
   loaded: loaded.then(() => true),
-  info: () => shot && { frameCount: shot.frameCount, keyframes: shot.meta.keyframes, columns: shot.meta.columns.length, attributes: shot.attributeCounts(), offsetNames: shot.offsetAttributeNames(), maxVertexAttribs: renderer.getContext().getParameter(renderer.getContext().MAX_VERTEX_ATTRIBS) },
+  info: () => shot && { frameCount: shot.frameCount, keyframes: shot.meta.keyframes, columns: shot.meta.columns.length, attributes: shot.attributeCounts(), offsetNames: shot.offsetAttributeNames(), maxVertexAttribs: renderer.getContext().getParameter(renderer.getContext().MAX_VERTEX_ATTRIBS), deltas: shot.draws.filter((d) => d.offsets?.deltas.length).map((d) => d.offsets.deltas) },
   capture: (f, v, width, height) => toBase64(capturePixels(renderer, shot, f, v, width, height)),
 };
