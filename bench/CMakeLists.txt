@@ -30,3 +30,9 @@ add_executable(locshade-bench-refine refine_bench.cpp bench_meshes.cpp)
 target_include_directories(locshade-bench-refine PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(locshade-bench-refine PRIVATE locshade_engine CLI11::CLI11 Threads::Threads)
 target_compile_definitions(locshade-bench-refine PRIVATE LOCSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The face-map bake at 1024^2 and 2048^2 (bake/face_map.h): medians of its own clocks.
+add_executable(locshade-bench-face-map face_map_bench.cpp)
+target_include_directories(locshade-bench-face-map PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(locshade-bench-face-map PRIVATE locshade_engine CLI11::CLI11)
+target_compile_definitions(locshade-bench-face-map PRIVATE LOCSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
