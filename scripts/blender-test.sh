@@ -8,10 +8,10 @@
 # trip: an expression-keyed export (tests/web/logs/morph-sphere-expression.json
 # on AnimatedMorphSphere: Blender keeps its geometry, unlike RobotExpressive's
 # skins, which it merges and re-poses) imported and re-exported by
-# Blender (tests/blender/round_trip.py), with Include -> Attributes and with
-# its defaults; the importer reads the first bit for bit and refuses the
-# second (replay_export_test's BlenderRoundTrip), and the web player plays the
-# first and refuses the second (tests/web/roundtrip-test.mjs, when Node.js,
+# Blender (tests/blender/round_trip.py), with Include -> Custom Properties and
+# Attributes, with Custom Properties only, and with every default; the importer
+# reads the first bit for bit and refuses the second (replay_export_test's
+# BlenderRoundTrip), and the web player plays the first and refuses the others (tests/web/roundtrip-test.mjs, when Node.js,
 # Chromium and playwright-core are there).
 # bpy comes from PyPI (pinned 5.0.1, ~375 MB download, ~1 GB installed) into
 # ./build/bpy-venv, made once with Debian's Python 3.11. Where it cannot be had
@@ -58,7 +58,7 @@ build/cli/locshade-replay tests/web/logs/morph-sphere-expression.json assets/Ani
   -o "$trip" -q --frames 0-48:12 --size 1280x720 --view classes --background transparent \
   --export "$trip/export.glb"
 if ! "$venv/bin/python" tests/blender/round_trip.py "$trip/export.glb" "$trip/kept.glb" \
-    "$trip/stripped.glb" >"$trip/log.txt" 2>&1; then
+    "$trip/stripped.glb" "$trip/defaults.glb" >"$trip/log.txt" 2>&1; then
   cat "$trip/log.txt"
   echo "blender-test: FAILED: Blender's round trip (its log: $trip/log.txt)" >&2
   exit 1
@@ -86,7 +86,7 @@ build/cli/locshade-replay tests/web/logs/morph-sphere-expression.json assets/Ani
   -o "$trip" -q --frames 0-48:12 --size 1280x720 --view classes --background transparent \
   --export "$trip/export.glb"
 if ! "$venv/bin/python" tests/blender/round_trip.py "$trip/export.glb" "$trip/kept.glb" \
-    "$trip/stripped.glb" >"$trip/log.txt" 2>&1; then
+    "$trip/stripped.glb" "$trip/defaults.glb" >"$trip/log.txt" 2>&1; then
   cat "$trip/log.txt"
   echo "blender-test: FAILED: Blender's round trip (its log: $trip/log.txt)" >&2
   exit 1

@@ -10,8 +10,10 @@
 //     export): the player refuses, naming the primitive and Blender's
 //     Include -> Attributes;
 //   - with --dir, a folder scripts/blender-test.sh made: Blender's own
-//     re-exports, kept.glb (Include -> Attributes) and stripped.glb
-//     (defaults: refused as above). kept.glb plays with the export's delta
+//     re-exports, kept.glb (Include -> Custom Properties and Attributes),
+//     stripped.glb (Custom Properties only: refused as above) and
+//     defaults.glb (every default: no metadata either, refused as not an
+//     export). kept.glb plays with the export's delta
 //     table (read from the mesh's extras): at frame 0, no morph target on,
 //     its classes agree with the engine's on >= 99.5 %; at later frames
 //     Blender's exporter has replaced the morph targets' normal deltas with
@@ -159,8 +161,9 @@ async function main() {
     { file: 'no-primitive-extras.glb', plays: true, what: "the primitive's extras dropped" },
     { file: 'no-attributes.glb', plays: false, what: 'the offset attributes dropped, the extras kept' },
   ];
-  if (existsSync(join(dir, 'kept.glb'))) cases.push({ file: 'kept.glb', plays: true, blender: true, what: "Blender's re-export with Include -> Attributes" });
-  if (existsSync(join(dir, 'stripped.glb'))) cases.push({ file: 'stripped.glb', plays: false, what: "Blender's re-export with its defaults" });
+  if (existsSync(join(dir, 'kept.glb'))) cases.push({ file: 'kept.glb', plays: true, blender: true, what: "Blender's re-export with Custom Properties and Attributes" });
+  if (existsSync(join(dir, 'stripped.glb'))) cases.push({ file: 'stripped.glb', plays: false, what: "Blender's re-export with Custom Properties, without Attributes" });
+  if (existsSync(join(dir, 'defaults.glb'))) cases.push({ file: 'defaults.glb', plays: false, refusal: /not a locshade export/, what: "Blender's re-export with its defaults" });
   const expectedDeltas = readGlb(join(dir, 'export.glb')).json.meshes.flatMap((m) => (m.extras?.locshade_primitives ?? []).filter((e) => e.deltas).map((e) => e.deltas.map((d) => ({ target: d.target, key: d.key }))));
   const engine = new Map(FRAMES.map((f) => {
     const file = join(dir, `frame.${String(f).padStart(4, '0')}.png`);
@@ -175,7 +178,8 @@ async function main() {
     for (const c of cases) {
       const result = await open(page, server, c.file);
       if (!c.plays) {
-        if (result === 'loaded' || !HINT.test(result)) failures.push(`${c.file} (${c.what}): expected a refusal naming Include -> Attributes, got ${result}`);
+        const refusal = c.refusal ?? HINT;
+        if (result === 'loaded' || !refusal.test(result)) failures.push(`${c.file} (${c.what}): expected a refusal matching ${refusal}, got ${result}`);
         else console.log(`  ${c.file} (${c.what}): refused: ${result}`);
         continue;
       }

@@ -113,7 +113,7 @@ export function readMetadata(json, sceneUserData, name) {
     raw = sceneUserData?.locshade;
     where = `${name}: scenes[${json?.scene ?? 0}].extras.locshade`;
   }
-  if (raw === undefined) fail(name, 'not a locshade export (no extras.locshade in the root or the default scene)');
+  if (raw === undefined) fail(name, "not a locshade export (no extras.locshade in the root or the default scene; a tool may have dropped the extras: Blender's glTF exporter keeps them only with Include -> Custom Properties checked, export_extras=True)");
   if (raw.version !== 1) fail(`${where}.version`, `only version 1 is supported, got ${show(raw.version)}`);
   const prefix = raw.attribute_prefix;
   if (typeof prefix !== 'string' || prefix === '') fail(`${where}.attribute_prefix`, `expected a string, got ${show(prefix)}`);
