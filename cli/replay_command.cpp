@@ -36,6 +36,8 @@ const char* kExamples = R"(Examples (from a clone of the repository):
     locshade-replay strokes/cesiumman-animated.json assets/CesiumMan/CesiumMan.gltf --frames keys -o export --export export/edited.glb
   Bake frame 12's edits into VRM MToon materials (shading-shift textures) for VRM players:
     locshade-replay strokes/cesiumman-animated.json assets/CesiumMan/CesiumMan.gltf --frames 12 -o mtoon --export mtoon/cesiumman-mtoon.glb --bake mtoon --bake-frame 12
+  Bake the orbiting light's keys into a face threshold map for SDF face shaders (face-map.png, .json, flags):
+    locshade-replay strokes/lee-light-orbit.json assets/LeePerrySmith/LeePerrySmith.glb --frames 0 -o facemap --bake face-map --bake-size 512
   Find where to paint: what lies under the image's centre at frame 0 (see 'locshade-replay pick --help'):
     locshade-replay pick assets/static/spot.glb --frame 0 --screen 0.5,0.5
 

@@ -4,9 +4,10 @@
 // MToon (vendored, web/vendor/three-vrm-*) renders each baked .glb in
 // headless Chromium with the export's camera and light 0, and the lit /
 // shade classification of the two frames must agree on >= 98 % of covered
-// pixels. The linear file (the specification's encoding) is read
-// with its texture's colour space set to none, as the specification says; the
-// srgb file is read by three-vrm as it is.
+// pixels. The default file (no --bake-encoding: sRGB-encoded, since three-vrm
+// decodes the texture as sRGB) is read by three-vrm as it loads files; the
+// linear file (the specification's encoding, --bake-encoding linear) with
+// its texture's colour space set to none, as the specification says.
 // Images (engine toon | MToon | classes: white both lit, dark both shade,
 // red where they differ) go to OUT/<sample>/; --images DIR also writes the
 // README's.
@@ -55,9 +56,10 @@ const REFUSED = [
 // label: the file's name; informative: measured and printed, not asserted
 // (the linear file read by three-vrm as it is, decoding sRGB: what a player
 // that does not set the colour space gets).
+// encoding null: the default, no --bake-encoding (sRGB).
 const ENCODINGS = [
   { encoding: 'linear', linearShift: true, label: 'mtoon-linear' },
-  { encoding: 'srgb', linearShift: false, label: 'mtoon-srgb' },
+  { encoding: null, linearShift: false, label: 'mtoon-srgb' },
   { encoding: 'linear', linearShift: false, label: 'mtoon-linear-read-as-srgb', informative: true },
 ];
 
@@ -127,7 +129,7 @@ function engineFrames(args, sample, frame, dir, label) {
 // classes with the engine's; writes the side-by-side image.
 async function bakeAndCompare(page, server, args, sample, frame, encoding, linearShift, dir, label, engine) {
   const file = `${sample.name}/${label}-${pad(frame)}.glb`;
-  replayOrThrow(args.replay, sample, frame, join(dir, `bake-${label}`), ['--export', join(args.out, file), '--bake', 'mtoon', '--bake-frame', String(frame), '--bake-encoding', encoding]);
+  replayOrThrow(args.replay, sample, frame, join(dir, `bake-${label}`), ['--export', join(args.out, file), '--bake', 'mtoon', '--bake-frame', String(frame), ...(encoding ? ['--bake-encoding', encoding] : [])]);
   await page.goto(`${server.url}/mtoon/index.html`);
   await page.waitForFunction(() => window.mtoonReady === true);
   const info = await page.evaluate(([url, linear]) => window.mtoon.load(url, { linearShift: linear }), [`/exports/${file}`, linearShift]);
@@ -183,8 +185,8 @@ async function main() {
           results.push({ sample: sample.name, frame, encoding: label, informative: Boolean(informative), covered: result.union, agree: result.agree, baseline: baseline.result.agree, shiftTextures: info.shiftTextures, colorSpace: info.shiftColorSpace });
           console.log(`  ${sample.name} frame ${frame} (${label}${informative ? ', not asserted' : ''}): lit/shade agree on ${(100 * result.agree).toFixed(3)} % of ${result.union} covered pixels (unedited ${(100 * baseline.result.agree).toFixed(3)} %); ${info.mtoonMaterials} MToon material(s), ${info.shiftTextures} shading-shift texture(s) read as '${info.shiftColorSpace.join("', '")}'`);
           if (informative) continue;
-          if (loss > BAKE_LOSS) failures.push(`${sample.name} frame ${frame} (${encoding}): the bake loses ${(100 * loss).toFixed(3)} points of agreement against the unedited shot (> ${100 * BAKE_LOSS})`);
-          if (baseline.result.agree >= CLASS_AGREEMENT && result.agree < CLASS_AGREEMENT) failures.push(`${sample.name} frame ${frame} (${encoding}): lit/shade agree on ${(100 * result.agree).toFixed(3)} % of covered pixels (< ${100 * CLASS_AGREEMENT} %)`);
+          if (loss > BAKE_LOSS) failures.push(`${sample.name} frame ${frame} (${label}): the bake loses ${(100 * loss).toFixed(3)} points of agreement against the unedited shot (> ${100 * BAKE_LOSS})`);
+          if (baseline.result.agree >= CLASS_AGREEMENT && result.agree < CLASS_AGREEMENT) failures.push(`${sample.name} frame ${frame} (${label}): lit/shade agree on ${(100 * result.agree).toFixed(3)} % of covered pixels (< ${100 * CLASS_AGREEMENT} %)`);
         }
       }
     }
