@@ -602,20 +602,20 @@ FaceSweep sweepFace(gpu::Context& context, const FaceSweepInput& input) {
   return out;
 }
 
-FaceMap bakeFaceMap(gpu::Context& context, session::Session& session,
-                    const FaceMapOptions& options) {
-  const auto started = Clock::now();
+namespace {
+
+// The face of `options`, checked: its instances and UVs, a directional key
+// light at the frame; the map's fixed fields filled.
+FaceMap faceOf(const session::Session& session, const FaceMapOptions& options) {
   checkBakeSize(options.texture.size);
   if (options.bits != 8 && options.bits != 16)
     throw Error("--face-bits: 8 or 16, got " + std::to_string(options.bits));
   const scene::Scene& scene = session.scene();
-  const session::Shot& shot = session.shot();
-  const session::OffsetStore& store = session.offsets();
   FaceMap map;
   map.frame = options.frame;
   map.size = options.texture.size;
   map.bits = options.bits;
-  map.threshold = shot.shading.threshold;
+  map.threshold = session.shot().shading.threshold;
   map.instances = faceInstances(scene, options.face);
   for (const std::size_t i : map.instances) map.primitives.push_back(scene.instances[i]);
   map.face =
@@ -630,26 +630,43 @@ FaceMap bakeFaceMap(gpu::Context& context, session::Session& session,
         "--bake face-map: light 0, the key light a face map is swept for, is not directional at "
         "frame " +
         std::to_string(options.frame));
-  const std::vector<std::size_t> keys = keyLightKeys(store);
-  if (keys.size() > layout::kFaceMaxKeys)
-    throw Error("--bake face-map: light 0 has " + std::to_string(keys.size()) +
+  return map;
+}
+
+// Light 0's light keys: their indices in the store and unit directions of travel.
+struct KeyLight {
+  std::vector<std::size_t> keys;
+  std::vector<glm::dvec3> directions, tips;  // tips: towards the light
+};
+
+KeyLight keyLightOf(const session::OffsetStore& store) {
+  KeyLight out;
+  out.keys = keyLightKeys(store);
+  if (out.keys.size() > layout::kFaceMaxKeys)
+    throw Error("--bake face-map: light 0 has " + std::to_string(out.keys.size()) +
                 " light keys; the sweep blends at most " + std::to_string(layout::kFaceMaxKeys));
-  map.lightKeys = keys.size();
-  std::vector<glm::dvec3> keyDirections, keyTips;
-  for (const std::size_t k : keys) {
-    keyDirections.push_back(glm::normalize(store.lightKeys()[k].direction));
-    keyTips.push_back(-keyDirections.back());
+  for (const std::size_t k : out.keys) {
+    out.directions.push_back(glm::normalize(store.lightKeys()[k].direction));
+    out.tips.push_back(-out.directions.back());
   }
+  return out;
+}
+
+// The GPU part: normals, the head's frame, the channels' UV raster, the sweep.
+void sweepAngles(gpu::Context& context, session::Session& session, const FaceMapOptions& options,
+                 const KeyLight& key, FaceMap& map) {
   auto stage = Clock::now();
+  const session::PosedFrame posed = session.frame(options.frame);
   const std::vector<gpu::Buffer> normals =
       worldNormals(context, session, options.frame, map.instances);
-  map.head = headFrame(session, posed, options, meanNormal(normals, store, map.instances), keyTips);
+  map.head = headFrame(session, posed, options,
+                       meanNormal(normals, session.offsets(), map.instances), key.tips);
   const std::vector<Channel> channels =
-      rasterChannels(context, session, posed, map.instances, normals, keys, options.texture);
+      rasterChannels(context, session, posed, map.instances, normals, key.keys, options.texture);
   FaceSweepInput input = sweepInput(channels, map.size);
   map.rasterMs = msSince(stage);
   stage = Clock::now();
-  input.rows = rowsOf(map.head, keyDirections, input.channels);
+  input.rows = rowsOf(map.head, key.directions, input.channels);
   input.head = map.head;
   input.threshold = map.threshold;
   input.dilation = options.texture.dilation;
@@ -658,18 +675,34 @@ FaceMap bakeFaceMap(gpu::Context& context, session::Session& session,
   map.left = std::move(swept.left);
   map.flags = std::move(swept.flags);
   map.sweepMs = msSince(stage);
-  stage = Clock::now();
+}
+
+// The CPU part: regions, mirror symmetry, the PNGs, the notes.
+void encodeMap(FaceMap& map, FaceSides sides) {
+  const auto stage = Clock::now();
   countRegions(map);
-  map.mirrored = options.sides == FaceSides::Mirrored ||
-                 (options.sides == FaceSides::Auto &&
+  map.mirrored = sides == FaceSides::Mirrored ||
+                 (sides == FaceSides::Auto &&
                   double(map.asymmetric.texels) <= kMirrorMismatchShare * double(map.covered));
   map.rightPng = mapPng(map.right, map.size, map.bits);
   if (!map.mirrored) map.leftPng = mapPng(map.left, map.size, map.bits);
   map.flagsPng = flagsPng(map);
-  std::vector<std::uint8_t> bits(map.flags.begin(), map.flags.end());  // kFace* fit in 8 bits
+  const std::vector<std::uint8_t> bits(map.flags.begin(), map.flags.end());  // kFace* fit 8 bits
   map.maskPng = io::greyPng(map.size, map.size, bits);
-  addNotes(map, options.sides);
+  addNotes(map, sides);
   map.encodeMs = msSince(stage);
+}
+
+}  // namespace
+
+FaceMap bakeFaceMap(gpu::Context& context, session::Session& session,
+                    const FaceMapOptions& options) {
+  const auto started = Clock::now();
+  FaceMap map = faceOf(session, options);
+  const KeyLight key = keyLightOf(session.offsets());
+  map.lightKeys = key.keys.size();
+  sweepAngles(context, session, options, key, map);
+  encodeMap(map, options.sides);
   map.ms = msSince(started);
   return map;
 }
