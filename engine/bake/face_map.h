@@ -18,8 +18,8 @@
 // On the GPU: the face's world normals at the frame (face_normals.comp),
 // each channel of the sweep (normal x, y, z, the offset without light keys,
 // each light key's offset) drawn in UV space by the UV raster
-// (bake/uv_bake.h), the sweep per texel (face_sweep.comp) and the dilation
-// of the angles (bake_dilate.comp). The CPU builds the sweep's table of
+// (bake/uv_bake.h), the sweep per texel and the dilation of the angles
+// (bake/face_sweep.h). The CPU builds the sweep's table of
 // directions and light-key weights (fp64, edit::lightKeyWeights), checks
 // mirror symmetry, quantises and encodes the PNGs. The fp64 twin is in
 // tests/face_map_test.cpp.
@@ -38,6 +38,7 @@
 
 #include <glm/glm.hpp>
 
+#include "bake/face_sweep.h"
 #include "bake/head_frame.h"
 #include "bake/uv_bake.h"
 #include "gpu/context.h"
@@ -45,19 +46,6 @@
 
 namespace locshade::bake {
 
-// Angles of the main sweep per side (0..180 degrees, 0.5 degree apart), and
-// of each elevation probe (1 degree apart): the boundary is interpolated
-// between two angles, so its error is second order in the step (under 0.001
-// degree for these smooth terms); a state that changes and changes back
-// within half a degree is not seen.
-inline constexpr std::uint32_t kFaceSweepAngles = 181;
-inline constexpr std::uint32_t kFaceProbeAngles = 46;
-// How far above and below the sweep's elevation the probes sweep (a key
-// light moved by about the height a lighting artist keys a face at), and by
-// how much more than the unedited boundary the edit's boundary may move
-// there before the texel is flagged as depending on the elevation.
-inline constexpr double kElevationProbeDegrees = 20.0;
-inline constexpr double kElevationToleranceDegrees = 5.0;
 // Two maps are needed when more than this share of the covered texels
 // disagree with the mirrored lookup by more than kMirrorToleranceDegrees.
 inline constexpr double kMirrorToleranceDegrees = 1.0;
@@ -124,34 +112,6 @@ struct FaceMap {
 // kFaceMaxKeys light keys, a head frame that cannot be found.
 FaceMap bakeFaceMap(gpu::Context& context, session::Session& session,
                     const FaceMapOptions& options);
-
-// ---- the parts, for tests and benchmarks ----
-
-// The sweep's table (layout.h, FaceSweepPush): the six sets of rows of
-// `channels` floats padded to a multiple of 4, directions towards the light from `head` and the
-// light keys' weights (edit::lightKeyWeights, fp64, stored fp32) for keys
-// travelling along `keyDirections` (unit).
-std::vector<float> faceSweepRows(const HeadFrame& head, std::span<const glm::dvec3> keyDirections,
-                                 std::uint32_t channels);
-
-struct FaceSweepInput {
-  std::uint32_t size = 0;        // texels per side
-  std::uint32_t channels = 0;    // 4 + light keys
-  std::vector<float> planar;     // [channel][texel]; uncoveredTexel() in channel 0 where uncovered
-  std::vector<float> spread;     // the same layout: max - min of overlapping triangles
-  std::vector<float> tolerance;  // per channel: the largest spread that is one surface
-  std::vector<float> rows;       // faceSweepRows
-  HeadFrame head;                // the rows' frame and elevation (the closed form's)
-  double threshold = 0.5;        // d0
-  std::uint32_t dilation = 0;    // passes over the angle maps
-};
-struct FaceSweep {
-  std::vector<float> right, left;    // radians, uncoveredTexel() where nothing reached
-  std::vector<std::uint32_t> flags;  // kFace* bits (before dilation)
-};
-// face_sweep.comp over every texel, then bake_dilate.comp over both angle
-// maps (one submit).
-FaceSweep sweepFace(gpu::Context& context, const FaceSweepInput& input);
 
 // The stored value of a texel whose boundary is `angle` radians:
 // (1 - cos(angle)) / 2 quantised to `bits` (16 or 8), round to nearest.
