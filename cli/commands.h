@@ -4,6 +4,8 @@ namespace locshade::cli {
 
 // locshade-replay STROKES SCENE [options]
 int runReplayCommand(int argc, char** argv);
+// locshade-replay info SCENE [options]; argv[0] is "info".
+int runInfoCommand(int argc, char** argv);
 // locshade-replay pick SCENE --frame F --screen U,V [options]; argv[0] is "pick".
 int runPickCommand(int argc, char** argv);
 // locshade-replay assemble DIR [options]; argv[0] is "assemble".

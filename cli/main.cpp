@@ -1,5 +1,6 @@
 // locshade-replay: replays a stroke log against a glTF animation
-// (replay_command.cpp), or runs a subcommand: finds where to paint (`pick`),
+// (replay_command.cpp), or runs a subcommand: says what a scene holds and how
+// a replay sees it (`info`), finds where to paint (`pick`),
 // assembles the chunks of a render-farm split (`assemble`), checks a run
 // against goldens (`compare`).
 // cli/ only parses arguments, prints, and picks the exit code: 0 success, 2
@@ -19,6 +20,7 @@ int main(int argc, char** argv) {
     const char* name;
     Command run;
   } subcommands[] = {
+      {"info", locshade::cli::runInfoCommand},
       {"pick", locshade::cli::runPickCommand},
       {"assemble", locshade::cli::runAssembleCommand},
       {"compare", locshade::cli::runCompareCommand},

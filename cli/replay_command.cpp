@@ -2,13 +2,19 @@
 // ReplayOptions, runs the replay, prints. Nothing here edits or renders.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <functional>
+#include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "bake_options.h"
 #include "commands.h"
 #include "common.h"
 #include "edit/stroke_log.h"
+#include "replay/output_folder.h"
 #include "replay/replay.h"
 #include "replay/version.h"
 
@@ -36,11 +42,17 @@ const char* kExamples = R"(Examples (from a clone of the repository):
     locshade-replay strokes/cesiumman-animated.json assets/CesiumMan/CesiumMan.gltf --frames keys -o export --export export/edited.glb
   Bake frame 12's edits into VRM MToon materials (shading-shift textures) for VRM players:
     locshade-replay strokes/cesiumman-animated.json assets/CesiumMan/CesiumMan.gltf --frames 12 -o mtoon --export mtoon/cesiumman-mtoon.glb --bake mtoon --bake-frame 12
+  What a scene holds (targets, clips, lights, cameras, edge lengths) and how a replay sees it:
+    locshade-replay info assets/Fox/Fox.glb
+  Play another clip of the scene (by name or index):
+    locshade-replay strokes/cesiumman-animated.json assets/CesiumMan/CesiumMan.gltf --animation 0 --frames keys -o clip
   Find where to paint: what lies under the image's centre at frame 0 (see 'locshade-replay pick --help'):
     locshade-replay pick assets/static/spot.glb --frame 0 --screen 0.5,0.5
 
 Outputs: DIR/frame.NNNN.png (or .exr) per frame, DIR/report.json (DIR/report.A-B.json with --chunk).
-Exit codes: 0 success, 2 invalid input or usage (or a warning with --strict), 1 other failure.)";
+Exit codes: 0 success, 2 invalid input or usage (or a warning with --strict), 1 other failure.
+The guide: README.md ("Bring your own asset" walks from info to an export on the bundled fox);
+every format and contract: docs/ (stroke-log.md, report-json.md, ...).)";
 
 // "transparent", "#rrggbb", "#rrggbbaa" or "r,g,b" (sRGB in [0, 1]).
 glm::vec4 parseBackground(const std::string& text) {
@@ -79,13 +91,42 @@ void printProfile(const ReplayResult& result) {
       "weights: fewer than l when the greedy solver chose a subset)\n");
 }
 
-void printProgress(const replay::Progress& p) {
-  const double eta =
-      p.framesDone ? p.elapsedSeconds / double(p.framesDone) * double(p.framesTotal - p.framesDone)
-                   : 0.0;
-  std::fprintf(stderr, "\rframe %zu/%zu  %.1f s elapsed  ~%.1f s left   ", p.framesDone,
-               p.framesTotal, p.elapsedSeconds, eta);
-  if (p.framesDone == p.framesTotal) std::fprintf(stderr, "\n");
+// Progress on stderr. On a terminal one line, rewritten after every frame;
+// elsewhere (a pipe, a farm's log, CI) a line at every 10 % of the frames and
+// at least every 10 s, and the last, so a long run shows it is alive.
+std::function<void(const replay::Progress&)> progressPrinter() {
+  const bool terminal = isatty(STDERR_FILENO);
+  auto next = std::make_shared<std::pair<std::size_t, double>>(0, 10.0);  // tenth, seconds
+  return [terminal, next](const replay::Progress& p) {
+    const double eta = p.framesDone ? p.elapsedSeconds / double(p.framesDone) *
+                                          double(p.framesTotal - p.framesDone)
+                                    : 0.0;
+    const bool last = p.framesDone == p.framesTotal;
+    if (terminal) {
+      std::fprintf(stderr, "\rframe %zu/%zu  %.1f s elapsed  ~%.1f s left   %s", p.framesDone,
+                   p.framesTotal, p.elapsedSeconds, eta, last ? "\n" : "");
+      return;
+    }
+    const std::size_t tenth = p.framesDone * 10 / std::max<std::size_t>(p.framesTotal, 1);
+    if (!last && tenth <= next->first && p.elapsedSeconds < next->second) return;
+    next->first = tenth;
+    next->second = p.elapsedSeconds + 10.0;
+    std::fprintf(stderr, "frame %zu/%zu (%zu %%), %.1f s elapsed, ~%.1f s left\n", p.framesDone,
+                 p.framesTotal, p.framesDone * 100 / std::max<std::size_t>(p.framesTotal, 1),
+                 p.elapsedSeconds, eta);
+  };
+}
+
+// Every file the run wrote: the frames as a range, then the others.
+void printWritten(const ReplayResult& result) {
+  std::vector<std::string> frames, others;
+  for (const auto& path : result.outputs)
+    (replay::isFrameFileName(path.filename().string()) ? frames : others).push_back(path.string());
+  std::string text;
+  if (frames.size() == 1) text = frames.front();
+  if (frames.size() > 1) text = frames.front() + " .. " + frames.back();
+  for (const std::string& other : others) text += (text.empty() ? "" : ", ") + other;
+  if (!text.empty()) std::printf("wrote %s\n", text.c_str());
 }
 
 // A scene given where the log belongs: say so.
@@ -102,14 +143,15 @@ int runReplayCommand(int argc, char** argv) {
   CLI::App app{
       "locshade-replay: replays a stroke log (locally controllable stylized shading, Todo et al. "
       "2007)\nagainst a glTF animation and writes toon-shaded frames, a report and optionally the "
-      "edited scene.\nSubcommands: locshade-replay pick SCENE ... finds where to paint; "
+      "edited scene.\nSubcommands: locshade-replay info SCENE ... says what a scene holds and "
+      "how a replay sees it; locshade-replay pick SCENE ... finds where to paint; "
       "locshade-replay assemble DIR ... checks and merges the chunks of a render-farm split; "
       "locshade-replay compare GOLDEN_DIR RUN_DIR ... checks frames against goldens.",
       "locshade-replay"};
   app.footer(kExamples);
   ReplayOptions options;
   std::string strokes, scene, frames = "all", size = "1280x720", format = "png", view = "toon",
-                              background = "#333333", up = "auto", device, exportPath;
+                              background = "#333333", up = "auto", device, exportPath, animation;
   bool profile = false, quiet = false;
   BakeArguments bakeArguments;
   app.add_option("STROKES", strokes, "stroke log (JSON, docs/stroke-log.md)")
@@ -141,9 +183,13 @@ int runReplayCommand(int argc, char** argv) {
                  "where no surface is drawn: #rrggbb, #rrggbbaa, r,g,b in [0, 1] (sRGB) or "
                  "transparent")
       ->default_str("#333333");
+  app.add_option("--animation", animation,
+                 "the clip to play, by name or index ('locshade-replay info SCENE' lists them); "
+                 "a log without \"animation\" plays it, a log naming another clip is refused "
+                 "(default: the log's, else the first)");
   app.add_option("--up", up,
                  "the default camera's up axis when neither the log nor the scene has a camera: "
-                 "auto (+Z when the scene is tallest along Z, else glTF's +Y), y or z")
+                 "auto (glTF's +Y; +Z only for a static scene tallest along Z), y or z")
       ->default_str("auto");
   app.add_flag("--profile", profile,
                "print the per-stroke timing table (the paper's Table 1 columns), also with -q");
@@ -187,6 +233,7 @@ int runReplayCommand(int argc, char** argv) {
         chooseFrom("--view", view, {"toon", "offset", "contours", "before-after", "classes"}));
     options.background = parseBackground(background);
     options.up = parseUpAxis(up);
+    if (!animation.empty()) options.animation = animation;
     options.device = device;
     if (!exportPath.empty()) options.exportPath = exportPath;
     options.mtoon = bakeFrom(bakeArguments);
@@ -196,7 +243,7 @@ int runReplayCommand(int argc, char** argv) {
         std::fflush(stdout);
       };
     options.onWarning = [](const std::string& w) { printWarning(w); };
-    if (!quiet && isatty(STDERR_FILENO)) options.progress = printProgress;
+    if (!quiet) options.progress = progressPrinter();
     ReplayResult result;
     try {
       result = replay::runReplay(options);
@@ -208,6 +255,7 @@ int runReplayCommand(int argc, char** argv) {
       std::printf("%zu stroke(s), %zu keyframe(s), %zu frame(s) in %.2f s -> %s\n",
                   result.strokes.size(), result.keyframes.size(), result.frames.size(),
                   result.totalMs / 1000.0, options.outDir.string().c_str());
+      printWritten(result);
       if (!result.keptFrames.empty())
         std::printf("kept %zu frame(s) of an earlier run of the same shot in %s\n",
                     result.keptFrames.size(), options.outDir.string().c_str());

@@ -357,7 +357,7 @@ TEST(Cli, ReportSaysWhatWasUsed) {
                                       "frame.0003.png", "frame.0004.png", "e.glb", "report.json"}));
   // Format 3: every frame figure is a CPU wall named for its step, and the
   // report says so; no GPU-timestamp field is left.
-  EXPECT_EQ(report.at("report_format"), 3);
+  EXPECT_EQ(report.at("report_format"), 4);
   EXPECT_TRUE(report.at("clocks").contains("frames[].ms"));
   const json& ms = report.at("frames").at(0).at("ms");
   for (const char* step : {"blend", "deform", "raster", "readback", "renderer", "render", "write"})

@@ -113,7 +113,8 @@ Frame frameOf(const scene::Scene& scene, double aspect) {
   const int animation = scene.animations.empty() ? -1 : 0;
   f.pose = scene::evaluatePose(scene, animation, 0.0);
   const scene::Bounds bounds = scene::sceneBounds(scene, f.pose);
-  const render::ViewSetup view = render::sceneViewSetup(scene, f.pose, bounds, aspect);
+  const render::ViewSetup view = render::sceneViewSetup(
+      scene, f.pose, render::frameSubject(scene, f.pose, bounds, aspect, render::UpAxis::Y));
   f.state.camera = view.camera;
   f.state.lights = view.lights;
   f.state.bounds = bounds;

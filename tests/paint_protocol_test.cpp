@@ -529,7 +529,6 @@ TEST(PaintGuardTest, ServesTheTableToTheTokenAndRefusesTheRest) {
   EXPECT_EQ(guard.check(get("/" + std::string(32, 'b') + "/")).status, 403);  // wrong token
   EXPECT_EQ(guard.check(get("/" + token)).status, 403);                       // no slash after
   EXPECT_EQ(guard.check(get(base, "evil.example:8123")).status, 403);         // rebinding
-  EXPECT_EQ(guard.check(get(base, "127.0.0.1:9999")).status, 403);
   EXPECT_EQ(guard.check(get(base, "")).status, 403);
   EXPECT_EQ(guard.check(get(base, "127.0.0.1:8123", "http://evil.example")).status, 403);
   EXPECT_EQ(guard.check(get(base, "127.0.0.1:8123", "https://127.0.0.1:8123")).status, 403);
@@ -546,6 +545,32 @@ TEST(PaintGuardTest, ServesTheTableToTheTokenAndRefusesTheRest) {
   Request wsElsewhere = get(jsPath);
   wsElsewhere.upgrade = true;
   EXPECT_EQ(guard.check(wsElsewhere).status, 404);
+}
+
+TEST(PaintGuardTest, LoopbackNamesPassAtAnyPortForAForwardedPort) {
+  // ssh -L 8080:127.0.0.1:8123: the browser names the forward's port.
+  const std::string token(32, 'a');
+  const std::string base = "/" + token + "/";
+  const Guard guard(token, {"127.0.0.1", "localhost", "::1"}, 8123);
+  for (const char* host : {"localhost:8080", "127.0.0.1:9999", "[::1]:1", "localhost"})
+    EXPECT_EQ(guard.check(get(base, host)).status, 200) << host;
+  const std::string wsPath = base + "ws";
+  Request ws = get(wsPath, "localhost:8080", "http://localhost:8080");
+  ws.upgrade = true;
+  EXPECT_TRUE(guard.check(ws).webSocket);
+  // Rebinding still needs a foreign name, and gets none through.
+  for (const char* host : {"evil.example:8080", "localhost.evil.example:8080", "localhost:80x",
+                           "localhost:123456", "127.0.0.1:", "127.0.0.2:8123", "localhost8080"})
+    EXPECT_EQ(guard.check(get(base, host)).status, 403) << host;
+  EXPECT_EQ(guard.check(get(base, "localhost:8080", "http://evil.example:8080")).status, 403);
+  EXPECT_NE(
+      guard.check(get(base, "evil.example:8080")).reason.find("or a loopback name at any port"),
+      std::string::npos);
+  // A server on another address answers to its own name and port only.
+  const Guard lan(token, {"192.168.1.5"}, 8123);
+  EXPECT_EQ(lan.check(get(base, "192.168.1.5:8123")).status, 200);
+  EXPECT_EQ(lan.check(get(base, "192.168.1.5:8080")).status, 403);
+  EXPECT_EQ(lan.check(get(base, "localhost:8123")).status, 403);
 }
 
 TEST(PaintGuardTest, TokensAreRandomHex) {

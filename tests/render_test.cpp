@@ -40,7 +40,8 @@ Posed poseAt(const scene::Scene& scene, int frame, double aspect) {
   const scene::Bounds bounds = scene::sceneBounds(scene, rest);
   p.pose =
       scene::evaluatePose(scene, scene.animations.empty() ? -1 : 0, scene::frameTime(frame, 24.0));
-  const render::ViewSetup view = render::sceneViewSetup(scene, p.pose, bounds, aspect);
+  const render::ViewSetup view = render::sceneViewSetup(
+      scene, p.pose, render::frameSubject(scene, rest, bounds, aspect, render::UpAxis::Y));
   p.frame.camera = view.camera;
   p.frame.lights = view.lights;
   p.frame.bounds = bounds;

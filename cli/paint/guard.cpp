@@ -9,13 +9,26 @@ Guard::Guard(std::string token, std::vector<std::string> hosts, std::uint16_t po
   for (const std::string& host : hosts) {
     // An IPv6 literal is written in brackets in Host and Origin.
     const bool v6 = host.find(':') != std::string::npos && host.front() != '[';
-    hosts_.push_back((v6 ? "[" + host + "]" : host) + ":" + std::to_string(port));
+    const std::string name = v6 ? "[" + host + "]" : host;
+    hosts_.push_back(name + ":" + std::to_string(port));
+    if (name == "127.0.0.1" || name == "localhost" || name == "[::1]") loopback_.push_back(name);
   }
 }
 
 bool Guard::hostAllowed(std::string_view host) const {
   for (const std::string& h : hosts_)
     if (host == h) return true;
+  // A loopback name at any port ("localhost:8080" through a forward), or
+  // without one (a forward to port 80).
+  for (const std::string& name : loopback_) {
+    if (host == name) return true;
+    if (host.size() <= name.size() + 1 || host.substr(0, name.size()) != name ||
+        host[name.size()] != ':')
+      continue;
+    const std::string_view port = host.substr(name.size() + 1);
+    if (port.size() <= 5 && port.find_first_not_of("0123456789") == std::string_view::npos)
+      return true;
+  }
   return false;
 }
 
@@ -44,7 +57,8 @@ Verdict Guard::check(const Request& r) const {
     return v;
   };
   if (!hostAllowed(r.host))
-    return refuse(403, "the Host header must name this server (" + hosts_.front() + ")");
+    return refuse(403, "the Host header must name this server (" + hosts_.front() +
+                           (loopback_.empty() ? "" : ", or a loopback name at any port") + ")");
   if (!originAllowed(r.origin)) return refuse(403, "requests from another origin are refused");
   std::string_view path = r.target.substr(0, r.target.find('?'));
   if (path.empty() || path[0] != '/') return refuse(400, "the request target must be a path");

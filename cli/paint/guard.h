@@ -40,7 +40,11 @@ struct Verdict {
 class Guard {
  public:
   // `token`: the secret path segment; `hosts`: the names the server answers
-  // to ("127.0.0.1", "localhost", ...), each accepted with ":port".
+  // to ("127.0.0.1", "localhost", ...), each accepted with ":port". The
+  // loopback names among them ("127.0.0.1", "localhost", "::1") are accepted
+  // at any port too: a forwarded port (ssh -L 8080:127.0.0.1:PORT) reaches
+  // the server under the forward's port, and is loopback still. DNS
+  // rebinding needs a name of the attacker's, which stays refused.
   Guard(std::string token, std::vector<std::string> hosts, std::uint16_t port);
   Verdict check(const Request& request) const;
   const std::string& token() const { return token_; }
@@ -51,7 +55,8 @@ class Guard {
   bool tokenMatches(std::string_view segment) const;
 
   std::string token_;
-  std::vector<std::string> hosts_;  // "name:port"
+  std::vector<std::string> hosts_;     // "name:port"
+  std::vector<std::string> loopback_;  // loopback names among them, IPv6 in brackets
 };
 
 // 32 hex digits from the operating system's random source (std::random_device,

@@ -13,6 +13,7 @@
 #include "paint/protocol.h"
 #include "paint/server.h"
 #include "replay/replay.h"
+#include "replay/version.h"
 #include "scene/load.h"
 
 namespace fs = std::filesystem;
@@ -21,7 +22,9 @@ using namespace locshade;
 namespace {
 
 constexpr const char* kFooter = R"(
-Open the printed URL in a browser on this machine. Drag on the character to
+Open the printed URL in a browser on this machine (from another machine,
+forward the port over SSH: ssh -L 8080:127.0.0.1:PORT HOST, then open the URL
+with localhost:8080 in place of 127.0.0.1:PORT). Drag on the character to
 paint with the chosen brush; Alt+drag or right-drag orbits, Shift+drag pans,
 the wheel zooms; Ctrl+Z / Ctrl+Shift+Z undo and redo, Ctrl+S saves the log.
 Strokes are recorded as {"triangle", "barycentric"} samples, so the saved log
@@ -37,12 +40,13 @@ paths. The messages are in docs/painter-protocol.md, for other
 front ends.
 Ctrl+C stops it (strokes not saved are lost).
 
-Exit codes: 0 stopped cleanly, 2 invalid input or usage, 1 other failure.)";
+Exit codes: 0 stopped cleanly, 2 invalid input or usage, 1 other failure.
+The guide: README.md ("Paint your first stroke"); the protocol: docs/painter-protocol.md.)";
 
 // The command line, as given.
 struct Arguments {
   std::string scenePath, logPath, exportPath, size = "960x540", host = "127.0.0.1",
-                                              validation = "off", device, up = "auto";
+                                              validation = "off", device, up = "auto", animation;
   int port = 0, frames = 0;
 };
 
@@ -70,6 +74,10 @@ void addOptions(CLI::App& app, Arguments& a) {
                  "the default camera's up axis when neither the log nor the scene has a camera: "
                  "auto (from the scene's bounds), y or z")
       ->capture_default_str();
+  app.add_option("--animation", a.animation,
+                 "the clip to paint on, by name or index (as locshade-replay --animation; "
+                 "'locshade-replay info SCENE' lists them): a log without \"animation\" gets "
+                 "it, so the saved log plays it; a log naming another clip is refused");
   app.add_option("--device", a.device, "a substring of the Vulkan device name to use");
   app.add_option("--validation", a.validation,
                  "run under the Khronos validation layer: off, core, sync or gpuav (messages "
@@ -121,6 +129,9 @@ int serve(const Arguments& a) {
   edit::StrokeLog log;
   if (settings.logPath && fs::exists(*settings.logPath)) log = edit::loadStrokeLog(a.logPath);
   const scene::Scene scene = scene::load(a.scenePath);
+  if (!a.animation.empty())
+    log = session::withAnimation(std::move(log), a.animation, scene,
+                                 a.logPath.empty() ? "the log" : a.logPath);
   gpu::Context context(contextOptions);
   paint::Painter painter(context, scene, log, std::move(settings));
 
@@ -149,6 +160,7 @@ int main(int argc, char** argv) {
       "(Todo et al. 2007), on the same engine as locshade-replay",
       "locshade-paint"};
   app.footer(kFooter);
+  app.set_version_flag("--version", std::string("locshade-paint ") + replay::kVersion);
   Arguments arguments;
   addOptions(app, arguments);
   try {

@@ -8,6 +8,7 @@
 #include "error.h"
 #include "io/atomic_file.h"
 #include "paint/fields.h"
+#include "replay/info.h"
 #include "replay/report.h"
 #include "shaders/layout.h"
 
@@ -98,6 +99,7 @@ Painter::Painter(gpu::Context& context, const scene::Scene& scene, const edit::S
   // A log read from disk is what is applied now.
   if (settings_.logPath && std::filesystem::exists(*settings_.logPath))
     savedLog_ = session_->logJson();
+  sceneInfo_ = replay::sceneInfoJson(replay::describeScene(session_->shot()));
   countValidationMessages();
 }
 
@@ -358,6 +360,9 @@ void Painter::onExport(const Request&, Replies& replies) {
 // ---- replies ----
 
 void Painter::changed(const Request& r, Replies& replies) {
+  // A key track reopened the shot: its camera or lights may have changed.
+  if (r.type.starts_with("set-"))
+    sceneInfo_ = replay::sceneInfoJson(replay::describeScene(session_->shot()));
   replies.text(stateJson());
   if (r.render) renderInto(*r.render, replies);
 }
@@ -443,6 +448,8 @@ nlohmann::ordered_json Painter::stateJson() const {
           // The brushes and their fields' rules (edit/brush_fields.h).
           {"brushes", ordered_json::parse(edit::brushTableJson())},
           {"diagonal", shot.bounds0.diagonal()},
+          // What the scene holds and how the shot sees it, as report.json's "scene".
+          {"scene_info", sceneInfo_},
           {"log", path(settings_.logPath)},
           {"export", path(settings_.exportPath)},
           {"saved", !savedLog_.empty() && savedLog_ == logText},

@@ -105,6 +105,9 @@ class Painter {
   PainterSettings settings_;
   std::unique_ptr<session::Session> session_;
   std::string savedLog_;  // the log text last saved or loaded ("" : not on disk)
+  // The state's "scene_info" (replay::sceneInfoJson), made when the shot is
+  // (at start, and when a key track reopens it): a pass over the meshes.
+  nlohmann::ordered_json sceneInfo_;
   std::size_t validationMessages_ = 0;
 };
 

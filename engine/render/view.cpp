@@ -15,24 +15,14 @@ glm::dvec3 safeNormalize(glm::dvec3 v, glm::dvec3 fallback) {
 
 }  // namespace
 
-UpAxis detectUpAxis(const scene::Bounds& bounds) {
-  const glm::dvec3 extent = bounds.max - bounds.min;
-  if (!(extent.z >= kZUpRatio * extent.y) || !(extent.z >= extent.x)) return UpAxis::Y;
-  return UpAxis::Z;
-}
-
-CameraState defaultCamera(const scene::Bounds& bounds, double aspect, UpAxis up) {
+CameraState defaultCamera(const Framing& framing, UpAxis up) {
   CameraState camera;
-  const double radius = std::max(0.5 * bounds.diagonal(), 1e-9);
-  const double halfV = 0.5 * camera.yfov;
-  const double halfH = std::atan(std::tan(halfV) * aspect);
-  const double distance = radius / std::sin(std::min(halfV, halfH));
-  camera.target = bounds.centre();
+  camera.target = framing.box.centre();
   if (up == UpAxis::Z) {
-    camera.eye = camera.target - glm::dvec3(0.0, distance, 0.0);
+    camera.eye = camera.target - glm::dvec3(0.0, framing.distance, 0.0);
     camera.up = glm::dvec3(0.0, 0.0, 1.0);
   } else {
-    camera.eye = camera.target + glm::dvec3(0.0, 0.0, distance);
+    camera.eye = camera.target + glm::dvec3(0.0, 0.0, framing.distance);
   }
   return camera;
 }
@@ -68,7 +58,7 @@ LightState defaultLight(const CameraState& camera) {
   const glm::dvec3 right = safeNormalize(glm::cross(forward, camera.up), {1.0, 0.0, 0.0});
   const glm::dvec3 up = glm::cross(right, forward);
   LightState light;
-  light.direction = glm::normalize(forward - 0.5 * up + 0.5 * right);
+  light.direction = glm::normalize(forward - kKeyLightUp * up + kKeyLightSide * right);
   return light;
 }
 
@@ -133,11 +123,11 @@ glm::dmat4 projectionMatrix(const CameraState& camera, double aspect, const scen
 
 namespace locshade::render {
 
-ViewSetup sceneViewSetup(const scene::Scene& scene, const scene::Pose& pose,
-                         const scene::Bounds& frame0Bounds, double aspect, UpAxis up) {
+ViewSetup sceneViewSetup(const scene::Scene& scene, const scene::Pose& pose, const Framing& framing,
+                         UpAxis up) {
   ViewSetup setup;
   const std::optional<CameraState> camera = sceneCamera(scene, pose);
-  setup.camera = camera ? *camera : defaultCamera(frame0Bounds, aspect, up);
+  setup.camera = camera ? *camera : defaultCamera(framing, up);
   setup.lights = sceneLights(scene, pose);
   if (setup.lights.empty()) setup.lights.push_back(defaultLight(setup.camera));
   return setup;

@@ -2,13 +2,14 @@
 // The camera and lights a frame is shaded with, resolved to world space:
 // from the glTF (camera 0's node, KHR_lights_punctual nodes) or, when the
 // scene has none, the stroke-log spec's defaults (a 35-degree camera looking
-// along -Z at the frame-0 bounds, a key light from its upper left).
+// along -Z at the frame-0 surface, a studio key light from its upper left).
 #include <cstdint>
 #include <optional>
 #include <vector>
 
 #include <glm/glm.hpp>
 
+#include "render/framing.h"
 #include "scene/pose.h"
 #include "scene/reference.h"
 
@@ -34,31 +35,26 @@ struct LightState {
   double range = 0.0;                    // 0: infinite
 };
 
-// Which way is up in a scene with no camera of its own. glTF is +Y up, so
-// Y unless the scene looks like a +Z-up asset (converted without the axis
-// swap, as OBJ and CAD exports often are): its frame-0 bounds are tallest
-// along Z, kZUpRatio times their Y extent or more. A long Y-up object (a
-// horse seen from the side) meets that test too: pass the axis explicitly
-// then (locshade-replay --up y). 1.25 separates the busts and standing
-// figures measured here (Z/Y 1.37 for a Z-up bust, at most 1.02 for the
-// Y-up sample assets) with room either side.
-enum class UpAxis { Y, Z };
-inline constexpr double kZUpRatio = 1.25;
-UpAxis detectUpAxis(const scene::Bounds& bounds);
-
-// The spec's default camera: yfov 35 degrees, looking along -Z (+Y up) at the
-// centre of `bounds`, back far enough that the bounding sphere fits both the
-// vertical and the horizontal field of view at `aspect` (width / height). For
-// a +Z-up scene the same view turned to its axes: looking along +Y with +Z up
-// (the front view of Z-up tools such as Blender).
-CameraState defaultCamera(const scene::Bounds& bounds, double aspect, UpAxis up = UpAxis::Y);
+// The spec's default camera: yfov 35 degrees, looking along -Z with +Y up
+// (or along +Y with +Z up, the front view of Z-up tools such as Blender) at
+// the centre of framing.box, framing.distance from it (render/framing.h).
+CameraState defaultCamera(const Framing& framing, UpAxis up = UpAxis::Y);
 
 // The camera of the first node (depth-first from the roots) that uses camera
 // 0, posed; nullopt when the scene has no camera.
 std::optional<CameraState> sceneCamera(const scene::Scene& scene, const scene::Pose& pose);
 
-// The spec's default light: white, directional, travelling along
-// normalise(forward - 0.5 up + 0.5 right) of `camera`.
+// The spec's default light: white, directional, a studio key from above the
+// camera and to its left, travelling along normalise(forward - up + right)
+// of `camera`: 54.7 degrees off the view axis (45 to the side, 35 up), so
+// the terminator L.N = 0.5 crosses what the camera sees and both tones show
+// (a surface facing the camera is lit at L.N 0.577, one facing right or down
+// is in shade). A key nearer the camera (normalise(forward - 0.5 up + 0.5
+// right), 35 degrees off) lit almost every surface a camera sees: the
+// rigged figure and the cow came out all lit, with nothing for a light
+// stroke to do.
+inline constexpr double kKeyLightUp = 1.0;
+inline constexpr double kKeyLightSide = 1.0;
 LightState defaultLight(const CameraState& camera);
 
 // The nodes carrying a KHR_lights_punctual light, depth-first from the roots:
@@ -90,13 +86,13 @@ namespace locshade::render {
 
 // The camera and lights of a frame when the stroke log sets none: the
 // scene's (camera 0, its KHR_lights_punctual lights), else the defaults above
-// computed from the frame-0 bounds. Lights beyond kMaxLights are dropped (the
-// caller reports it).
+// with the camera of `framing` (frameSubject at frame 0). Lights beyond
+// kMaxLights are dropped (the caller reports it).
 struct ViewSetup {
   CameraState camera;
   std::vector<LightState> lights;
 };
-ViewSetup sceneViewSetup(const scene::Scene& scene, const scene::Pose& pose,
-                         const scene::Bounds& frame0Bounds, double aspect, UpAxis up = UpAxis::Y);
+ViewSetup sceneViewSetup(const scene::Scene& scene, const scene::Pose& pose, const Framing& framing,
+                         UpAxis up = UpAxis::Y);
 
 }  // namespace locshade::render

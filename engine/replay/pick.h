@@ -22,8 +22,12 @@ namespace locshade::replay {
 struct PickOptions {
   std::filesystem::path scene;
   std::optional<std::filesystem::path> strokes;  // camera, lights, strokes; none: the defaults
+  std::optional<std::string> animation;          // --animation (session::withAnimation)
+  std::optional<render::UpAxis> up;              // --up, as the replay's
   int frame = 0;
-  glm::dvec2 uv{0.5};          // [0, 1]², from the image's top-left corner
+  // [0, 1]², from the image's top-left corner: one point, or the points of
+  // one stroke in painting order.
+  std::vector<glm::dvec2> uvs{glm::dvec2(0.5)};
   std::uint32_t width = 1280;  // the image whose aspect screen samples use
   std::uint32_t height = 720;
   std::string device;
@@ -33,14 +37,9 @@ struct PickOptions {
 // The shading at the picked point of one light (session::PointShading).
 using PickedLight = session::PointShading;
 
-struct PickResult {
-  int frame = 0;
-  int frameCount = 1;  // frames of the shot (a later frame holds the last pose)
+// What lies under one screen point.
+struct PointPick {
   glm::dvec2 uv{0.0};
-  render::CameraState camera;      // the camera the ray was cast from
-  std::string cameraSource;        // "log", "scene" or "default"
-  double threshold = 0.5;          // d0, for reading L·N + offset
-  double specularThreshold = 0.9;  // for H·N + offset
   bool hit = false;
   // When hit:
   std::size_t instance = 0;
@@ -51,16 +50,34 @@ struct PickResult {
   std::uint32_t nearestVertex = 0;  // the triangle's corner nearest the point (glTF index)
   glm::dvec3 position{0.0};         // world space at the frame
   std::vector<PickedLight> lights;
-  std::vector<std::string> warnings;
   // The sample as stroke-log JSON, {"triangle": t, "barycentric": [u, v, w]},
   // numbers written so that they read back exactly.
   std::string sampleJson() const;
-  // The whole result as one JSON object (`pick --json`).
+};
+
+struct PickResult {
+  int frame = 0;
+  int frameCount = 1;              // frames of the shot (a later frame holds the last pose)
+  render::CameraState camera;      // the camera the rays were cast from
+  std::string cameraSource;        // "log", "scene" or "default"
+  double threshold = 0.5;          // d0, for reading L·N + offset
+  double specularThreshold = 0.9;  // for H·N + offset
+  std::vector<PointPick> points;   // one per screen point, in order
+  // The points as one stroke's samples: those on the primitive the first
+  // hit lies on (a stroke paints one), in order; the others are warned about.
+  std::string strokeTarget;
+  std::vector<std::size_t> strokePoints;  // indices into points
+  std::vector<std::string> warnings;
+  // The stroke's "samples" array as JSON, one sample per line.
+  std::string samplesJson() const;
+  // The whole result as one JSON object (`pick --json`): the first point's
+  // fields at the top level (as with one point), "points" with every point,
+  // "stroke" with the target and samples.
   std::string json() const;
 };
 
 // Throws locshade::Error on an invalid scene, log or option (Kind::InvalidInput,
-// naming the file and field); a ray that hits nothing is a result with hit = false.
+// naming the file and field); a ray that hits nothing is a point with hit = false.
 PickResult pick(const PickOptions& options);
 
 }  // namespace locshade::replay

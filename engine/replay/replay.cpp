@@ -83,6 +83,17 @@ void describeSources(const session::Shot& shot, ReplayResult& result) {
   result.upAxis = shot.up == render::UpAxis::Z ? "z" : "y";
 }
 
+// The scene's facts, and the notes a first run needs: a guessed camera (and
+// how to change it), normals the loader computed.
+void describeScene(const session::Shot& shot, const std::string& clipReason, ReplayResult& result) {
+  result.scene = replay::describeScene(shot);
+  if (!clipReason.empty()) result.scene.clipReason = clipReason;
+  if (result.scene.cameraSource == "default")
+    result.notes.push_back("camera: " + result.scene.cameraReason);
+  for (const std::string& computed : result.scene.computed)
+    result.notes.push_back("computed " + computed);
+}
+
 void warn(const ReplayOptions& options, ReplayResult& result, const std::string& message) {
   if (options.strict) throw Error(message + " (--strict makes every warning an error)");
   result.warnings.push_back(message);
@@ -221,8 +232,14 @@ ReplayResult runReplay(const ReplayOptions& options) {
   checkOptions(options);
 
   // Everything that can be refused is checked before anything is written.
-  const edit::StrokeLog log = edit::loadStrokeLog(options.strokes);
+  edit::StrokeLog log = edit::loadStrokeLog(options.strokes);
   const scene::Scene scene = scene::load(options.scene);
+  // Which clip plays, said in the report: the option's when the log names none.
+  const std::string clipReason =
+      options.animation && !log.animation ? "--animation " + *options.animation : "";
+  if (options.animation)
+    log =
+        session::withAnimation(std::move(log), *options.animation, scene, options.strokes.string());
   result.strokesSha256 = io::sha256File(options.strokes);
   result.sceneSha256 = io::sha256File(options.scene);
 
@@ -245,6 +262,7 @@ ReplayResult runReplay(const ReplayOptions& options) {
   result.notes = shot.notes;
   result.frameCount = shot.frameCount;
   describeSources(shot, result);
+  describeScene(shot, clipReason, result);
   const std::string logName = options.strokes.string();
   session.checkLog(log, logName);
   warnAboutFrames(shot, log, logName, options, result);
@@ -255,6 +273,9 @@ ReplayResult runReplay(const ReplayOptions& options) {
   const auto strokesStart = Clock::now();
   result.strokes = session.applyLog(log, logName);
   result.strokesMs = msSince(strokesStart);
+  for (const StrokeRecord& record : result.strokes)
+    if (const std::string coarse = session::coarseStrokeWarning(record); !coarse.empty())
+      warn(options, result, logName + ": " + coarse);
   result.keyframes = session.keyframes();
 
   // The bake before any frame: a material it refuses leaves nothing written.

@@ -17,6 +17,7 @@
 #include "render/renderer.h"
 #include "render/view.h"
 #include "replay/frames.h"
+#include "replay/info.h"
 #include "session/record.h"
 #include "session/settings.h"
 #include "session/views.h"
@@ -56,8 +57,11 @@ struct ReplayOptions {
   // default, so that light meshes show against any viewer's page; alpha 0
   // (--background transparent) leaves the background out.
   glm::vec4 background = kDefaultBackground;
+  // --animation: the clip to play, by name or index (session::withAnimation:
+  // a log without "animation" plays it, a log naming another is refused).
+  std::optional<std::string> animation;
   // The default camera's up axis (no camera in the log or the scene):
-  // nullopt detects it from the scene's bounds (render::detectUpAxis).
+  // nullopt chooses it by the spec's rule (render::chooseUpAxis).
   std::optional<render::UpAxis> up;
   bool strict = false;     // every warning is an error (Kind::InvalidInput)
   bool overwrite = false;  // remove frames of another run from outDir (see runReplay)
@@ -112,6 +116,8 @@ struct ReplayResult {
   std::vector<std::string> warnings;      // also sent to ReplayOptions::onWarning
   std::string cameraSource, lightSource;  // "log", "scene" or "default"
   std::string upAxis;                     // of the default camera: "y" or "z"
+  // What the scene holds and how the shot sees it (report.json "scene").
+  SceneInfo scene;
   std::vector<ViewRange> views;
   std::optional<bake::MToonBake> mtoon;  // --bake mtoon: what was baked
   // Messages of the Vulkan validation layer (only with options.validation).

@@ -32,6 +32,13 @@ json strokeJson(const StrokeRecord& s) {
               {"frac_C_ok", edit::isBoundary(s.brush) ? json(s.fracCOk) : json(nullptr)},
               {"region_error", edit::isBoundary(s.brush) ? json(s.regionError) : json(nullptr)},
               {"skipped", s.skipped},
+              // The stroke's sample points in the painted state (a mesh
+              // coarser than the brush leaves some as they were).
+              {"samples_checked", s.samplesChecked},
+              {"samples_wrong", s.samplesWrong},
+              {"sample_edge", s.samplesWrong ? json(s.sampleEdge) : json(nullptr)},
+              {"reach_radius", s.samplesWrong ? json(s.reachRadius) : json(nullptr)},
+              {"warning", s.samplesWrong ? json(session::coarseStrokeWarning(s)) : json(nullptr)},
               {"pose_reused", !s.posed},
               {"bvh_reused", !s.bvhBuilt},
               {"undo_bytes", s.undoBytes},
@@ -162,6 +169,7 @@ json frameIdentity(const ReplayOptions& o, const ReplayResult& r) {
           {"format", o.format == ImageFormat::Exr ? "exr" : "png"},
           {"background", describeBackground(o.background)},
           {"up", r.upAxis},
+          {"animation", o.animation ? json(*o.animation) : json(nullptr)},
           {"cpu_reference", o.editor.cpuReference},
           {"skip_noop_strokes", o.editor.skipNoopStrokes}};
 }
@@ -181,8 +189,9 @@ std::string reportJson(const ReplayResult& r, const ReplayOptions& o) {
   json report = {{"locshade_version", kVersion},
                  // 1: the first; 2: settings, views, files, warnings, the
                  // Vulkan version as text; 3: frames[].ms renamed for what
-                 // they measure (CPU walls) and "clocks" added.
-                 {"report_format", 3},
+                 // they measure (CPU walls) and "clocks" added; 4: "scene",
+                 // strokes' sample checks, settings.animation.
+                 {"report_format", 4},
                  {"device",
                   {{"name", r.device.name},
                    {"driver", r.device.driverName},
@@ -206,6 +215,7 @@ std::string reportJson(const ReplayResult& r, const ReplayOptions& o) {
                    {"bake", o.mtoon ? json("mtoon") : json(nullptr)},
                    {"bake_frame", o.mtoon ? json(o.mtoon->frame) : json(nullptr)},
                    {"up", o.up ? json(*o.up == render::UpAxis::Z ? "z" : "y") : json("auto")},
+                   {"animation", o.animation ? json(*o.animation) : json(nullptr)},
                    {"strict", o.strict},
                    {"overwrite", o.overwrite},
                    {"chunk", o.chunk},
@@ -213,6 +223,8 @@ std::string reportJson(const ReplayResult& r, const ReplayOptions& o) {
                    {"cpu_reference", o.editor.cpuReference}}},
                  {"identity", frameIdentity(o, r)},
                  {"frame_count", r.frameCount},
+                 // What the scene holds and how the shot sees it (replay/info.h).
+                 {"scene", json::parse(sceneInfoJson(r.scene).dump())},
                  {"keyframes", r.keyframes},
                  {"views", views},
                  {"mtoon", r.mtoon ? mtoonReportJson(*r.mtoon) : json(nullptr)},

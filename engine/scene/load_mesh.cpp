@@ -105,6 +105,7 @@ void loadNormals(const LoadContext& ctx, const PrimitiveInput& in, Primitive& ou
   const auto normal = attribute(in.source.attributes, "NORMAL");
   if (!normal) {
     out.normals = computeNormals(out.positions, out.indices);
+    out.normalsComputed = true;
     return;
   }
   out.normals = readVertexAttribute<3>(ctx, *normal, in.where + ".attributes.NORMAL",

@@ -27,6 +27,7 @@ struct MorphTarget {
 struct Primitive {
   std::vector<glm::vec3> positions;  // one per vertex, never empty
   std::vector<glm::vec3> normals;    // one per vertex, unit length (area-weighted when absent)
+  bool normalsComputed = false;      // the file has no NORMAL: `normals` are area-weighted
   std::vector<glm::vec2> uvs;        // TEXCOORD_0, empty when absent
   // Flat base colour per vertex (linear RGBA): the material's base colour
   // factor times its base colour texture sampled at TEXCOORD_0 (when both

@@ -1,5 +1,6 @@
 #include "session/editor.h"
 
+#include <algorithm>
 #include <utility>
 
 #include "clock.h"
@@ -91,6 +92,7 @@ StrokeRecord Editor::apply(const edit::Stroke& stroke, std::size_t index, Stroke
   rec.channel = stroke.channel;
   rec.light = stroke.light;
   rec.key = stroke.key;
+  rec.radius = stroke.radius;
 
   // ---- checks: nothing below changes the store until commit ----
   check(stroke, index);
@@ -124,6 +126,9 @@ StrokeRecord Editor::apply(const edit::Stroke& stroke, std::size_t index, Stroke
   StrokeChange change = commit(draft, fp);
   in.before = {};  // it may point at a seed buffer the store now owns and re-laid out
   write(draft, in, prepared.get(), change, rec);
+  // An expression key's stroke is painted on the expression posed alone,
+  // which no frame shows: nothing to check it against.
+  if (boundary && prepared && stroke.key != edit::KeyKind::Expression) checkSamples(draft, in, rec);
   lastRegion_ = change.vertices;
   rec.undoBytes = change.bytes();
   rec.totalMs = msSince(start);
@@ -262,6 +267,45 @@ void Editor::write(Draft& d, StrokeInputs& in, PreparedStroke* prepared, StrokeC
     throw;
   }
   change.after = readValues(change);
+}
+
+void Editor::checkSamples(const Draft& d, const StrokeInputs& in, StrokeRecord& rec) {
+  const std::vector<SurfaceHit>& hits = d.resolved.hits;
+  if (hits.empty()) return;
+  const std::size_t instance = d.resolved.instance;
+  // The frame's offsets now: the key itself, or the frame's composition.
+  gpu::Buffer composed;
+  const gpu::Buffer* from = &store_.buffer(instance, d.key);
+  if (d.composed) {
+    composed = composer_.compose(instance, d.stroke.frame, d.layers);
+    from = &composed;
+  }
+  const edit::FloatField offsets{from->as<const float>().data(), store_.columns().size(),
+                                 *store_.columns().find(d.column)};
+  const std::vector<std::uint32_t>& indices =
+      shot_.scene->primitive(shot_.scene->instances[instance]).indices;
+  std::vector<double> edges;
+  double reach = 0.0;
+  for (const SurfaceHit& hit : hits) {
+    const std::uint32_t* corner = &indices[3 * std::size_t{hit.triangle}];
+    double value = 0.0;  // interpolated as the raster pass interpolates it
+    for (int c = 0; c < 3; ++c)
+      value += hit.barycentric[c] * (in.term.at(corner[c]) + offsets.at(corner[c]));
+    const bool painted =
+        d.stroke.brush == edit::Brush::Dark ? value < in.threshold : value >= in.threshold;
+    if (painted) continue;
+    ++rec.samplesWrong;
+    for (int c = 0; c < 3; ++c) {
+      const glm::dvec3 p = in.positions.at(corner[c]);
+      edges.push_back(glm::length(in.positions.at(corner[(c + 1) % 3]) - p));
+      reach = std::max(reach, edit::distanceToPolyline(p, d.resolved.centreline));
+    }
+  }
+  rec.samplesChecked = hits.size();
+  if (edges.empty()) return;
+  std::nth_element(edges.begin(), edges.begin() + std::ptrdiff_t(edges.size() / 2), edges.end());
+  rec.sampleEdge = edges[edges.size() / 2] / shot_.lengthUnit;
+  rec.reachRadius = reach / shot_.lengthUnit;
 }
 
 void Editor::undo(StrokeChange& change) {

@@ -113,6 +113,9 @@ class Editor {
   StrokeChange commit(Draft& draft, const edit::Footprint& fp);
   void write(Draft& draft, StrokeInputs& in, PreparedStroke* prepared, StrokeChange& change,
              StrokeRecord& rec);
+  // After a boundary stroke: its sample points in the state they were
+  // painted to (StrokeRecord::samplesWrong); reads only.
+  void checkSamples(const Draft& draft, const StrokeInputs& in, StrokeRecord& rec);
 
   void writeValues(const StrokeChange& change, const std::vector<float>& values);
   std::vector<float> readValues(const StrokeChange& change) const;

@@ -17,6 +17,7 @@ struct StrokeRecord {
   edit::Channel channel = edit::Channel::Diffuse;
   int light = 0;
   int instance = 0;
+  double radius = 0.0;  // the stroke's radius, in the log's length units
   // What the edit is keyed to: time, the light's direction at the
   // frame (lightDirection), or morph target morphTarget of the instance.
   edit::KeyKind key = edit::KeyKind::Time;
@@ -41,6 +42,18 @@ struct StrokeRecord {
   double fracCOk = 0.0;      // boundary brushes only (edit::isBoundary)
   double regionError = 0.0;  // boundary brushes only
   bool skipped = false;      // a no-op boundary stroke skipped (EditorSettings::skipNoopStrokes)
+  // Boundary brushes keyed to time or a light: the stroke's own sample
+  // points (those inside a triangle), each checked in the state it was
+  // painted to at the stroke's frame. An edit is per vertex, so a point whose
+  // triangle has corners outside C keeps its old shading however well C
+  // did (frac_C_ok 1): the mesh there is coarser than the brush.
+  std::size_t samplesChecked = 0;
+  std::size_t samplesWrong = 0;
+  // When some are wrong, in the log's length units: the median edge of their
+  // triangles, and the radius at which C holds every corner of them (the
+  // largest corner distance to the centreline).
+  double sampleEdge = 0.0;
+  double reachRadius = 0.0;
   std::string note;
   // Whether the stroke's frame was posed again (false: the pose on the GPU
   // was still the one made for this frame) and the BVH of its instance built
@@ -52,5 +65,11 @@ struct StrokeRecord {
   double poseMs = 0.0, footprintMs = 0.0, constraintsMs = 0.0, solveMs = 0.0, evalMs = 0.0,
          smoothMs = 0.0, transferMs = 0.0, totalMs = 0.0;
 };
+
+// The warning a stroke's record carries, or "" when it has none: some of its
+// sample points are not in the painted state (a mesh coarser than the brush),
+// with the count, the edge length there against the radius and the radius
+// that reaches them. Starts with "strokes[N]".
+std::string coarseStrokeWarning(const StrokeRecord& record);
 
 }  // namespace locshade::session

@@ -16,6 +16,22 @@ std::string field(std::size_t stroke, const std::string& name) {
 
 }  // namespace
 
+int findTarget(const scene::Scene& scene, const std::string& name) {
+  for (std::size_t i = 0; i < scene.instances.size(); ++i)
+    if (scene.nodes[static_cast<std::size_t>(scene.instances[i].node)].name == name) return int(i);
+  for (std::size_t i = 0; i < scene.instances.size(); ++i)
+    if (scene.meshes[static_cast<std::size_t>(scene.instances[i].mesh)].name == name) return int(i);
+  return -1;
+}
+
+std::string targetName(const scene::Scene& scene, std::size_t instance) {
+  const scene::Instance& inst = scene.instances[instance];
+  for (const std::string& name : {scene.nodes[static_cast<std::size_t>(inst.node)].name,
+                                  scene.meshes[static_cast<std::size_t>(inst.mesh)].name})
+    if (!name.empty() && findTarget(scene, name) == int(instance)) return name;
+  return {};
+}
+
 SurfaceResolver::SurfaceResolver(const Shot& shot, render::Renderer& renderer)
     : shot_(shot), scene_(*shot.scene), renderer_(renderer) {}
 
@@ -30,11 +46,7 @@ const mesh::Topology& SurfaceResolver::topology(std::size_t instance) const {
 }
 
 std::string SurfaceResolver::targetName(std::size_t instance) const {
-  const scene::Instance& inst = scene_.instances[instance];
-  for (const std::string& name : {scene_.nodes[static_cast<std::size_t>(inst.node)].name,
-                                  scene_.meshes[static_cast<std::size_t>(inst.mesh)].name})
-    if (!name.empty() && findTarget(name) == int(instance)) return name;
-  return {};
+  return session::targetName(scene_, instance);
 }
 
 bool SurfaceResolver::selectable(std::size_t instance) const {
@@ -42,13 +54,7 @@ bool SurfaceResolver::selectable(std::size_t instance) const {
 }
 
 int SurfaceResolver::findTarget(const std::string& name) const {
-  for (std::size_t i = 0; i < scene_.instances.size(); ++i)
-    if (scene_.nodes[static_cast<std::size_t>(scene_.instances[i].node)].name == name)
-      return int(i);
-  for (std::size_t i = 0; i < scene_.instances.size(); ++i)
-    if (scene_.meshes[static_cast<std::size_t>(scene_.instances[i].mesh)].name == name)
-      return int(i);
-  return -1;
+  return session::findTarget(scene_, name);
 }
 
 std::string SurfaceResolver::targetNames() const {
@@ -214,6 +220,7 @@ ResolvedStroke SurfaceResolver::resolve(const edit::Stroke& stroke, std::size_t 
         for (std::uint32_t c = 0; c < 3; ++c)
           p += t.barycentric[int(c)] * pos.at(idx[3 * t.triangle + c]);
         r.centreline.push_back(p);
+        r.hits.push_back({i, t.triangle, t.barycentric, p});
         addTriangleSeeds(i, t.triangle);
       }
       continue;
@@ -234,6 +241,7 @@ ResolvedStroke SurfaceResolver::resolve(const edit::Stroke& stroke, std::size_t 
     }
     instance = static_cast<int>(hit->instance);
     r.centreline.push_back(hit->position);
+    r.hits.push_back(*hit);
     addTriangleSeeds(hit->instance, hit->triangle);
   }
   r.instance = static_cast<std::size_t>(instance);

@@ -28,19 +28,22 @@
 
 namespace locshade::session {
 
-// A stroke's samples on its instance, world space at the stroke's frame.
-struct ResolvedStroke {
-  std::size_t instance = 0;
-  std::vector<glm::dvec3> centreline;  // one point per sample, in painting order
-  std::vector<std::uint32_t> seeds;    // welded vertices the footprint grows from
-};
-
 // A point on a primitive, found by a pick or a sample.
 struct SurfaceHit {
   std::size_t instance = 0;
   std::uint32_t triangle = 0;
   glm::dvec3 barycentric{0.0};  // weights of the triangle's corners (glTF order), sum 1
   glm::dvec3 position{0.0};     // world space at the frame
+};
+
+// A stroke's samples on its instance, world space at the stroke's frame.
+struct ResolvedStroke {
+  std::size_t instance = 0;
+  std::vector<glm::dvec3> centreline;  // one point per sample, in painting order
+  std::vector<std::uint32_t> seeds;    // welded vertices the footprint grows from
+  // The samples that lie inside a triangle (triangle, screen and world
+  // samples; a vertex sample is its vertex), in painting order.
+  std::vector<SurfaceHit> hits;
 };
 
 // Screen points resolved as one stroke's samples: the surface points on the
@@ -50,6 +53,13 @@ struct ScreenStroke {
   std::string target;  // the name that selects the instance ("" : the scene's only one)
   std::vector<SurfaceHit> hits;
 };
+
+// The instance `name` names in `scene` (a node name first, else a mesh
+// name), or -1; and a name that maps back to `instance` (its node's, else its
+// mesh's), or "" when none does (unnamed, or the name is shared). The rule of
+// a stroke's "target", for every reader of a scene (the resolver, `info`).
+int findTarget(const scene::Scene& scene, const std::string& name);
+std::string targetName(const scene::Scene& scene, std::size_t instance);
 
 // BVHs of this many posed frames are kept (a painter paints on a few).
 inline constexpr std::size_t kBvhFrames = 4;

@@ -39,7 +39,7 @@ struct SessionSettings {
   render::RenderSettings render;
   EditorSettings editor;
   // The default camera's up axis (when neither log nor scene has a camera);
-  // nullopt: detected from the scene's bounds (render::detectUpAxis).
+  // nullopt: chosen by the spec's rule (render::chooseUpAxis).
   std::optional<render::UpAxis> up;
   // Frames on a front end's timeline (the painter's --frames); nullopt: the
   // animation's frames, or kStaticTimelineFrames for a scene without one.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "edit/spelling.h"
 #include "error.h"
 #include "scene/pose.h"
 #include "scene/reference.h"
@@ -32,6 +33,26 @@ int resolveAnimation(const edit::StrokeLog& log, const scene::Scene& scene) {
     names += (names.empty() ? "" : ", ") + ("\"" + a.name + "\"");
   throw Error("animation: no animation named \"" + name +
               "\" (the scene has: " + (names.empty() ? "none" : names) + ")");
+}
+
+std::string clipNames(const scene::Scene& scene) {
+  std::string names;
+  for (std::size_t i = 0; i < scene.animations.size(); ++i)
+    names +=
+        (names.empty() ? "" : ", ") + std::to_string(i) + " \"" + scene.animations[i].name + "\"";
+  return names.empty() ? "none" : names;
+}
+
+// The clip `option` names: a name first, else an index written in digits;
+// -1 when neither.
+int findClip(const scene::Scene& scene, const std::string& option) {
+  for (std::size_t i = 0; i < scene.animations.size(); ++i)
+    if (scene.animations[i].name == option) return static_cast<int>(i);
+  if (option.empty() || option.size() > 9 ||
+      option.find_first_not_of("0123456789") != std::string::npos)
+    return -1;
+  const int index = std::stoi(option);
+  return static_cast<std::size_t>(index) < scene.animations.size() ? index : -1;
 }
 
 render::LightState fromSpec(const edit::LightSpec& spec, int frame) {
@@ -136,6 +157,39 @@ PosedFrame::PosedFrame(const Shot& shot, int frame, const std::optional<edit::Ex
       pose_(std::make_unique<scene::Pose>(shot.poseAt(frame, solo))),
       state_(shot.frameState(frame, *pose_)) {}
 
+edit::StrokeLog withAnimation(edit::StrokeLog log, const std::string& option,
+                              const scene::Scene& scene, const std::string& source) {
+  const int clip = findClip(scene, option);
+  if (clip < 0) {
+    std::vector<std::string_view> names;
+    for (const scene::Animation& a : scene.animations) names.push_back(a.name);
+    const std::string close = edit::closestWord(option, names);
+    throw Error("--animation: the scene has no clip \"" + option + "\"" +
+                (close.empty() ? "" : " (did you mean \"" + close + "\"?)") +
+                "; its clips: " + clipNames(scene) + " (locshade-replay info SCENE lists them)");
+  }
+  if (!log.animation) {
+    log.animation = scene.animations[static_cast<std::size_t>(clip)].name.empty()
+                        ? edit::AnimationRef(clip)
+                        : edit::AnimationRef(scene.animations[static_cast<std::size_t>(clip)].name);
+    return log;
+  }
+  const int own = resolveAnimation(log, scene);
+  if (own != clip)
+    throw Error("--animation " + option + " (clip " + std::to_string(clip) +
+                ") conflicts with the log's \"animation\" (clip " + std::to_string(own) + " \"" +
+                scene.animations[static_cast<std::size_t>(own)].name + "\") in " + source +
+                ": its strokes were painted on that clip; drop --animation, or change the log's "
+                "\"animation\"");
+  return log;
+}
+
+std::pair<int, std::string> playedClip(const edit::StrokeLog& log, const scene::Scene& scene) {
+  if (log.animation) return {resolveAnimation(log, scene), "the log's \"animation\""};
+  if (scene.animations.empty()) return {-1, "no clip (the scene has no animation)"};
+  return {0, "the first of the scene's " + std::to_string(scene.animations.size()) + " clip(s)"};
+}
+
 int lastKeyFrame(const edit::StrokeLog& log) {
   int last = 0;
   if (log.lights)
@@ -172,7 +226,7 @@ render::FrameState Shot::frameState(int frame, const scene::Pose& pose) const {
   state.pose = &pose;
   state.bounds = bounds0;
   state.shading = shading;
-  const render::ViewSetup setup = render::sceneViewSetup(*scene, pose, bounds0, aspect, up);
+  const render::ViewSetup setup = render::sceneViewSetup(*scene, pose, framing, up);
   state.camera = setup.camera;
   if (log->camera) {
     const edit::CameraPose cam = edit::cameraAt(*log->camera, frame);
@@ -211,8 +265,15 @@ Shot resolveShot(const edit::StrokeLog& log, const scene::Scene& scene, double a
     // before any is painted.
     shot.frameCount = lastKeyFrame(log) + 1;
   }
-  shot.bounds0 = scene::sceneBounds(scene, shot.poseAt(0));
-  shot.up = up ? *up : render::detectUpAxis(shot.bounds0);
+  const scene::Pose pose0 = shot.poseAt(0);
+  shot.bounds0 = scene::sceneBounds(scene, pose0);
+  const render::UpChoice choice = render::chooseUpAxis(scene, shot.bounds0);
+  shot.up = up ? *up : choice.axis;
+  shot.upReason = up ? std::string("--up ") + (*up == render::UpAxis::Z ? "z" : "y") + ", given"
+                     : choice.reason;
+  // Only the default camera needs it (a pass over every posed vertex).
+  if (!log.camera && scene.cameras.empty())
+    shot.framing = render::frameSubject(scene, pose0, shot.bounds0, aspect, shot.up);
   shot.lengthUnit = log.units == edit::Units::Diagonal ? shot.bounds0.diagonal() : 1.0;
   shot.shading.threshold = static_cast<float>(log.shading.threshold);
   shot.shading.specularThreshold = static_cast<float>(log.shading.specularThreshold);

@@ -5,6 +5,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "edit/stroke_log.h"
@@ -26,11 +27,13 @@ struct Shot {
   // expression key (one frame without keys).
   int frameCount = 1;
   scene::Bounds bounds0;    // all instances at frame 0
+  render::Framing framing;  // where the default camera stands (render::frameSubject)
   double lengthUnit = 1.0;  // scene units per log length unit (1, or the frame-0 diagonal)
   double aspect = 16.0 / 9.0;
   // The up axis of the default camera (used only when neither the log nor
-  // the scene has a camera): detected from bounds0 unless set.
+  // the scene has a camera): render::chooseUpAxis unless set, and why.
   render::UpAxis up = render::UpAxis::Y;
+  std::string upReason;
   render::ShadingParams shading;
   int lights = 1;                  // lights the log or the scene defines (lightCount())
   std::vector<std::string> notes;  // e.g. lights dropped beyond the shader's limit
@@ -92,6 +95,22 @@ class PosedFrame {
   render::FrameState state_;
 };
 
+// A front end's clip choice (--animation NAME|INDEX) applied to a log: the
+// clip named `option` (a clip's name first; else, when all digits, its
+// index). A log without "animation" gets it, so the log a painter saves
+// plays the same clip without the option; a log that names the same clip
+// keeps its own. A log naming another clip is refused (its strokes were
+// painted on its clip, and either could be the mistake): the message names
+// both and `source` (the log's file). An unknown clip is refused with the
+// clips there are and the closest name. Throws locshade::Error.
+edit::StrokeLog withAnimation(edit::StrokeLog log, const std::string& option,
+                              const scene::Scene& scene, const std::string& source);
+
+// The clip a log plays in `scene` (-1: the rest pose) and why: "the log's
+// \"animation\"", "the first of the scene's clips", "no clip" (the rule of
+// resolveShot, without its checks).
+std::pair<int, std::string> playedClip(const edit::StrokeLog& log, const scene::Scene& scene);
+
 // The last key frame of the log's light, camera and expression tracks (0
 // without keys): a static scene's shot lasts to it.
 int lastKeyFrame(const edit::StrokeLog& log);
@@ -101,8 +120,8 @@ int lastKeyFrame(const edit::StrokeLog& log);
 // shading; and every stroke's light names a light the shot shades
 // (Shot::checkLight). Targets and sample indices are checked by
 // SurfaceResolver::check. Throws locshade::Error.
-// up: the default camera's up axis, or nullopt to detect it from the frame-0
-// bounds (render::detectUpAxis).
+// up: the default camera's up axis, or nullopt to choose it by the spec's
+// rule (render::chooseUpAxis).
 Shot resolveShot(const edit::StrokeLog& log, const scene::Scene& scene, double aspect,
                  std::optional<render::UpAxis> up = std::nullopt);
 

@@ -55,7 +55,7 @@ const client = createClient({
   close: onClose,
   after: pump,
 });
-const stage = createStage(page, { client, view: $('view'), overlay, frame: () => timeline.frame() });
+const stage = createStage(page, { client, view: $('view'), overlay, frame: () => timeline.frame(), stage: $('stage') });
 const timeline = createTimeline(page, { client, isCurrent: () => stage.isCurrent(), pump });
 const panel = createSessionPanel(page, { client });
 const expressions = createExpressionPanel(page, {

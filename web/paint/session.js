@@ -29,6 +29,12 @@ function strokeItem(record, i) {
   const times = ['pose', 'footprint', 'constraints', 'solve', 'evaluation', 'smoothing', 'transfer', 'total']
     .map((name) => `${name} ${fixed(t[name], 1)}`).join(' ');
   item.append(span('index', `#${record.index ?? i}`), span('head', head), document.createElement('br'), span('ms', `ms: ${times}`));
+  // Sample points the edit did not reach (a mesh coarser than the brush): the session's
+  // message, with the radius that would reach them.
+  if (record.warning) {
+    item.append(document.createElement('br'), span('warning', `⚠ ${record.warning}`));
+    item.classList.add('coarse');
+  }
   if (record.note) item.title = record.note;
   return item;
 }

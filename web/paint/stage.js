@@ -1,12 +1,13 @@
-// The stage: the view canvas that shows the server's frames 1:1, the overlay
+// The stage: the view canvas that shows the server's frames, the overlay
 // canvas above it kept at the same size, and the renders asked for. A render is
 // sent only when the one wanted (frame, view, camera) differs from the last asked
 // for, so a slider dragged over 50 frames costs as many renders as the server
 // can turn round, not 50.
 //
-// createStage(page, { client, view, overlay, frame }): frame() is the slider's frame.
+// createStage(page, { client, view, overlay, frame, stage }): frame() is the slider's
+// frame; stage is the element the canvases sit in (their size follows its size).
 
-export function createStage(page, { client, view, overlay, frame }) {
+export function createStage(page, { client, view, overlay, frame, stage }) {
   // willReadFrequently: frames only ever arrive as putImageData, and tests read them back.
   const context = view.getContext('2d', { willReadFrequently: true });
   const viewMode = () => page.$('view-mode').value;
@@ -22,16 +23,39 @@ export function createStage(page, { client, view, overlay, frame }) {
     return record;
   }
 
-  // The view and the overlay are always the frame's size, as attributes and in CSS: one canvas
-  // pixel per CSS pixel, so pixels read back exactly and offsetX / width is the image's u.
+  // The view and the overlay hold the frame's pixels (their width and height are the frame's,
+  // so pixels read back exactly). On screen they are the frame's size, or smaller when the
+  // stage is narrower or lower than the frame (never larger): the whole frame stays in view
+  // beside the panels, and a pointer maps to the image through the same scale (stroke.js:
+  // offsetX / clientWidth is the image's u).
+  let size = [overlay.width, overlay.height];
+  function fit() {
+    const [width, height] = size;
+    let scale = 1;
+    if (stage) {
+      const style = getComputedStyle(stage);
+      const padX = parseFloat(style.paddingLeft) + parseFloat(style.paddingRight);
+      const padY = parseFloat(style.paddingTop) + parseFloat(style.paddingBottom);
+      const note = page.$('view-note');
+      const noteHeight = note && !note.hidden ? note.getBoundingClientRect().height : 0;
+      const room = [stage.clientWidth - padX, stage.clientHeight - padY - noteHeight];
+      if (room[0] > 0 && room[1] > 0) scale = Math.min(1, room[0] / width, room[1] / height);
+    }
+    for (const canvas of [view, overlay]) {
+      canvas.style.width = `${width * scale}px`;
+      canvas.style.height = `${height * scale}px`;
+    }
+    page.hook.viewScale = scale;
+  }
   function resize(width, height) {
     for (const canvas of [view, overlay]) {
       if (canvas.width !== width) canvas.width = width;
       if (canvas.height !== height) canvas.height = height;
-      canvas.style.width = `${width}px`;
-      canvas.style.height = `${height}px`;
     }
+    size = [width, height];
+    fit();
   }
+  if (stage && typeof ResizeObserver !== 'undefined') new ResizeObserver(fit).observe(stage);
 
   return {
     viewMode,

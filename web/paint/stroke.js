@@ -35,8 +35,11 @@ export function createStrokeCapture(page, deps) {
   let pickRecord = null;
   let lastPickKey = null;
 
-  const uvOf = (event) => [event.offsetX / overlay.width, event.offsetY / overlay.height];
-  const onImage = (event) => event.offsetX >= 0 && event.offsetY >= 0 && event.offsetX <= overlay.width && event.offsetY <= overlay.height;
+  // Pointer positions are CSS pixels of the overlay as shown, which may be scaled to fit the
+  // stage (stage.js): uv is the position over the size shown.
+  const uvOf = (event) => [event.offsetX / overlay.clientWidth, event.offsetY / overlay.clientHeight];
+  const onImage = (event) =>
+    event.offsetX >= 0 && event.offsetY >= 0 && event.offsetX <= overlay.clientWidth && event.offsetY <= overlay.clientHeight;
 
   function polyline(uvs, closed) {
     const c = context;
@@ -116,7 +119,7 @@ export function createStrokeCapture(page, deps) {
     drag.x = event.clientX;
     drag.y = event.clientY;
     if (drag.mode === 'orbit') orbit.orbit(dx, dy);
-    else orbit.pan(dx, dy, page.lastFrame?.height || overlay.height);
+    else orbit.pan(dx, dy, overlay.clientHeight || overlay.height);
     deps.pump();
   }
 
