@@ -30,3 +30,10 @@ add_executable(locshade-bench-refine refine_bench.cpp bench_meshes.cpp)
 target_include_directories(locshade-bench-refine PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(locshade-bench-refine PRIVATE locshade_engine CLI11::CLI11 Threads::Threads)
 target_compile_definitions(locshade-bench-refine PRIVATE LOCSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The first stroke of a fresh process against a warm one (pipeline warm-up at
+# session open); runs itself as a child per measurement.
+add_executable(locshade-bench-first-stroke first_stroke_bench.cpp)
+target_include_directories(locshade-bench-first-stroke PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(locshade-bench-first-stroke PRIVATE locshade_engine CLI11::CLI11)
+target_compile_definitions(locshade-bench-first-stroke PRIVATE LOCSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -13,7 +13,7 @@ layout(push_constant) uniform Push { ColumnsPush pc; };
 void main() {
   uint i = INVOCATION_INDEX();
   uint columnsOut = pc.counts.z;
+  if (i >= pc.counts.x * columnsOut) return;  // before dividing: columnsOut may be 0
   uint v = i / columnsOut, c = i % columnsOut;
-  if (v >= pc.counts.x) return;
   outValues[i] = c < pc.counts.y ? inValues[v * pc.counts.y + c] : 0.0;
 }

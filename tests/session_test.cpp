@@ -356,7 +356,10 @@ TEST_F(SessionTest, ColumnRelayoutKeepsEveryValue) {
 TEST_F(SessionTest, StrokesReuseTheirFramesPoseAndBvhWhileCurrent) {
   const scene::Scene man = scene::load(testing::asset("CesiumMan/CesiumMan.gltf"));
   const Shot shot = sampleShot("cesiumman-animated.json", "CesiumMan/CesiumMan.gltf");
-  const edit::Stroke first = shot.log.strokes[0];  // frame 0, light brush
+  edit::Stroke first = shot.log.strokes[0];  // frame 0, light brush
+  // Screen samples, which need the frame's BVH (a triangle sample does not).
+  first.target.reset();
+  first.samples = {edit::ScreenSample{{0.5, 0.40}}, edit::ScreenSample{{0.505, 0.47}}};
   edit::Stroke again = first;
   again.brush = edit::Brush::Intensity;
   again.magnitude = 0.1;

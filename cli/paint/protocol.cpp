@@ -100,6 +100,10 @@ Painter::Painter(gpu::Context& context, const scene::Scene& scene, const edit::S
   if (settings_.logPath && std::filesystem::exists(*settings_.logPath))
     savedLog_ = session_->logJson();
   sceneInfo_ = replay::sceneInfoJson(replay::describeScene(session_->shot()));
+  // The page's first frame, once, before the server answers anyone: the
+  // raster pipelines it needs are compiled here (llvmpipe compiles at the
+  // first draw), not while the page waits for it.
+  session_->render(0);
   countValidationMessages();
 }
 

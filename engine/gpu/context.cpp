@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "gpu/buffer.h"
 #include "gpu/check.h"
 
 namespace locshade::gpu {
@@ -101,14 +102,39 @@ const ComputePipeline& Context::computePipeline(std::span<const std::uint32_t> s
                                                 const std::string& name,
                                                 std::uint32_t uniformMask) {
   auto& slot = pipelines_[{spirv.data(), bindings, pushBytes, uniformMask}];
-  if (!slot)
+  if (!slot) {
     slot = std::make_unique<ComputePipeline>(*this, spirv, bindings, pushBytes, name, uniformMask);
+    cold_.push_back(slot.get());
+  }
   return *slot;
+}
+
+std::size_t Context::warmComputePipelines() {
+  if (cold_.empty()) return 0;
+  // Larger than every uniform block a compute shader declares (the joint
+  // block: kUniformJoints matrices, 16 KiB) and within lavapipe's 64 KiB
+  // uniform range.
+  constexpr VkDeviceSize kScratchBytes = VkDeviceSize{32} << 10;
+  const Buffer scratch(*this, kScratchBytes,
+                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                       "warm-up scratch");
+  submit([&](VkCommandBuffer cb) {
+    // The layer tracks what each binding may access, run or not: a barrier
+    // between the dispatches, as between any passes.
+    for (const ComputePipeline* pipeline : cold_) {
+      pipeline->warm(cb, scratch);
+      passBarrier(cb);
+    }
+  });
+  const std::size_t warmed = cold_.size();
+  cold_.clear();
+  return warmed;
 }
 
 void Context::release() {
   if (device_) {
     vkDeviceWaitIdle(device_);
+    cold_.clear();
     pipelines_.clear();
     if (fence_) vkDestroyFence(device_, fence_, nullptr);
     if (pool_) vkDestroyCommandPool(device_, pool_, nullptr);

@@ -101,6 +101,11 @@ class Context {
   const ComputePipeline& computePipeline(std::span<const std::uint32_t> spirv,
                                          std::uint32_t bindings, std::uint32_t pushBytes,
                                          const std::string& name, std::uint32_t uniformMask = 0);
+  // Dispatches every pipeline made so far that has not run yet once, doing
+  // nothing (ComputePipeline::warm), in one submit: the compile llvmpipe does
+  // at a pipeline's first dispatch happens here, not in the first stroke.
+  // Returns the pipelines warmed. A session calls it when it opens.
+  std::size_t warmComputePipelines();
 
  private:
   void release();
@@ -132,6 +137,7 @@ class Context {
   std::map<std::tuple<const std::uint32_t*, std::uint32_t, std::uint32_t, std::uint32_t>,
            std::unique_ptr<ComputePipeline>>
       pipelines_;
+  std::vector<const ComputePipeline*> cold_;  // made, never warmed (warmComputePipelines)
 };
 
 }  // namespace locshade::gpu

@@ -64,6 +64,12 @@ PipelineLayout::~PipelineLayout() {
 void PipelineLayout::bind(VkCommandBuffer cb, VkPipelineBindPoint point,
                           std::initializer_list<const Buffer*> buffers, const void* push,
                           std::uint32_t pushBytes) const {
+  bind(cb, point, std::span<const Buffer* const>(buffers.begin(), buffers.size()), push, pushBytes);
+}
+
+void PipelineLayout::bind(VkCommandBuffer cb, VkPipelineBindPoint point,
+                          std::span<const Buffer* const> buffers, const void* push,
+                          std::uint32_t pushBytes) const {
   assert(buffers.size() == bindings_);
   assert(pushBytes == pushBytes_);
   std::vector<VkDescriptorBufferInfo> infos;
@@ -130,6 +136,14 @@ void ComputePipeline::dispatch(VkCommandBuffer cb, std::initializer_list<const B
   const std::uint32_t y = (groups + kMaxGroups - 1) / kMaxGroups;
   const std::uint32_t x = (groups + y - 1) / y;
   vkCmdDispatch(cb, x, y, 1);
+}
+
+void ComputePipeline::warm(VkCommandBuffer cb, const Buffer& scratch) const {
+  const std::vector<const Buffer*> buffers(layout_.bindings(), &scratch);
+  const std::vector<std::uint8_t> zeros(pushBytes_, 0);
+  vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_);
+  layout_.bind(cb, VK_PIPELINE_BIND_POINT_COMPUTE, buffers, zeros.data(), pushBytes_);
+  vkCmdDispatch(cb, 1, 1, 1);
 }
 
 GraphicsPipeline::GraphicsPipeline(Context& context, const PipelineLayout& layout,

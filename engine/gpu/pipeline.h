@@ -37,6 +37,10 @@ class PipelineLayout {
   void bind(VkCommandBuffer cb, VkPipelineBindPoint point,
             std::initializer_list<const Buffer*> buffers, const void* push,
             std::uint32_t pushBytes) const;
+  void bind(VkCommandBuffer cb, VkPipelineBindPoint point, std::span<const Buffer* const> buffers,
+            const void* push, std::uint32_t pushBytes) const;
+  std::uint32_t bindings() const { return bindings_; }
+  std::uint32_t pushBytes() const { return pushBytes_; }
 
  private:
   Context& context_;
@@ -76,6 +80,14 @@ class ComputePipeline {
   // above the device's 65535 per dimension; shaders fold gl_WorkGroupID.y in).
   void dispatch(VkCommandBuffer cb, std::initializer_list<const Buffer*> buffers, const void* push,
                 std::uint32_t groups) const;
+  // One workgroup with `scratch` at every binding and push constants of
+  // zeros. llvmpipe compiles a pipeline at its first dispatch (17-200 ms
+  // each with an empty shader cache), so a session dispatches every pipeline
+  // it can use this way when it opens instead of in its first stroke. Every
+  // shader returns when the count in its first push-constant word is 0, so
+  // this reads and writes nothing. `scratch` needs storage and uniform usage
+  // and at least the size of the largest uniform block (the joint block).
+  void warm(VkCommandBuffer cb, const Buffer& scratch) const;
 
  private:
   Context& context_;

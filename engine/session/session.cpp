@@ -41,7 +41,12 @@ Session::Session(gpu::Context& context, const scene::Scene& scene, edit::StrokeL
     : context_(context),
       scene_(scene),
       settings_(settings),
-      core_(std::make_unique<Core>(context, scene, std::move(header), settings_)) {}
+      core_(std::make_unique<Core>(context, scene, std::move(header), settings_)) {
+  // Every compute pipeline the session can use exists now (renderer, brushes,
+  // store, composer); llvmpipe compiles each at its first dispatch, so that
+  // happens here rather than in the first stroke.
+  if (settings_.warmPipelines) context_.warmComputePipelines();
+}
 
 Session::~Session() = default;
 

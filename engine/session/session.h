@@ -44,6 +44,10 @@ struct SessionSettings {
   // Frames on a front end's timeline (the painter's --frames); nullopt: the
   // animation's frames, or kStaticTimelineFrames for a scene without one.
   std::optional<int> timeline;
+  // Dispatch every compute pipeline once when the session opens (see the
+  // constructor). false only to measure what that saves
+  // (bench/first_stroke_bench.cpp).
+  bool warmPipelines = true;
 };
 
 // The shading of one light at a surface point, interpolated from the
@@ -62,7 +66,9 @@ class Session {
   // `header`: fps, animation, units, shading, lights, camera, refine. Its
   // strokes are not applied (the session starts unedited): applyLog applies
   // a log's. Throws locshade::Error when the header does not fit the scene
-  // (an unknown animation, say).
+  // (an unknown animation, say). Opening dispatches every compute pipeline a
+  // stroke can use once (gpu::Context::warmComputePipelines), so the first
+  // stroke costs what a later one does.
   Session(gpu::Context& context, const scene::Scene& scene, edit::StrokeLog header,
           const SessionSettings& settings);
   ~Session();
