@@ -19,7 +19,8 @@ const char* kInfoExamples = R"(Examples (from a clone of the repository):
 Lengths are in scene units, with the fraction of the frame-0 diagonal beside them (the unit of
 a log's radius and band with "units": "diagonal"). An edit is per vertex, as in the paper: a stroke
 changes a point of the surface only when the corners of its triangle lie within its radius.
-Exit codes: 0, 2 invalid input, 1 other failure.)";
+Exit codes: 0, 2 invalid input, 1 other failure.
+The guide: README.md, "Bring your own asset" (info -> render -> pick -> a log -> replay -> export).)";
 
 std::string vec(const glm::dvec3& v) {
   char text[96];
@@ -108,7 +109,8 @@ void printHuman(const replay::SceneInfo& info) {
       "bounds at frame 0: min %s, max %s, diagonal %.4g (the unit of \"units\": "
       "\"diagonal\")\n",
       vec(info.bounds.min).c_str(), vec(info.bounds.max).c_str(), info.diagonal);
-  if (info.framing && (info.framing->min != info.bounds.min || info.framing->max != info.bounds.max))
+  if (info.framing &&
+      (info.framing->min != info.bounds.min || info.framing->max != info.bounds.max))
     std::printf("  the default camera frames min %s, max %s (far outliers left out)\n",
                 vec(info.framing->min).c_str(), vec(info.framing->max).c_str());
   std::printf(

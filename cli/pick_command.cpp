@@ -25,7 +25,8 @@ A screen position is (u, v) in [0, 1] from the image's top-left corner, as a str
 --up, --animation and --log the replay's, so a point read off its frames lands where it shows.
 Several points (repeated --screen, or several in one, separated by spaces or ';') are one
 stroke's samples: those on the first point's primitive, in order.
-Exit codes: 0 (also when a ray hits nothing: "hit": false), 2 invalid input, 1 other failure.)";
+Exit codes: 0 (also when a ray hits nothing: "hit": false), 2 invalid input, 1 other failure.
+The guide: README.md, "Bring your own asset" (info -> render -> pick -> a log -> replay -> export).)";
 
 // "U,V" points, separated by spaces or ';'.
 std::vector<glm::dvec2> parseScreen(const std::string& text) {

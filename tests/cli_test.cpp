@@ -85,11 +85,12 @@ std::vector<std::string> examplesOf(const std::string& help) {
 TEST(Cli, EveryHelpExampleRunsFromAClone) {
   const fs::path dir = testing::tempDir();
   const fs::path clone = cloneLike(dir);
-  for (const std::string help : {"--help", "pick --help"}) {
+  for (const std::string help : {"--help", "pick --help", "info --help"}) {
     const CliRun h = replay(help, dir);
     ASSERT_EQ(h.code, 0) << h.err;
     const std::vector<std::string> examples = examplesOf(h.out);
     EXPECT_GE(examples.size(), help == "--help" ? 5u : 2u) << h.out;
+    EXPECT_CONTAINS(h.out, "README.md");
     for (const std::string& example : examples) {
       const CliRun r = replay(example, clone);
       EXPECT_EQ(r.code, 0) << "locshade-replay " << example << "\n" << r.err;
@@ -430,22 +431,25 @@ TEST(Cli, FirstPicturesAreOpaqueFramedFromTheFrontAndQuietKeepsTheProfile) {
   EXPECT_EQ(r.out.find("device:"), std::string::npos);
 }
 
-// ---- the README's "Write your own log" walk-through, pasted as it is --------------
+// ---- the README's "Bring your own asset" walk-through, pasted as it is ----------
 
 TEST(Cli, ReadmeWalkthroughRunsAsWritten) {
   const std::string readme = testing::readFile(testing::sourceDir() / "README.md");
-  const std::size_t start = readme.find("\n## Write your own log\n");
-  ASSERT_NE(start, std::string::npos) << "README.md has no \"Write your own log\" section";
+  const std::size_t start = readme.find("\n## Bring your own asset\n");
+  ASSERT_NE(start, std::string::npos) << "README.md has no \"Bring your own asset\" section";
   const std::size_t end = readme.find("\n## ", start + 5);
   const std::string section = readme.substr(start, end - start);
   std::string script = "set -e\n";
-  std::vector<std::string> picks;
   for (std::size_t at = section.find("```sh\n"); at != std::string::npos;
        at = section.find("```sh\n", at)) {
     const std::size_t body = at + 6, close = section.find("```\n", body);
     script += section.substr(body, close - body);
     at = close + 4;
   }
+  // info, render, pick, a log, replay, export: each step is there.
+  for (const char* step : {"locshade-replay info ", "locshade-replay pick ", "cat > my-fox.json",
+                           "--view before-after", "--export my-fox.glb"})
+    EXPECT_CONTAINS(script, step);
   const fs::path dir = testing::tempDir();
   const fs::path clone = cloneLike(dir);
   fs::create_directories(clone / "build" / "cli");
@@ -456,19 +460,41 @@ TEST(Cli, ReadmeWalkthroughRunsAsWritten) {
   const int status = std::system(command.c_str());
   const std::string out = testing::readFile(clone / "out.txt");
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << script << "\n---\n" << out;
-  EXPECT_TRUE(fs::exists(clone / "my-spot-before" / "frame.0000.png"));
-  EXPECT_TRUE(fs::exists(clone / "my-spot-after" / "frame.0000.png"));
-  // the samples pasted in the log are the ones pick printed
-  const json log = json::parse(testing::readFile(clone / "my-spot.json"));
+  EXPECT_CONTAINS(out, "1728 vertices, 576 triangles, skinned, normals computed");  // info
+  EXPECT_TRUE(fs::exists(clone / "my-fox-before" / "frame.0000.png"));
+  EXPECT_TRUE(fs::exists(clone / "my-fox-after" / "frame.0000.png"));
+  EXPECT_TRUE(fs::exists(clone / "my-fox.glb"));
+  EXPECT_TRUE(fs::exists(clone / "my-fox-frames" / "frame.0082.png"));  // the whole clip
+  EXPECT_CONTAINS(out, "my-fox.glb");  // the summary names the export
+  // the samples pasted in the log are the ones pick printed, in order
+  const json log = json::parse(testing::readFile(clone / "my-fox.json"));
   const json& samples = log.at("strokes")[0].at("samples");
   std::vector<json> printed;
   std::istringstream lines(out);
-  for (std::string line; std::getline(lines, line);)
-    if (line.starts_with("  {\"triangle\"")) printed.push_back(json::parse(line));
-  ASSERT_EQ(printed.size(), 2u) << out;
-  EXPECT_EQ(printed[0], samples[0]);
-  EXPECT_EQ(printed[1], samples[1]);
+  for (std::string line; std::getline(lines, line);) {
+    const std::size_t at = line.find("{\"triangle\"");
+    if (at == std::string::npos || printed.size() == samples.size()) continue;
+    std::string text = line.substr(at);
+    while (!text.empty() && (text.back() == ',' || text.back() == ']')) text.pop_back();
+    printed.push_back(json::parse(text));
+  }
+  ASSERT_EQ(printed.size(), samples.size()) << out;
+  for (std::size_t i = 0; i < samples.size(); ++i) EXPECT_EQ(printed[i], samples[i]) << i;
   EXPECT_CONTAINS(out, "frac_C_ok");
+  // the stroke's points end lit: checked by the replay, and by pick afterwards
+  const json report = json::parse(testing::readFile(clone / "my-fox-after" / "report.json"));
+  const json& stroke = report.at("strokes")[0];
+  EXPECT_EQ(stroke.at("samples_checked"), samples.size());
+  EXPECT_EQ(stroke.at("samples_wrong"), 0);
+  EXPECT_TRUE(report.at("warnings").empty()) << report.at("warnings");
+  const CliRun after = replay(
+      "pick assets/Fox/Fox.glb --log my-fox.json --screen \"0.46,0.38 "
+      "0.48,0.38 0.50,0.38 0.52,0.38 0.54,0.38\" --json",
+      clone);
+  ASSERT_EQ(after.code, 0) << after.err;
+  const json points = json::parse(after.out).at("points");
+  ASSERT_EQ(points.size(), 5u);
+  for (const json& p : points) EXPECT_TRUE(p.at("lights")[0].at("lit").get<bool>()) << p;
 }
 
 }  // namespace

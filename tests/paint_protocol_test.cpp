@@ -16,6 +16,7 @@
 #include "error.h"
 #include "paint/guard.h"
 #include "paint/protocol.h"
+#include "replay/info.h"
 #include "scene/load.h"
 #include "testing/assets.h"
 #include "testing/gpu.h"
@@ -411,6 +412,27 @@ std::string refusal(const json& stroke) {
 // brush reads back in range and is refused past each bound and with a wrong
 // type; an omitted one takes the stated default or, when required, is missing;
 // every field not listed is refused for that brush.
+// The state says what the scene holds and how the shot sees it, as
+// report.json's "scene" does; a new camera key is seen there.
+TEST_F(PaintProtocolTest, StateCarriesTheSceneInfoOfTheShot) {
+  edit::StrokeLog header = leeHeader();
+  header.camera.reset();  // the default camera, framed on the head
+  auto painter = open(header);
+  const json info = stateOf(*painter).at("scene_info");
+  EXPECT_EQ(
+      info,
+      json::parse(replay::sceneInfoJson(replay::describeScene(painter->session().shot())).dump()));
+  EXPECT_EQ(info["targets"][0]["vertices"], scene_->primitive(scene_->instances[0]).vertexCount());
+  EXPECT_EQ(info["camera"]["source"], "default");
+  EXPECT_EQ(info["up_axis"]["axis"], "y");
+  const Reply r = send(
+      *painter,
+      R"({"type":"set-camera","camera":{"eye":[2,1,10],"target":[0,0.6,0],"up":[0,1,0],"yfov":0.6}})");
+  ASSERT_FALSE(r.texts.empty());
+  EXPECT_EQ(r.texts.back().at("type"), "state") << r.texts.back();
+  EXPECT_EQ(r.texts.back()["scene_info"]["camera"]["source"], "log");
+}
+
 TEST_F(PaintProtocolTest, StateBrushesAgreeWithWhatParseStrokeAccepts) {
   auto painter = open();
   const json brushes = stateOf(*painter).at("brushes");

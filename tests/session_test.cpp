@@ -351,6 +351,28 @@ TEST_F(SessionTest, ColumnRelayoutKeepsEveryValue) {
   EXPECT_TRUE(sameState(stateOf(store), before));
 }
 
+// Opening a session dispatches every compute pipeline it can use (llvmpipe
+// compiles at the first dispatch), so none is left for the first stroke.
+TEST_F(SessionTest, OpeningWarmsEveryComputePipeline) {
+  const scene::Scene man = scene::load(testing::asset("CesiumMan/CesiumMan.gltf"));
+  const Shot shot = sampleShot("cesiumman-animated.json", "CesiumMan/CesiumMan.gltf");
+  gpu::ContextOptions options;
+  options.validation = testing::validationFromEnvironment();
+  gpu::Context fresh(options);
+  SessionSettings cold = smallFrames();
+  cold.warmPipelines = false;
+  { Session s(fresh, man, shot.log, cold); }
+  const std::size_t made = fresh.warmComputePipelines();  // what a session makes
+  EXPECT_GE(made,
+            9u);  // deform, terms, rbf_eval, columns, blend, layers, intensity, smooth, scatter
+  Session s(fresh, man, shot.log, smallFrames());
+  EXPECT_EQ(fresh.warmComputePipelines(), 0u);  // none made since, none left cold
+  const StrokeRecord first = s.apply(shot.log.strokes[0]);
+  EXPECT_GT(first.cVertices, 0u);
+  const auto messages = fresh.validationMessages();
+  EXPECT_TRUE(messages.empty()) << messages.front();
+}
+
 // A stroke on the frame already posed reuses the pose and its BVH; once the
 // posed buffers hold another frame it poses again (and computes the same).
 TEST_F(SessionTest, StrokesReuseTheirFramesPoseAndBvhWhileCurrent) {

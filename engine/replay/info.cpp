@@ -60,11 +60,11 @@ std::string cameraReason(const session::Shot& shot) {
   const std::string source = shot.cameraSource();
   if (source == "log") return "the log's \"camera\"";
   if (source == "scene") return "the scene's camera 0 (its node, posed)";
-  return std::string("none in the log or the scene: the default, looking along ") +
-         (shot.up == render::UpAxis::Z ? "+Y with +Z up" : "-Z with +Y up") + ", up axis " +
-         shot.upReason +
-         ", framing the frame-0 surface (--up y|z turns it; a \"camera\" in "
-         "the log replaces it)";
+  const bool z = shot.up == render::UpAxis::Z;
+  return std::string("the default (no camera in the log or the scene), looking along ") +
+         (z ? "+Y with +Z up" : "-Z with +Y up") + " (" + shot.upReason +
+         "), framed on the frame-0 surface; --up " + (z ? "y" : "z") +
+         " turns it, a \"camera\" in the log replaces it";
 }
 
 }  // namespace

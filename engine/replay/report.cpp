@@ -36,8 +36,9 @@ json strokeJson(const StrokeRecord& s) {
               // coarser than the brush leaves some as they were).
               {"samples_checked", s.samplesChecked},
               {"samples_wrong", s.samplesWrong},
+              {"samples_coarse", s.samplesCoarse},
               {"sample_edge", s.samplesWrong ? json(s.sampleEdge) : json(nullptr)},
-              {"reach_radius", s.samplesWrong ? json(s.reachRadius) : json(nullptr)},
+              {"reach_radius", s.samplesCoarse ? json(s.reachRadius) : json(nullptr)},
               {"warning", s.samplesWrong ? json(session::coarseStrokeWarning(s)) : json(nullptr)},
               {"pose_reused", !s.posed},
               {"bvh_reused", !s.bvhBuilt},

@@ -12,6 +12,7 @@
 #include "scene/load_animation.h"
 #include "scene/load_context.h"
 #include "scene/load_files.h"
+#include "scene/load_format.h"
 #include "scene/load_image.h"
 #include "scene/load_json.h"
 #include "scene/load_mesh.h"
@@ -81,6 +82,7 @@ tinygltf::Model parseModel(std::span<const unsigned char> bytes, const std::stri
 }
 
 void checkShape(std::span<const unsigned char> bytes, const std::string& name) {
+  if (auto other = detail::otherFormatProblem(bytes, name)) throw Error(name + ": " + *other);
   if (bytes.size() > kMaxFileBytes) {
     throw Error(name + ": is " + std::to_string(bytes.size()) + " bytes, over the cap of " +
                 std::to_string(kMaxFileBytes));

@@ -295,10 +295,16 @@ void Editor::checkSamples(const Draft& d, const StrokeInputs& in, StrokeRecord& 
         d.stroke.brush == edit::Brush::Dark ? value < in.threshold : value >= in.threshold;
     if (painted) continue;
     ++rec.samplesWrong;
+    double farthest = 0.0;  // of the corners, from the centreline
     for (int c = 0; c < 3; ++c) {
       const glm::dvec3 p = in.positions.at(corner[c]);
       edges.push_back(glm::length(in.positions.at(corner[(c + 1) % 3]) - p));
-      reach = std::max(reach, edit::distanceToPolyline(p, d.resolved.centreline));
+      farthest = std::max(farthest, edit::distanceToPolyline(p, d.resolved.centreline));
+    }
+    // A corner outside C: the brush is finer than the mesh there.
+    if (farthest > in.footprint.radius) {
+      ++rec.samplesCoarse;
+      reach = std::max(reach, farthest);
     }
   }
   rec.samplesChecked = hits.size();

@@ -24,13 +24,26 @@ std::string number(double value) {
 std::string coarseStrokeWarning(const StrokeRecord& r) {
   if (r.samplesWrong == 0) return {};
   const char* state = r.brush == edit::Brush::Dark ? "dark" : "lit";
-  return "strokes[" + std::to_string(r.index) + "]: " + std::to_string(r.samplesWrong) +
-         " of its " + std::to_string(r.samplesChecked) + " sample points are not " + state +
-         " after the stroke: the mesh there is coarser than the brush (edges of " +
-         number(r.sampleEdge) + " under them, radius " + number(r.radius) +
-         "), and an edit is per vertex, so a point keeps its shading until its triangle's "
-         "corners are painted; radius " +
-         number(roundedUp(r.reachRadius)) + " reaches them";
+  const auto points = [&](std::size_t n) {
+    return std::to_string(n) + " of its " + std::to_string(r.samplesChecked) +
+           (n == 1 ? " sample points is" : " sample points are");
+  };
+  std::string text = "strokes[" + std::to_string(r.index) + "]: ";
+  if (r.samplesCoarse > 0)
+    text += points(r.samplesCoarse) + " not " + state +
+            " after the stroke: the mesh there is coarser than the brush (edges of " +
+            number(r.sampleEdge) + " under them, radius " + number(r.radius) +
+            "), and an edit is per vertex, so a point keeps its shading until its triangle's "
+            "corners are painted; radius " +
+            number(roundedUp(r.reachRadius)) + " reaches them";
+  if (r.samplesWrong > r.samplesCoarse)
+    text += std::string(r.samplesCoarse ? "; " : "") + points(r.samplesWrong - r.samplesCoarse) +
+            " not " + state +
+            " after the stroke though their triangles' corners are painted: the corners have "
+            "normals of their own there (flat shading, or a normal seam), while the offset is "
+            "one per position, so L.N + offset differs from corner to corner; smooth normals "
+            "in the file (shared vertices) let the edit reach them";
+  return text;
 }
 
 }  // namespace locshade::session

@@ -44,14 +44,20 @@ struct StrokeRecord {
   bool skipped = false;      // a no-op boundary stroke skipped (EditorSettings::skipNoopStrokes)
   // Boundary brushes keyed to time or a light: the stroke's own sample
   // points (those inside a triangle), each checked in the state it was
-  // painted to at the stroke's frame. An edit is per vertex, so a point whose
-  // triangle has corners outside C keeps its old shading however well C
-  // did (frac_C_ok 1): the mesh there is coarser than the brush.
+  // painted to at the stroke's frame, as the raster pass shades it (L·N +
+  // offset interpolated from the triangle's own vertices). An edit is per
+  // vertex, so a point keeps its old shading however well C did (frac_C_ok 1)
+  // when its triangle has corners outside C (samplesCoarse: the mesh there is
+  // coarser than the brush), or when its corners are painted but their own
+  // normals differ from their welded vertex's (a normal seam, or flat shading
+  // where every triangle has vertices of its own: the offset is one per
+  // position, L·N is not).
   std::size_t samplesChecked = 0;
   std::size_t samplesWrong = 0;
+  std::size_t samplesCoarse = 0;  // of samplesWrong
   // When some are wrong, in the log's length units: the median edge of their
-  // triangles, and the radius at which C holds every corner of them (the
-  // largest corner distance to the centreline).
+  // triangles, and the radius at which C holds every corner of the coarse
+  // ones (the largest corner distance to the centreline; 0 when none is).
   double sampleEdge = 0.0;
   double reachRadius = 0.0;
   std::string note;
