@@ -200,6 +200,31 @@ async function drag(page, from, to, steps = 12) {
   await page.mouse.up();
 }
 
+// In a 1440 x 900 window the 960-pixel frame does not fit beside the panels: it is shown scaled
+// down, whole, and a drag maps through the same scale (the same cheek, the same pixels change).
+async function smallWindowChecks(page, cheek, after) {
+  await page.setViewportSize({ width: 1440, height: 900 });
+  await page.waitForFunction(() => window.locshadePaint.viewScale < 1, null, { timeout: 10000 });
+  const view = await page.locator('#view').boundingBox();
+  const panel = await page.locator('#strokes-panel').boundingBox();
+  const scale = await page.evaluate(() => window.locshadePaint.viewScale);
+  check(view.x + view.width <= panel.x + 0.5 && Math.abs(view.width - W * scale) < 1,
+    `1440 x 900: the frame is shown whole at ${scale.toFixed(3)} (${view.width.toFixed(0)} px wide, ending at ${(view.x + view.width).toFixed(0)}, the strokes panel at ${panel.x.toFixed(0)})`);
+  check(Buffer.compare(await pixels(page), after) === 0, '1440 x 900: the canvas still holds the frame\'s pixels, byte for byte');
+  const n = await framesShown(page);
+  const scaled = (p) => [p[0] * scale, p[1] * scale];
+  await drag(page, scaled(cheek.from), scaled(cheek.to));
+  await waitFrames(page, n + 1);
+  const twice = await pixels(page);
+  const d = diffCounts(after, twice, { x0: 360, x1: 530, y0: 160, y1: 300 });
+  check(d.inside > 0 && d.outside === 0, `1440 x 900: a drag on the scaled frame paints the same cheek (${d.inside} pixels changed there, ${d.outside} elsewhere)`);
+  const m = await framesShown(page);
+  await page.keyboard.press('Control+z');
+  await waitFrames(page, m + 1);
+  await page.setViewportSize({ width: 1700, height: 1000 });
+  await page.waitForFunction(() => window.locshadePaint.viewScale === 1, null, { timeout: 10000 });
+}
+
 async function main() {
   const args = parseArgs(process.argv.slice(2));
   const start = Date.now();
@@ -251,6 +276,8 @@ async function main() {
     await page.keyboard.press('Control+Shift+z');
     await waitFrames(page, n + 1);
     check(Buffer.compare(await pixels(page), after) === 0, 'Ctrl+Shift+Z: the frame after the stroke, byte for byte');
+
+    await smallWindowChecks(page, cheek, after);
 
     await page.keyboard.press('Control+s');
     await page.waitForFunction(() => window.locshadePaint.lastSaved !== null, null, { timeout: 30000 });

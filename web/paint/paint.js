@@ -35,6 +35,7 @@ const hook = {
   lastSaved: null,
   latency: { applied: null, engine: null, shown: null },
   camera: null,
+  viewScale: 1,  // the frame's scale on screen (stage.js: fitted to the stage, never above 1)
 };
 window.locshadePaint = hook;
 
