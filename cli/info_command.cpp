@@ -113,11 +113,20 @@ void printHuman(const replay::SceneInfo& info) {
       (info.framing->min != info.bounds.min || info.framing->max != info.bounds.max))
     std::printf("  the default camera frames min %s, max %s (far outliers left out)\n",
                 vec(info.framing->min).c_str(), vec(info.framing->max).c_str());
+  const replay::TargetInfo* coarsest = nullptr;
+  for (const replay::TargetInfo& t : info.targets)
+    if (!coarsest || t.coverRadius > coarsest->coverRadius) coarsest = &t;
   std::printf(
       "brush sizes: an edit is per vertex, so a stroke changes a point only when the corners of "
-      "its triangle lie within the radius: median edge %s; every point has a vertex within %s "
+      "its triangle lie within the radius: median edge %s; every point has a vertex within %s%s "
       "(a smaller radius can paint no vertex at all)\n",
-      length(info, info.medianEdge).c_str(), length(info, info.coverRadius).c_str());
+      length(info, info.medianEdge).c_str(), length(info, info.coverRadius).c_str(),
+      coarsest && info.targets.size() > 1
+          ? (" on the coarsest target, " +
+             quoted(coarsest->target.empty() ? coarsest->node : coarsest->target) +
+             "; each target's is above")
+                .c_str()
+          : "");
   std::string computed;
   for (const std::string& c : info.computed) computed += (computed.empty() ? "" : "; ") + c;
   std::printf("computed on load: %s; tangents: not used (the toon shading needs none)\n",
