@@ -173,8 +173,9 @@ int runReplayCommand(int argc, char** argv) {
   app.add_option("--format", format, "png (8-bit sRGB) or exr (half-float linear)")
       ->default_str("png");
   app.add_option("--view", view,
-                 "toon (the shading), offset (heat map of the offset: blue negative, red "
-                 "positive), contours (lines of L.N + o every 0.1 over the shading, as the "
+                 "toon (the shading), offset (heat map of light 0's diffuse offset o, "
+                 "clamped to [-1, 1]: blue -1, white 0, red +1, darker where L.N is low), contours "
+                 "(lines of L.N + o every 0.1 over the shading, as the "
                  "paper's Figure 4), before-after (unedited | edited side by side), classes "
                  "(lit / shade / highlight of lights 0-2 in R, G, B: 0, 128 or 255, for "
                  "comparing renderers)")

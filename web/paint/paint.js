@@ -104,6 +104,8 @@ function showSession() {
 function showViewMode() {
   const off = stage.viewMode() === 'before-after';
   $('view-note').hidden = !off;
+  // The offset view's colour scale (shaders/toon.frag, heat()): shown with that view only.
+  $('offset-scale').hidden = stage.viewMode() !== 'offset';
   overlay.classList.toggle('no-paint', off);
   capture.clearOutline();
 }
