@@ -278,6 +278,12 @@ async function main() {
     check(Buffer.compare(await pixels(page), after) === 0, 'Ctrl+Shift+Z: the frame after the stroke, byte for byte');
 
     await smallWindowChecks(page, cheek, after);
+    for (const [mode, shown] of [['offset', true], ['toon', false]]) {
+      const k = await framesShown(page);
+      await page.selectOption('#view-mode', mode);
+      await waitFrames(page, k + 1);
+      check((await page.locator('#offset-scale').isVisible()) === shown, `the offset view's colour scale is ${shown ? 'shown' : 'hidden'} in the ${mode} view`);
+    }
 
     await page.keyboard.press('Control+s');
     await page.waitForFunction(() => window.locshadePaint.lastSaved !== null, null, { timeout: 30000 });
