@@ -36,3 +36,9 @@ add_executable(locshade-bench-face-map face_map_bench.cpp)
 target_include_directories(locshade-bench-face-map PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(locshade-bench-face-map PRIVATE locshade_engine CLI11::CLI11)
 target_compile_definitions(locshade-bench-face-map PRIVATE LOCSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The first stroke of a fresh process against a warm one (pipeline warm-up at
+# session open); runs itself as a child per measurement.
+add_executable(locshade-bench-first-stroke first_stroke_bench.cpp)
+target_include_directories(locshade-bench-first-stroke PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(locshade-bench-first-stroke PRIVATE locshade_engine CLI11::CLI11)
+target_compile_definitions(locshade-bench-first-stroke PRIVATE LOCSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -16,6 +16,7 @@
 #include "error.h"
 #include "paint/guard.h"
 #include "paint/protocol.h"
+#include "replay/info.h"
 #include "scene/load.h"
 #include "testing/assets.h"
 #include "testing/gpu.h"
@@ -411,6 +412,27 @@ std::string refusal(const json& stroke) {
 // brush reads back in range and is refused past each bound and with a wrong
 // type; an omitted one takes the stated default or, when required, is missing;
 // every field not listed is refused for that brush.
+// The state says what the scene holds and how the shot sees it, as
+// report.json's "scene" does; a new camera key is seen there.
+TEST_F(PaintProtocolTest, StateCarriesTheSceneInfoOfTheShot) {
+  edit::StrokeLog header = leeHeader();
+  header.camera.reset();  // the default camera, framed on the head
+  auto painter = open(header);
+  const json info = stateOf(*painter).at("scene_info");
+  EXPECT_EQ(
+      info,
+      json::parse(replay::sceneInfoJson(replay::describeScene(painter->session().shot())).dump()));
+  EXPECT_EQ(info["targets"][0]["vertices"], scene_->primitive(scene_->instances[0]).vertexCount());
+  EXPECT_EQ(info["camera"]["source"], "default");
+  EXPECT_EQ(info["up_axis"]["axis"], "y");
+  const Reply r = send(
+      *painter,
+      R"({"type":"set-camera","camera":{"eye":[2,1,10],"target":[0,0.6,0],"up":[0,1,0],"yfov":0.6}})");
+  ASSERT_FALSE(r.texts.empty());
+  EXPECT_EQ(r.texts.back().at("type"), "state") << r.texts.back();
+  EXPECT_EQ(r.texts.back()["scene_info"]["camera"]["source"], "log");
+}
+
 TEST_F(PaintProtocolTest, StateBrushesAgreeWithWhatParseStrokeAccepts) {
   auto painter = open();
   const json brushes = stateOf(*painter).at("brushes");
@@ -529,7 +551,6 @@ TEST(PaintGuardTest, ServesTheTableToTheTokenAndRefusesTheRest) {
   EXPECT_EQ(guard.check(get("/" + std::string(32, 'b') + "/")).status, 403);  // wrong token
   EXPECT_EQ(guard.check(get("/" + token)).status, 403);                       // no slash after
   EXPECT_EQ(guard.check(get(base, "evil.example:8123")).status, 403);         // rebinding
-  EXPECT_EQ(guard.check(get(base, "127.0.0.1:9999")).status, 403);
   EXPECT_EQ(guard.check(get(base, "")).status, 403);
   EXPECT_EQ(guard.check(get(base, "127.0.0.1:8123", "http://evil.example")).status, 403);
   EXPECT_EQ(guard.check(get(base, "127.0.0.1:8123", "https://127.0.0.1:8123")).status, 403);
@@ -546,6 +567,32 @@ TEST(PaintGuardTest, ServesTheTableToTheTokenAndRefusesTheRest) {
   Request wsElsewhere = get(jsPath);
   wsElsewhere.upgrade = true;
   EXPECT_EQ(guard.check(wsElsewhere).status, 404);
+}
+
+TEST(PaintGuardTest, LoopbackNamesPassAtAnyPortForAForwardedPort) {
+  // ssh -L 8080:127.0.0.1:8123: the browser names the forward's port.
+  const std::string token(32, 'a');
+  const std::string base = "/" + token + "/";
+  const Guard guard(token, {"127.0.0.1", "localhost", "::1"}, 8123);
+  for (const char* host : {"localhost:8080", "127.0.0.1:9999", "[::1]:1", "localhost"})
+    EXPECT_EQ(guard.check(get(base, host)).status, 200) << host;
+  const std::string wsPath = base + "ws";
+  Request ws = get(wsPath, "localhost:8080", "http://localhost:8080");
+  ws.upgrade = true;
+  EXPECT_TRUE(guard.check(ws).webSocket);
+  // Rebinding still needs a foreign name, and gets none through.
+  for (const char* host : {"evil.example:8080", "localhost.evil.example:8080", "localhost:80x",
+                           "localhost:123456", "127.0.0.1:", "127.0.0.2:8123", "localhost8080"})
+    EXPECT_EQ(guard.check(get(base, host)).status, 403) << host;
+  EXPECT_EQ(guard.check(get(base, "localhost:8080", "http://evil.example:8080")).status, 403);
+  EXPECT_NE(
+      guard.check(get(base, "evil.example:8080")).reason.find("or a loopback name at any port"),
+      std::string::npos);
+  // A server on another address answers to its own name and port only.
+  const Guard lan(token, {"192.168.1.5"}, 8123);
+  EXPECT_EQ(lan.check(get(base, "192.168.1.5:8123")).status, 200);
+  EXPECT_EQ(lan.check(get(base, "192.168.1.5:8080")).status, 403);
+  EXPECT_EQ(lan.check(get(base, "localhost:8123")).status, 403);
 }
 
 TEST(PaintGuardTest, TokensAreRandomHex) {
