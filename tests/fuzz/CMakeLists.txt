@@ -44,7 +44,8 @@ endforeach()
 # The parser's own source rather than all of locshade_edit, whose Eigen code
 # takes minutes to compile under the sanitizers.
 target_sources(fuzz_stroke_log PRIVATE ${PROJECT_SOURCE_DIR}/engine/edit/stroke_log.cpp
-                                       ${PROJECT_SOURCE_DIR}/engine/edit/spelling.cpp)
+                                       ${PROJECT_SOURCE_DIR}/engine/edit/spelling.cpp
+                                       ${PROJECT_SOURCE_DIR}/engine/edit/brush_fields.cpp)
 target_include_directories(fuzz_stroke_log PRIVATE ${PROJECT_SOURCE_DIR}/engine)
 target_link_libraries(fuzz_stroke_log PRIVATE locshade_options glm::glm
                       nlohmann_json::nlohmann_json)
