@@ -14,6 +14,7 @@
 #include "paint/server.h"
 #include "replay/export_target.h"
 #include "replay/replay.h"
+#include "replay/version.h"
 #include "scene/load.h"
 #include "session/memory.h"
 
@@ -23,7 +24,9 @@ using namespace locshade;
 namespace {
 
 constexpr const char* kFooter = R"(
-Open the printed URL in a browser on this machine. Drag on the character to
+Open the printed URL in a browser on this machine (from another machine,
+forward the port over SSH: ssh -L 8080:127.0.0.1:PORT HOST, then open the URL
+with localhost:8080 in place of 127.0.0.1:PORT). Drag on the character to
 paint with the chosen brush; Alt+drag or right-drag orbits, Shift+drag pans,
 the wheel zooms; Ctrl+Z / Ctrl+Shift+Z undo and redo, Ctrl+S saves the log.
 Strokes are recorded as {"triangle", "barycentric"} samples, so the saved log
@@ -39,12 +42,13 @@ paths. The messages are in docs/painter-protocol.md, for other
 front ends.
 Ctrl+C stops it (strokes not saved are lost).
 
-Exit codes: 0 stopped cleanly, 2 invalid input or usage, 1 other failure.)";
+Exit codes: 0 stopped cleanly, 2 invalid input or usage, 1 other failure.
+The guide: README.md ("Paint your first stroke"); the protocol: docs/painter-protocol.md.)";
 
 // The command line, as given.
 struct Arguments {
   std::string scenePath, logPath, exportPath, size = "960x540", host = "127.0.0.1",
-                                              validation = "off", device, up = "auto",
+                                              validation = "off", device, up = "auto", animation,
                                               maxMemory = "4GiB";
   int port = 0, frames = 0;
   bool overwrite = false;
@@ -81,6 +85,10 @@ void addOptions(CLI::App& app, Arguments& a) {
                  "the memory the painter may need, estimated from the sizes the scene declares "
                  "before it is decoded (as locshade-replay --max-memory)")
       ->capture_default_str();
+  app.add_option("--animation", a.animation,
+                 "the clip to paint on, by name or index (as locshade-replay --animation; "
+                 "'locshade-replay info SCENE' lists them): a log without \"animation\" gets "
+                 "it, so the saved log plays it; a log naming another clip is refused");
   app.add_option("--device", a.device, "a substring of the Vulkan device name to use");
   app.add_option("--validation", a.validation,
                  "run under the Khronos validation layer: off, core, sync or gpuav (messages "
@@ -142,6 +150,9 @@ int serve(const Arguments& a) {
       a.scenePath, budget,
       {settings.session.render.width, settings.session.render.height, false, true}, &estimate);
   settings.session.strokeMemory = session::strokeMemory(budget, estimate);
+  if (!a.animation.empty())
+    log = session::withAnimation(std::move(log), a.animation, scene,
+                                 a.logPath.empty() ? "the log" : a.logPath);
   gpu::Context context(contextOptions);
   paint::Painter painter(context, scene, log, std::move(settings));
 
@@ -170,6 +181,7 @@ int main(int argc, char** argv) {
       "(Todo et al. 2007), on the same engine as locshade-replay",
       "locshade-paint"};
   app.footer(kFooter);
+  app.set_version_flag("--version", std::string("locshade-paint ") + replay::kVersion);
   Arguments arguments;
   addOptions(app, arguments);
   try {

@@ -10,6 +10,7 @@
 #include "io/atomic_file.h"
 #include "paint/fields.h"
 #include "replay/export_target.h"
+#include "replay/info.h"
 #include "replay/report.h"
 #include "shaders/layout.h"
 #include "text.h"
@@ -121,6 +122,11 @@ Painter::Painter(gpu::Context& context, const scene::Scene& scene, const edit::S
   // A log read from disk is what is applied now.
   if (settings_.logPath && std::filesystem::exists(*settings_.logPath))
     savedLog_ = session_->logJson();
+  sceneInfo_ = replay::sceneInfoJson(replay::describeScene(session_->shot()));
+  // The page's first frame, once, before the server answers anyone: the
+  // raster pipelines it needs are compiled here (llvmpipe compiles at the
+  // first draw), not while the page waits for it.
+  session_->render(0);
   countValidationMessages();
 }
 
@@ -390,6 +396,9 @@ void Painter::onExport(const Request&, Replies& replies) {
 // ---- replies ----
 
 void Painter::changed(const Request& r, Replies& replies) {
+  // A key track reopened the shot: its camera or lights may have changed.
+  if (r.type.starts_with("set-"))
+    sceneInfo_ = replay::sceneInfoJson(replay::describeScene(session_->shot()));
   replies.text(stateJson());
   if (r.render) renderInto(*r.render, replies);
 }
@@ -475,6 +484,8 @@ nlohmann::ordered_json Painter::stateJson() const {
           // The brushes and their fields' rules (edit/brush_fields.h).
           {"brushes", ordered_json::parse(edit::brushTableJson())},
           {"diagonal", shot.bounds0.diagonal()},
+          // What the scene holds and how the shot sees it, as report.json's "scene".
+          {"scene_info", sceneInfo_},
           {"log", path(settings_.logPath)},
           {"export", path(settings_.exportPath)},
           {"saved", !savedLog_.empty() && savedLog_ == logText},

@@ -95,6 +95,7 @@ StrokeRecord Editor::apply(const edit::Stroke& stroke, std::size_t index, Stroke
   rec.channel = stroke.channel;
   rec.light = stroke.light;
   rec.key = stroke.key;
+  rec.radius = stroke.radius;
 
   // ---- checks: nothing below changes the store until commit ----
   check(stroke, index);
@@ -128,6 +129,9 @@ StrokeRecord Editor::apply(const edit::Stroke& stroke, std::size_t index, Stroke
   StrokeChange change = commit(draft, fp);
   in.before = {};  // it may point at a seed buffer the store now owns and re-laid out
   write(draft, in, prepared.get(), change, rec);
+  // An expression key's stroke is painted on the expression posed alone,
+  // which no frame shows: nothing to check it against.
+  if (boundary && prepared && stroke.key != edit::KeyKind::Expression) checkSamples(draft, in, rec);
   lastRegion_ = change.vertices;
   rec.undoBytes = change.bytes();
   rec.totalMs = msSince(start);
@@ -306,6 +310,51 @@ void Editor::write(Draft& d, StrokeInputs& in, PreparedStroke* prepared, StrokeC
   }
 }
 
+void Editor::checkSamples(const Draft& d, const StrokeInputs& in, StrokeRecord& rec) {
+  const std::vector<SurfaceHit>& hits = d.resolved.hits;
+  if (hits.empty()) return;
+  const std::size_t instance = d.resolved.instance;
+  // The frame's offsets now: the key itself, or the frame's composition.
+  gpu::Buffer composed;
+  const gpu::Buffer* from = &store_.buffer(instance, d.key);
+  if (d.composed) {
+    composed = composer_.compose(instance, d.stroke.frame, d.layers);
+    from = &composed;
+  }
+  const edit::FloatField offsets{from->as<const float>().data(), store_.columns().size(),
+                                 *store_.columns().find(d.column)};
+  const std::vector<std::uint32_t>& indices =
+      shot_.scene->primitive(shot_.scene->instances[instance]).indices;
+  std::vector<double> edges;
+  double reach = 0.0;
+  for (const SurfaceHit& hit : hits) {
+    const std::uint32_t* corner = &indices[3 * std::size_t{hit.triangle}];
+    double value = 0.0;  // interpolated as the raster pass interpolates it
+    for (int c = 0; c < 3; ++c)
+      value += hit.barycentric[c] * (in.term.at(corner[c]) + offsets.at(corner[c]));
+    const bool painted =
+        d.stroke.brush == edit::Brush::Dark ? value < in.threshold : value >= in.threshold;
+    if (painted) continue;
+    ++rec.samplesWrong;
+    double farthest = 0.0;  // of the corners, from the centreline
+    for (int c = 0; c < 3; ++c) {
+      const glm::dvec3 p = in.positions.at(corner[c]);
+      edges.push_back(glm::length(in.positions.at(corner[(c + 1) % 3]) - p));
+      farthest = std::max(farthest, edit::distanceToPolyline(p, d.resolved.centreline));
+    }
+    // A corner outside C: the brush is finer than the mesh there.
+    if (farthest > in.footprint.radius) {
+      ++rec.samplesCoarse;
+      reach = std::max(reach, farthest);
+    }
+  }
+  rec.samplesChecked = hits.size();
+  if (edges.empty()) return;
+  std::nth_element(edges.begin(), edges.begin() + std::ptrdiff_t(edges.size() / 2), edges.end());
+  rec.sampleEdge = edges[edges.size() / 2] / shot_.lengthUnit;
+  rec.reachRadius = reach / shot_.lengthUnit;
+}
+
 void Editor::undo(StrokeChange& change) {
   writeValues(change, change.before);
   for (auto g = change.grew.rbegin(); g != change.grew.rend(); ++g) {
@@ -349,6 +398,14 @@ std::vector<render::OffsetBinding> Editor::offsetsAt(const PosedFrame& frame, do
           : composer_.blendFrame(frame.frame());
   if (blendMs) *blendMs = msSince(start);
   return bindings;
+}
+
+std::vector<render::OffsetBinding> Editor::offsetsWithoutLightKeysAt(const PosedFrame& frame) {
+  if (!store_.layered()) return composer_.blendFrame(frame.frame());
+  FrameLayers layers = frameLayersAt(*shot_.scene, frame.state());
+  // A light without a direction contributes no light key (FrameLayers).
+  for (auto& direction : layers.lightDirections) direction.reset();
+  return composer_.blendFrame(frame.frame(), layers);
 }
 
 }  // namespace locshade::session

@@ -89,6 +89,9 @@ class Editor {
   // expression deltas the frame's offsets composed by a pass
   // (FrameComposer::blendFrame). blendMs: its wall time.
   std::vector<render::OffsetBinding> offsetsAt(const PosedFrame& frame, double* blendMs = nullptr);
+  // The same without the light keys' layer (the keyframe blend and the
+  // expression deltas only): what a light-swept bake adds its keys to.
+  std::vector<render::OffsetBinding> offsetsWithoutLightKeysAt(const PosedFrame& frame);
   std::vector<render::OffsetBinding> offsetsAt(int frame) { return offsetsAt(shot_.frame(frame)); }
   // Shorthands for the store.
   const std::vector<int>& keyframes() const { return store_.keyframes(); }
@@ -114,6 +117,9 @@ class Editor {
   StrokeChange commit(Draft& draft, const edit::Footprint& fp);
   void write(Draft& draft, StrokeInputs& in, PreparedStroke* prepared, StrokeChange& change,
              StrokeRecord& rec);
+  // After a boundary stroke: its sample points in the state they were
+  // painted to (StrokeRecord::samplesWrong); reads only.
+  void checkSamples(const Draft& draft, const StrokeInputs& in, StrokeRecord& rec);
 
   void writeValues(const StrokeChange& change, const std::vector<float>& values);
   std::vector<float> readValues(const StrokeChange& change) const;

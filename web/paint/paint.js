@@ -35,6 +35,7 @@ const hook = {
   lastSaved: null,
   latency: { applied: null, engine: null, shown: null },
   camera: null,
+  viewScale: 1,  // the frame's scale on screen (stage.js: fitted to the stage, never above 1)
 };
 window.locshadePaint = hook;
 
@@ -55,7 +56,7 @@ const client = createClient({
   close: onClose,
   after: pump,
 });
-const stage = createStage(page, { client, view: $('view'), overlay, frame: () => timeline.frame() });
+const stage = createStage(page, { client, view: $('view'), overlay, frame: () => timeline.frame(), stage: $('stage') });
 const timeline = createTimeline(page, { client, isCurrent: () => stage.isCurrent(), pump });
 const panel = createSessionPanel(page, { client });
 const expressions = createExpressionPanel(page, {
@@ -103,6 +104,8 @@ function showSession() {
 function showViewMode() {
   const off = stage.viewMode() === 'before-after';
   $('view-note').hidden = !off;
+  // The offset view's colour scale (shaders/toon.frag, heat()): shown with that view only.
+  $('offset-scale').hidden = stage.viewMode() !== 'offset';
   overlay.classList.toggle('no-paint', off);
   capture.clearOutline();
 }
