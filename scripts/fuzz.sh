@@ -69,7 +69,15 @@ for entry in "${targets[@]}"; do
           -artifact_prefix="$work/" -print_final_stats=1)
 
   preload=()
-  [ "$target" = paint_protocol ] && preload=(env "LD_PRELOAD=$PWD/$build/keep_loaded.so")
+  # fuzz_paint_protocol: the loader kept loaded (see above), and lavapipe's
+  # pools, which a leak check with the device alive cannot see through
+  # (tests/sanitizers/lsan-fuzz-lavapipe.supp says why); LSan reads one
+  # suppressions file, so the two are joined.
+  if [ "$target" = paint_protocol ]; then
+    cat tests/sanitizers/lsan.supp tests/sanitizers/lsan-fuzz-lavapipe.supp >"$build/lsan-paint.supp"
+    preload=(env "LD_PRELOAD=$PWD/$build/keep_loaded.so"
+             "LSAN_OPTIONS=suppressions=$PWD/$build/lsan-paint.supp:print_suppressions=0")
+  fi
   echo "== fuzz_$target: replaying the corpus and past crashes"
   if ! "${preload[@]}" "$binary" "${common[@]}" -runs=0 "$work/corpus" "tests/fuzz/corpus/$target" \
        "tests/fuzz/crashes/$target" >"$work/replay.log" 2>&1; then

@@ -613,7 +613,8 @@ TEST(SceneHostile, LightColourTimesIntensityBeyondTheFloatRangeIsRefused) {
   doc["extensionsUsed"] = {"KHR_lights_punctual"};
   doc["extensions"] = {
       {"KHR_lights_punctual",
-       {{"lights", {{{"type", "directional"}, {"color", {1.0, 2e20, 1.0}}, {"intensity", 1e20}}}}}}};
+       {{"lights",
+         {{{"type", "directional"}, {"color", {1.0, 2e20, 1.0}}, {"intensity", 1e20}}}}}}};
   doc["nodes"][0]["extensions"] = {{"KHR_lights_punctual", {{"light", 0}}}};
   expectGltfError(doc, {"KHR_lights_punctual.lights[0]",
                         "color[1] x intensity = 2e+40 is beyond the 32-bit float range"});
@@ -686,6 +687,15 @@ TEST(SceneHostile, MisalignedAccessorsAndZeroStridesAreRefused) {
   doc["extras"] = {{"bufferViews", {{{"byteStride", 0}}}}};
   doc["bufferViews"][1]["extras"] = {{"byteStride", 0}};
   EXPECT_EQ(loadError(writeText(locshade::testing::tempDir() / "model.gltf", doc.dump())), "");
+}
+
+// glTF 2.0 has no 32-bit signed INT (5124): its element size is unknown, so
+// it is refused before the size is used (the fuzzer found a division by zero
+// in the range check of an index accessor of that type).
+TEST(SceneHostile, UnknownComponentTypeIsRefusedBeforeItsSizeIsUsed) {
+  json doc = triangleBuilder().gltf();
+  doc["accessors"][1]["componentType"] = 5124;
+  expectGltfError(doc, {"accessors[1]", "componentType 5124 is not a glTF component type"});
 }
 
 }  // namespace

@@ -183,6 +183,8 @@ View checkedView(const LoadContext& ctx, int index, const std::string& where) {
 void checkRange(const LoadContext& ctx, const std::string& where, std::uint64_t offset,
                 std::uint64_t stride, std::uint64_t count, std::uint64_t elementSize,
                 const View& view) {
+  if (stride == 0 || elementSize == 0)  // callers refuse an unknown component type first
+    ctx.fail(where, "an element of 0 bytes (stride " + std::to_string(stride) + ")");
   const bool fits = offset <= view.length &&
                     (count == 0 || (elementSize <= view.length - offset &&
                                     (count - 1) <= (view.length - offset - elementSize) / stride));
@@ -321,6 +323,11 @@ std::uint64_t checkAccessorSize(const LoadContext& ctx, int index, const std::st
   const std::string name = where + ": " + item("accessors", i);
   const auto components = static_cast<std::uint64_t>(typeComponents(a.type));
   if (components == 0) ctx.fail(name, "type " + typeName(a.type) + " is not an accessor type");
+  // Before the element size is used: an unknown component type has none (a
+  // stride of 0 would divide the range check by zero).
+  if (componentBytes(a.componentType) == 0)
+    ctx.fail(name, "componentType " + std::to_string(a.componentType) +
+                       " is not a glTF component type (5120, 5121, 5122, 5123, 5125 or 5126)");
   if (a.bufferView < -1) ctx.fail(name + ".bufferView", std::to_string(a.bufferView) + " < 0");
   if (a.bufferView >= 0) checkDense(ctx, a, name, typeComponents(a.type));
   if (a.count > kMaxAccessorValues / components) {
