@@ -6,7 +6,8 @@ add_executable(locshade-bench-strokes
   bench_eval.cpp
   bench_loop.cpp
   bench_meshes.cpp
-  bench_plot.cpp)
+  bench_plot.cpp
+  bust_cases.cpp)
 target_include_directories(locshade-bench-strokes PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 locshade_add_shaders(locshade_bench_shaders rbf_eval_ssbo.comp bare_raster.vert bare_raster.frag)
 target_link_libraries(locshade-bench-strokes PRIVATE locshade_engine locshade_bench_shaders

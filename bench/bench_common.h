@@ -34,6 +34,7 @@ struct SceneRig {
 
 // Milliseconds per phase, as session::StrokeRecord splits a stroke.
 struct PhaseMs {
+  double bvh = 0.0;  // the part of pose spent on the frame's BVH
   double pose = 0.0, footprint = 0.0, constraints = 0.0, solve = 0.0, evaluation = 0.0,
          smoothing = 0.0, transfer = 0.0, total = 0.0;
 };

@@ -10,11 +10,12 @@ namespace {
 
 // Per-phase samples of trials, reduced to a row of medians.
 struct Samples {
-  std::vector<double> pose, foot, constr, solve, eval, smooth, xfer, total;
+  std::vector<double> bvh, pose, foot, constr, solve, eval, smooth, xfer, total;
   session::StrokeRecord last;
 
   void add(const StrokeTrials::Trial& t) {
     const session::StrokeRecord& r = t.stroke;
+    bvh.push_back(r.bvhMs);
     pose.push_back(r.poseMs);
     foot.push_back(r.footprintMs);
     constr.push_back(r.constraintsMs);
@@ -40,7 +41,7 @@ struct Samples {
     r.centres = last.constraints;
     r.refinePasses = last.refinePasses;
     r.reps = reps;
-    r.ms = {median(pose), median(foot),   median(constr), median(solve),
+    r.ms = {median(bvh),  median(pose), median(foot),   median(constr), median(solve),
             median(eval), median(smooth), median(xfer),   median(total)};
     r.residual = last.residual;
     r.fracCOk = last.fracCOk;

@@ -5,6 +5,9 @@
 #include <limits>
 #include <unordered_map>
 
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+
 #include "scene/load.h"
 
 namespace locshade::bench {
@@ -48,7 +51,7 @@ std::vector<glm::vec3> areaNormals(const std::vector<glm::vec3>& p,
 
 // One level of midpoint subdivision: a new vertex per edge (by glTF index
 // pair), each triangle into four.
-void subdivide(scene::Primitive& prim) {
+void subdivide(scene::Primitive& prim, bool interpolateNormals) {
   std::unordered_map<std::uint64_t, std::uint32_t> mid;
   mid.reserve(prim.indices.size());
   const auto midpoint = [&](std::uint32_t a, std::uint32_t b) {
@@ -59,6 +62,11 @@ void subdivide(scene::Primitive& prim) {
       // a + b is commutative in IEEE arithmetic: seam copies stay bit-identical
       prim.positions.push_back(0.5f * (prim.positions[a] + prim.positions[b]));
       prim.baseColors.push_back(0.5f * (prim.baseColors[a] + prim.baseColors[b]));
+      if (interpolateNormals) {
+        const glm::vec3 n = prim.normals[a] + prim.normals[b];
+        const float len = glm::length(n);
+        prim.normals.push_back(len > 0.0f ? n / len : prim.normals[a]);
+      }
     }
     return it->second;
   };
@@ -113,7 +121,8 @@ scene::Scene sphereScene(std::size_t vertices) {
   return wrap(std::move(prim), "sphere");
 }
 
-scene::Scene subdividedScene(const std::filesystem::path& file, std::size_t vertices) {
+scene::Scene subdividedScene(const std::filesystem::path& file, std::size_t vertices,
+                             SubdividedNormals normals) {
   const scene::Scene loaded = scene::load(file);
   scene::Primitive prim = loaded.primitive(loaded.instances.at(0));
   prim.joints.clear();
@@ -123,13 +132,65 @@ scene::Scene subdividedScene(const std::filesystem::path& file, std::size_t vert
   prim.material = -1;
   if (prim.baseColors.size() != prim.positions.size())
     prim.baseColors.assign(prim.positions.size(), glm::vec4(0.8f, 0.8f, 0.8f, 1.0f));
+  const bool interpolate = normals == SubdividedNormals::Interpolate;
   bool changed = false;
   while (prim.positions.size() < vertices) {
-    subdivide(prim);
+    subdivide(prim, interpolate);
     changed = true;
   }
-  if (changed) prim.normals = areaNormals(prim.positions, prim.indices);
+  if (changed && !interpolate) prim.normals = areaNormals(prim.positions, prim.indices);
   return wrap(std::move(prim), file.stem().string());
+}
+
+scene::Scene bentScene(const scene::Scene& base, int frames, double fps, double degrees) {
+  scene::Scene s = base;
+  scene::Primitive& prim = s.meshes.at(0).primitives.at(0);
+  glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+  for (const glm::vec3& p : prim.positions) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  const glm::vec3 centre = 0.5f * (lo + hi), extent = hi - lo;
+  const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : extent.y >= extent.z ? 1 : 2;
+  const glm::vec3 bendAxis = axis == 2 ? glm::vec3(1, 0, 0) : glm::vec3(0, 0, 1);
+  prim.joints.assign(prim.vertexCount(), glm::uvec4(0u, 1u, 0u, 0u));
+  prim.weights.resize(prim.vertexCount());
+  for (std::size_t v = 0; v < prim.vertexCount(); ++v) {
+    const float t = (prim.positions[v][axis] - lo[axis]) / std::max(extent[axis], 1e-12f);
+    const float w = glm::smoothstep(0.4f, 0.6f, t);
+    prim.weights[v] = glm::vec4(1.0f - w, w, 0.0f, 0.0f);
+  }
+  // nodes: 0 the mesh (skinned), 1 the root joint, 2 the bend joint (child of 1)
+  s.nodes.at(0).skin = 0;
+  scene::Node root;
+  root.name = "root";
+  root.children = {2};
+  scene::Node bend;
+  bend.name = "bend";
+  bend.parent = 1;
+  bend.translation = centre;
+  s.nodes.push_back(root);
+  s.nodes.push_back(bend);
+  s.roots = {0, 1};
+  scene::Skin skin;
+  skin.joints = {1, 2};
+  skin.inverseBind = {glm::mat4(1.0f), glm::translate(glm::mat4(1.0f), -centre)};
+  s.skins = {skin};
+  scene::Sampler sampler;
+  sampler.components = 4;
+  for (int f = 0; f < frames; ++f) {
+    sampler.input.push_back(static_cast<float>(f / fps));
+    const double angle = glm::radians(degrees) * std::sin(2.0 * M_PI * f / frames);
+    const glm::quat q = glm::angleAxis(static_cast<float>(angle), bendAxis);
+    sampler.values.insert(sampler.values.end(), {q.x, q.y, q.z, q.w});
+  }
+  scene::Animation anim;
+  anim.name = "bend";
+  anim.duration = sampler.input.back();
+  anim.samplers = {sampler};
+  anim.channels = {scene::Channel{0, 2, scene::Channel::Path::Rotation}};
+  s.animations = {anim};
+  return s;
 }
 
 scene::Scene padScene(const scene::Scene& base, std::size_t totalVertices, glm::vec3 offset) {

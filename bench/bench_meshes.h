@@ -23,11 +23,27 @@ namespace locshade::bench {
 // positions (the topology welds them, like UV seams). Normals = positions.
 scene::Scene sphereScene(std::size_t vertices);
 
+// How subdivision sets the new vertices' normals.
+enum class SubdividedNormals {
+  Area,         // area-weighted normals of the subdivided (still flat) triangles: faceted
+  Interpolate,  // the normalised mean of the edge's two normals: the shading of the original
+};
+
 // The first primitive of `file`, midpoint-subdivided (each triangle into 4)
 // until it has at least `vertices` glTF vertices (none when it already has),
-// with area-weighted normals recomputed after subdividing. Seam copies stay
+// with normals set by `normals` after subdividing. Seam copies stay
 // bit-identical, so welding still joins them.
-scene::Scene subdividedScene(const std::filesystem::path& file, std::size_t vertices);
+scene::Scene subdividedScene(const std::filesystem::path& file, std::size_t vertices,
+                             SubdividedNormals normals = SubdividedNormals::Area);
+
+// `base` (one instance, not skinned) with a two-joint skin and a bend
+// animation of `frames` frames at `fps`, as the frame benchmark rigs its
+// meshes: joint 1 sits at the bounding box's centre and swings ±`degrees`
+// about an axis across the longest extent, once over the animation; each
+// vertex is weighted from joint 0 to joint 1 by a smooth ramp over the
+// middle fifth of the longest extent. Every frame poses differently, so a
+// stroke on a new frame deforms and shades the whole mesh again.
+scene::Scene bentScene(const scene::Scene& base, int frames, double fps, double degrees = 25.0);
 
 // `base` (one primitive) with a second, disconnected cube sphere appended
 // to the same primitive at `offset`, so that the primitive has about

@@ -128,7 +128,7 @@ struct Solve {
       if (const char* e = std::getenv("GROWTH")) o.growth = std::atof(e);
       if (const char* e = std::getenv("INITIAL")) o.initialCentres = std::size_t(std::atol(e));
       if (std::getenv("WORST")) o.selection = edit::RbfGreedySelection::Worst;
-      greedy = std::make_unique<edit::RbfGreedySolver>(s.xs, s.ys, kGreedyTolerance, o);
+      greedy = std::make_unique<edit::RbfGreedySolver>(s.xs, s.ys, std::getenv("TOL") ? std::atof(std::getenv("TOL")) : kGreedyTolerance, o);
     } else
       dense = edit::solveRbf(s.xs, s.ys);
   }
@@ -296,6 +296,8 @@ int main(int argc, char** argv) {
   int reps = 5;
   bool noGlobal = false;
   std::string only;
+  // the team's shared assets (not bundled: no licence is stated for the bust)
+  std::string bustPath = "/work/shared/assets/gltf/static/nefertiti.glb";
   CLI::App app{
       "locshade-bench-refine: a stroke's solve and refinement on the CPU, the editor's "
       "global refinement (extend + re-evaluate all of D) against the local correction "
@@ -309,6 +311,8 @@ int main(int argc, char** argv) {
                  "sphere/D31921, full, band, bust");
   app.add_option("--solve-only", gSolveOnly, "time N solves of each stroke's constraints only")
       ->check(CLI::Range(0, 100000));
+  app.add_option("--bust", bustPath, "the 50k-vertex nefertiti bust .glb (skipped when missing)")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   const bool global = !noGlobal;
   auto want = [&](const std::string& n) {
@@ -349,8 +353,6 @@ int main(int argc, char** argv) {
       report("thin-band-20k", sphere, g, reps, global);
     }
   }
-  const std::string bustPath =
-      std::string(LOCSHADE_SOURCE_DIR) + "/../shared/assets/gltf/static/nefertiti.glb";
   if (want("bust") && !std::ifstream(bustPath)) {
     std::printf("bust-22k: skipped (%s not found; it is measured by path, not bundled)\n",
                 bustPath.c_str());

@@ -29,6 +29,7 @@
 #include "bench_eval.h"
 #include "bench_meshes.h"
 #include "bench_plot.h"
+#include "bust_cases.h"
 #include "clock.h"
 #include "edit/stroke_log.h"
 #include "error.h"
@@ -43,13 +44,15 @@ struct Settings {
   std::size_t reps = 15;
   std::string csv = "bench-strokes.csv";
   std::string plot = "bench-strokes.png";
-  std::string sections = "loop,table1,full,scaling,variants";
+  std::string sections = "loop,table1,full,bust,scaling,variants";
   std::size_t table1Vertices = 300'000;
   bool quick = false;
   double budgetMs = 4000.0;    // per measurement: fewer repetitions above it
   std::string filter;          // only strokes whose name contains it
   std::string malloc = "cli";  // cli: as locshade-replay; default: glibc defaults
   std::string device;
+  // the team's 50k-vertex bust (read by path; skipped when missing)
+  std::string bust = "/work/shared/assets/gltf/static/nefertiti.glb";
 };
 
 bool wants(const Settings& s, const std::string& section) {
@@ -80,16 +83,18 @@ void printHeader(const std::string& title) {
 }
 
 void printRowHeader() {
-  std::printf("%-26s %-22s %7s %5s %5s %5s %4s %3s %6s %7s %7s %7s %7s %7s %7s %8s %8s %7s %8s\n",
-              "case", "variant", "|D|", "l", "l'", "w", "ref", "n", "pose", "foot", "constr",
+  std::printf(
+      "%-26s %-22s %7s %5s %5s %5s %4s %3s %6s %6s %7s %7s %7s %7s %7s %7s %8s %8s %7s %8s\n",
+      "case", "variant", "|D|", "l", "l'", "w", "ref", "n", "pose", "bvh", "foot", "constr",
               "solve", "eval", "smooth", "xfer", "total", "resid", "regerr", "max|do|");
 }
 
 void printRow(const Row& r) {
   std::printf(
-      "%-26s %-22s %7zu %5s %5s %5zu %4zu %3zu %6s %7s %7s %7s %7s %7s %7s %8s %8s %7s %8s\n",
+      "%-26s %-22s %7zu %5s %5s %5zu %4zu %3zu %6s %6s %7s %7s %7s %7s %7s %7s %8s %8s %7s %8s\n",
       r.caseName.c_str(), r.variant.c_str(), r.dVertices, count(r.extracted).c_str(),
       count(r.solved).c_str(), r.centres, r.refinePasses, r.reps, fmt(r.ms.pose).c_str(),
+      fmt(r.ms.bvh).c_str(),
       fmt(r.ms.footprint).c_str(), fmt(r.ms.constraints).c_str(), fmt(r.ms.solve).c_str(),
       fmt(r.ms.evaluation).c_str(), fmt(r.ms.smoothing).c_str(), fmt(r.ms.transfer).c_str(),
       fmt(r.ms.total).c_str(), sci(r.residual).c_str(), fmt(r.regionError, 4).c_str(),
@@ -189,8 +194,8 @@ struct Placement {
 // |D| and the points extracted.
 class StrokeSizer {
  public:
-  StrokeSizer(gpu::Context& context, SceneRig& sphere)
-      : trials_(context, sphere, sphereLog(), 0, 0, thinned(thinFarthestTo(32))) {}
+  StrokeSizer(gpu::Context& context, SceneRig& rig, edit::StrokeLog log = sphereLog())
+      : trials_(context, rig, std::move(log), 0, 0, thinned(thinFarthestTo(32))) {}
   // Welded vertices of the sphere per unit area.
   double density() {
     return double(trials_.editor().topology(0).weldedCount()) / (4.0 * std::acos(-1.0));
@@ -710,6 +715,147 @@ void sectionScaling(gpu::Context& context, const Settings& s, Results& results) 
                 r.ms.footprint + r.ms.constraints);
 }
 
+
+// ---- large strokes on dense busts -------------------------------------------
+
+// The vertex of instance 0 most lit by the header's light (rest pose): the
+// warm-up stroke, a small dark stroke there, always has a boundary.
+std::uint32_t mostLitVertex(const scene::Scene& scene, const edit::StrokeLog& header) {
+  const scene::Primitive& prim = scene.primitive(scene.instances.at(0));
+  const glm::dvec3 toLight = -glm::normalize(header.lights->at(0).value);
+  std::uint32_t best = 0;
+  for (std::size_t v = 1; v < prim.normals.size(); ++v)
+    if (glm::dot(glm::dvec3(prim.normals[v]), toLight) >
+        glm::dot(glm::dvec3(prim.normals[best]), toLight))
+      best = static_cast<std::uint32_t>(v);
+  return best;
+}
+
+struct BustStroke {
+  edit::StrokeLog log;  // the warm-up stroke (frame 0), then the measured one (frame 0)
+  std::size_t dVertices = 0, extracted = 0;
+};
+
+// The broad light stroke along the case's path whose D holds about
+// kBustStrokeD welded vertices (band = radius), after a small warm-up stroke.
+BustStroke placeBustStroke(gpu::Context& context, SceneRig& rig, const BustCase& c) {
+  // world points, which the editor snaps to the surface of the stroke's
+  // frame through that frame's BVH (as screen samples cast rays through it)
+  std::vector<edit::Sample> samples;
+  for (const glm::dvec3& p : c.path) samples.push_back(edit::WorldPoint{p});
+  StrokeSizer sizer(context, rig, c.header);
+  std::map<double, std::pair<std::size_t, std::size_t>> trials;
+  const double r = searchStrokeRadius(c.radiusGuess, kBustStrokeD, [&](double radius) {
+    const auto rec = sizer.probe(makeStroke(edit::Brush::Light, radius, radius, samples));
+    trials[radius] = {rec ? rec->dVertices : 0, rec ? rec->constraintsExtracted : 0};
+    return trials[radius].first;
+  });
+  BustStroke out;
+  out.log = c.header;
+  edit::Stroke warm = makeStroke(edit::Brush::Dark, 0.1 * c.radiusGuess, 0.1 * c.radiusGuess,
+                                 {edit::VertexSample{mostLitVertex(rig.scene, c.header)}});
+  out.log.strokes = {warm, makeStroke(edit::Brush::Light, r, r, samples)};
+  std::tie(out.dVertices, out.extracted) = trials.at(r);
+  return out;
+}
+
+// `c`'s measured stroke painted on a frame no stroke was painted on before
+// (frames 1, 2, ... in turn; the warm-up stroke is on frame 0): the pose,
+// shading terms and BVH of that frame are made for it, as for the first
+// stroke an artist paints on a frame. Medians as measure().
+Row measureFirstOnFrame(gpu::Context& context, const StrokeCase& c, std::size_t reps,
+                        int frames) {
+  StrokeTrials trials(context, *c.rig, c.log, c.timed, 0, c.settings);
+  std::vector<double> bvh, pose, foot, constr, solve, eval, total;
+  session::StrokeRecord last;
+  for (std::size_t r = 0; r <= reps; ++r) {
+    edit::Stroke stroke = c.log.strokes[c.timed];
+    stroke.frame = 1 + static_cast<int>(r % static_cast<std::size_t>(frames - 1));
+    last = trials.run(std::span<const edit::Stroke>(&stroke, 1), false).stroke;
+    if (r == 0) continue;  // warm-up (pipelines of a new key)
+    bvh.push_back(last.bvhMs);
+    pose.push_back(last.poseMs);
+    foot.push_back(last.footprintMs);
+    constr.push_back(last.constraintsMs);
+    solve.push_back(last.solveMs);
+    eval.push_back(last.evalMs);
+    total.push_back(last.totalMs);
+  }
+  Row row;
+  row.section = c.section;
+  row.caseName = c.caseName;
+  row.variant = c.variant;
+  row.path = "editor";
+  row.meshVertices = c.rig->vertexCount();
+  row.dVertices = last.dVertices;
+  row.cVertices = last.cVertices;
+  row.extracted = last.constraintsExtracted;
+  row.solved = last.constraintPoints;
+  row.centres = last.constraints;
+  row.refinePasses = last.refinePasses;
+  row.reps = reps;
+  row.ms.bvh = median(bvh);
+  row.ms.pose = median(pose);
+  row.ms.footprint = median(foot);
+  row.ms.constraints = median(constr);
+  row.ms.solve = median(solve);
+  row.ms.evaluation = median(eval);
+  row.ms.total = median(total);
+  row.residual = last.residual;
+  row.fracCOk = last.fracCOk;
+  row.regionError = last.regionError;
+  row.method = last.solver;
+  return row;
+}
+
+void sectionBust(gpu::Context& context, const Settings& s, Results& results) {
+  printHeader(
+      "Large strokes on dense busts (a broad light stroke, |D| ~ 22k): warm (the frame posed "
+      "and indexed by an earlier stroke) and first on its frame (pose, terms and BVH made for "
+      "it); static and bent (a two-joint skin, every frame deforms); target: first stroke on "
+      "its frame <= 30 ms, of it pose + BVH <= 5 ms, region error 0");
+  printRowHeader();
+  for (const BustCase& bc : bustCases(LOCSHADE_SOURCE_DIR, s.bust)) {
+    if (bc.name.find(s.filter) == std::string::npos) continue;
+    SceneRig still(context, bc.scene);
+    SceneRig bent(context, bentScene(bc.scene, kBustFrames, 24.0));
+    const BustStroke st = placeBustStroke(context, still, bc);
+    std::printf("%s: %zu glTF vertices, stroke radius %.4g = band, |D| %zu, l %zu extracted\n",
+                bc.name.c_str(), still.vertexCount(), st.log.strokes[1].radius, st.dVertices,
+                st.extracted);
+    const auto caseOn = [&](SceneRig& rig, const std::string& name, const std::string& variant,
+                            std::optional<bool> refine, session::EditorSettings settings) {
+      StrokeCase c;
+      c.section = "bust";
+      c.caseName = bc.name + "/" + name;
+      c.variant = variant;
+      c.rig = &rig;
+      c.log = st.log;
+      c.log.strokes[1].refine = refine;
+      c.timed = 1;
+      c.settings = std::move(settings);
+      return c;
+    };
+    for (const auto& [rig, name] : {std::pair<SceneRig*, const char*>{&still, "static"},
+                                    std::pair<SceneRig*, const char*>{&bent, "bent"}}) {
+      results.add(measureFirstOnFrame(context, caseOn(*rig, name, "first-on-frame", {}, {}),
+                                      s.reps, kBustFrames));
+    }
+    const Measured reference =
+        measure(context, caseOn(still, "static", "fp64-cpu", {}, cpuReference()), 1, s.budgetMs,
+                true);
+    results.add(reference.row);
+    const std::pair<std::string, std::optional<bool>> variants[] = {{"default", {}},
+                                                                     {"refine-off", false}};
+    for (const auto& [variant, refine] : variants) {
+      Measured m =
+          measure(context, caseOn(still, "static", variant, refine, {}), s.reps, s.budgetMs, true);
+      if (variant == "default") m.row.maxDeltaO = maxAbsDiff(m.offsets, reference.offsets);
+      results.add(m.row);
+    }
+  }
+}
+
 std::vector<SweepStroke> sampleStrokes(std::vector<std::unique_ptr<SceneRig>>& rigs,
                                        gpu::Context& context) {
   const fs::path root = LOCSHADE_SOURCE_DIR;
@@ -875,6 +1021,7 @@ int run(const Settings& s) {
   if (wants(s, "table1")) sectionTable1(context, *sphere, "sphere", table1, s, results);
   if (wants(s, "full")) sectionFull(context, *sphere, full, s, results);
   if (wants(s, "scaling")) sectionScaling(context, s, results);
+  if (wants(s, "bust")) sectionBust(context, s, results);
   if (wants(s, "variants")) sectionVariants(context, sphere.get(), table1, s, results);
   std::cout << "csv: " << s.csv << "\n";
   return 0;
@@ -890,7 +1037,9 @@ int main(int argc, char** argv) {
   app.add_option("--csv", s.csv, "CSV output path");
   app.add_option("--plot", s.plot, "PNG output path (time against region error)");
   app.add_option("--sections", s.sections,
-                 "comma list of loop,table1,full,scaling,variants, or all");
+                 "comma list of loop,table1,full,bust,scaling,variants, or all");
+  app.add_option("--bust", s.bust, "the nefertiti bust .glb for the bust section (skipped when "
+                                   "missing; the section's lee-x4 bust is built from assets/)");
   app.add_option("--table1-vertices", s.table1Vertices, "sphere size for the Table 1 strokes");
   app.add_option("--budget-ms", s.budgetMs, "per measurement; fewer repetitions above it");
   app.add_option("--device", s.device, "Vulkan device name substring");

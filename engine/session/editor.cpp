@@ -137,6 +137,7 @@ void Editor::resolve(Draft& d, StrokeRecord& rec) {
   rec.posed = resolver_.pose(stroke.frame, stroke.expression);
   d.resolved = resolver_.resolve(stroke, d.index);
   rec.bvhBuilt = resolver_.builtBvh();
+  rec.bvhMs = resolver_.bvhMs();
   const std::size_t instance = d.resolved.instance;
   rec.instance = static_cast<int>(instance);
   const PosedFrame& frame = resolver_.posed();

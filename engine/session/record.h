@@ -48,7 +48,10 @@ struct StrokeRecord {
   bool posed = false;
   bool bvhBuilt = false;
   std::size_t undoBytes = 0;  // memory kept to undo and redo this stroke
-  // Milliseconds, CPU wall clock (each phase waits for its GPU work).
+  // Milliseconds, CPU wall clock (each phase waits for its GPU work). poseMs
+  // covers resolving the samples too; bvhMs is the part of it spent building
+  // or refitting the BVH of the stroke's frame (0 when it was reused).
+  double bvhMs = 0.0;
   double poseMs = 0.0, footprintMs = 0.0, constraintsMs = 0.0, solveMs = 0.0, evalMs = 0.0,
          smoothMs = 0.0, transferMs = 0.0, totalMs = 0.0;
 };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "clock.h"
 #include "error.h"
 #include "render/view.h"
 #include "scene/pose.h"
@@ -156,6 +157,7 @@ const mesh::Bvh& SurfaceResolver::bvh(std::size_t instance) {
   }
   std::unique_ptr<mesh::Bvh>& slot = it->second[instance];
   if (!slot) {
+    const auto start = Clock::now();
     // The posed positions of a frame are the same whenever it is posed, so
     // a BVH stays valid for its frame across re-poses.
     const edit::PositionField f = positions(instance);
@@ -165,6 +167,7 @@ const mesh::Bvh& SurfaceResolver::bvh(std::size_t instance) {
     slot = std::make_unique<mesh::Bvh>(world, scene_.primitive(scene_.instances[instance]).indices);
     builtBvh_ = true;
     ++bvhBuilds_;
+    bvhMs_ += msSince(start);
   }
   return *slot;
 }
@@ -186,6 +189,7 @@ std::optional<SurfaceHit> SurfaceResolver::nearest(int only, bool ray, glm::dvec
 
 ResolvedStroke SurfaceResolver::resolve(const edit::Stroke& stroke, std::size_t index) {
   builtBvh_ = false;
+  bvhMs_ = 0.0;
   pose(stroke.frame, stroke.expression);
   int instance = stroke.target ? findTarget(*stroke.target) : -1;
   ResolvedStroke r;

@@ -94,8 +94,10 @@ class SurfaceResolver {
   // frame, posing it first. Throws locshade::Error naming the sample (a ray
   // that hits nothing, samples on two primitives, ...).
   ResolvedStroke resolve(const edit::Stroke& stroke, std::size_t index);
-  // Whether the last resolve() built a BVH (false: reused).
+  // Whether the last resolve() built a BVH (false: reused), and the
+  // milliseconds it spent on BVHs.
   bool builtBvh() const { return builtBvh_; }
+  double bvhMs() const { return bvhMs_; }
 
   // The surface under screen point uv ([0, 1]², top-left origin) at `frame`
   // seen by `camera` (nullptr: the shot's camera at that frame), posing the
@@ -135,6 +137,7 @@ class SurfaceResolver {
   // BVHs per posed frame (per instance, built on first use), oldest first.
   std::deque<std::pair<PoseKey, std::vector<std::unique_ptr<mesh::Bvh>>>> bvhs_;
   bool builtBvh_ = false;
+  double bvhMs_ = 0.0;
   std::uint64_t posesRun_ = 0, bvhBuilds_ = 0;
 };
 
