@@ -52,9 +52,9 @@ void CsvWriter::write(const Row& r) {
   out_ << r.section << ',' << r.caseName << ',' << r.variant << ',' << r.path << ','
        << r.meshVertices << ',' << r.dVertices << ',' << r.cVertices << ',' << r.extracted << ','
        << r.solved << ',' << r.centres << ',' << r.refinePasses << ',' << r.reps << ',';
-  for (double v :
-       {r.ms.pose, r.ms.bvh, r.ms.footprint, r.ms.constraints, r.ms.solve, r.ms.evaluation, r.ms.smoothing,
-        r.ms.transfer, r.ms.total, r.residual, r.fracCOk, r.regionError, r.maxDeltaO}) {
+  for (double v : {r.ms.pose, r.ms.bvh, r.ms.footprint, r.ms.constraints, r.ms.solve,
+                   r.ms.evaluation, r.ms.smoothing, r.ms.transfer, r.ms.total, r.residual,
+                   r.fracCOk, r.regionError, r.maxDeltaO}) {
     num(v) << ',';
   }
   out_ << '"' << method << "\"\n";

@@ -41,8 +41,8 @@ struct Samples {
     r.centres = last.constraints;
     r.refinePasses = last.refinePasses;
     r.reps = reps;
-    r.ms = {median(bvh),  median(pose), median(foot),   median(constr), median(solve),
-            median(eval), median(smooth), median(xfer),   median(total)};
+    r.ms = {median(bvh),  median(pose),   median(foot), median(constr), median(solve),
+            median(eval), median(smooth), median(xfer), median(total)};
     r.residual = last.residual;
     r.fracCOk = last.fracCOk;
     r.regionError = last.regionError;

@@ -128,7 +128,8 @@ struct Solve {
       if (const char* e = std::getenv("GROWTH")) o.growth = std::atof(e);
       if (const char* e = std::getenv("INITIAL")) o.initialCentres = std::size_t(std::atol(e));
       if (std::getenv("WORST")) o.selection = edit::RbfGreedySelection::Worst;
-      greedy = std::make_unique<edit::RbfGreedySolver>(s.xs, s.ys, std::getenv("TOL") ? std::atof(std::getenv("TOL")) : kGreedyTolerance, o);
+      greedy = std::make_unique<edit::RbfGreedySolver>(
+          s.xs, s.ys, std::getenv("TOL") ? std::atof(std::getenv("TOL")) : kGreedyTolerance, o);
     } else
       dense = edit::solveRbf(s.xs, s.ys);
   }

@@ -86,7 +86,7 @@ void printRowHeader() {
   std::printf(
       "%-26s %-22s %7s %5s %5s %5s %4s %3s %6s %6s %7s %7s %7s %7s %7s %7s %8s %8s %7s %8s\n",
       "case", "variant", "|D|", "l", "l'", "w", "ref", "n", "pose", "bvh", "foot", "constr",
-              "solve", "eval", "smooth", "xfer", "total", "resid", "regerr", "max|do|");
+      "solve", "eval", "smooth", "xfer", "total", "resid", "regerr", "max|do|");
 }
 
 void printRow(const Row& r) {
@@ -94,11 +94,10 @@ void printRow(const Row& r) {
       "%-26s %-22s %7zu %5s %5s %5zu %4zu %3zu %6s %6s %7s %7s %7s %7s %7s %7s %8s %8s %7s %8s\n",
       r.caseName.c_str(), r.variant.c_str(), r.dVertices, count(r.extracted).c_str(),
       count(r.solved).c_str(), r.centres, r.refinePasses, r.reps, fmt(r.ms.pose).c_str(),
-      fmt(r.ms.bvh).c_str(),
-      fmt(r.ms.footprint).c_str(), fmt(r.ms.constraints).c_str(), fmt(r.ms.solve).c_str(),
-      fmt(r.ms.evaluation).c_str(), fmt(r.ms.smoothing).c_str(), fmt(r.ms.transfer).c_str(),
-      fmt(r.ms.total).c_str(), sci(r.residual).c_str(), fmt(r.regionError, 4).c_str(),
-      sci(r.maxDeltaO).c_str());
+      fmt(r.ms.bvh).c_str(), fmt(r.ms.footprint).c_str(), fmt(r.ms.constraints).c_str(),
+      fmt(r.ms.solve).c_str(), fmt(r.ms.evaluation).c_str(), fmt(r.ms.smoothing).c_str(),
+      fmt(r.ms.transfer).c_str(), fmt(r.ms.total).c_str(), sci(r.residual).c_str(),
+      fmt(r.regionError, 4).c_str(), sci(r.maxDeltaO).c_str());
   std::fflush(stdout);
 }
 
@@ -715,7 +714,6 @@ void sectionScaling(gpu::Context& context, const Settings& s, Results& results) 
                 r.ms.footprint + r.ms.constraints);
 }
 
-
 // ---- large strokes on dense busts -------------------------------------------
 
 // The vertex of instance 0 most lit by the header's light (rest pose): the
@@ -763,8 +761,7 @@ BustStroke placeBustStroke(gpu::Context& context, SceneRig& rig, const BustCase&
 // (frames 1, 2, ... in turn; the warm-up stroke is on frame 0): the pose,
 // shading terms and BVH of that frame are made for it, as for the first
 // stroke an artist paints on a frame. Medians as measure().
-Row measureFirstOnFrame(gpu::Context& context, const StrokeCase& c, std::size_t reps,
-                        int frames) {
+Row measureFirstOnFrame(gpu::Context& context, const StrokeCase& c, std::size_t reps, int frames) {
   StrokeTrials trials(context, *c.rig, c.log, c.timed, 0, c.settings);
   std::vector<double> bvh, pose, foot, constr, solve, eval, total;
   session::StrokeRecord last;
@@ -838,15 +835,14 @@ void sectionBust(gpu::Context& context, const Settings& s, Results& results) {
     };
     for (const auto& [rig, name] : {std::pair<SceneRig*, const char*>{&still, "static"},
                                     std::pair<SceneRig*, const char*>{&bent, "bent"}}) {
-      results.add(measureFirstOnFrame(context, caseOn(*rig, name, "first-on-frame", {}, {}),
-                                      s.reps, kBustFrames));
+      results.add(measureFirstOnFrame(context, caseOn(*rig, name, "first-on-frame", {}, {}), s.reps,
+                                      kBustFrames));
     }
-    const Measured reference =
-        measure(context, caseOn(still, "static", "fp64-cpu", {}, cpuReference()), 1, s.budgetMs,
-                true);
+    const Measured reference = measure(
+        context, caseOn(still, "static", "fp64-cpu", {}, cpuReference()), 1, s.budgetMs, true);
     results.add(reference.row);
     const std::pair<std::string, std::optional<bool>> variants[] = {{"default", {}},
-                                                                     {"refine-off", false}};
+                                                                    {"refine-off", false}};
     for (const auto& [variant, refine] : variants) {
       Measured m =
           measure(context, caseOn(still, "static", variant, refine, {}), s.reps, s.budgetMs, true);
@@ -1038,8 +1034,9 @@ int main(int argc, char** argv) {
   app.add_option("--plot", s.plot, "PNG output path (time against region error)");
   app.add_option("--sections", s.sections,
                  "comma list of loop,table1,full,bust,scaling,variants, or all");
-  app.add_option("--bust", s.bust, "the nefertiti bust .glb for the bust section (skipped when "
-                                   "missing; the section's lee-x4 bust is built from assets/)");
+  app.add_option("--bust", s.bust,
+                 "the nefertiti bust .glb for the bust section (skipped when "
+                 "missing; the section's lee-x4 bust is built from assets/)");
   app.add_option("--table1-vertices", s.table1Vertices, "sphere size for the Table 1 strokes");
   app.add_option("--budget-ms", s.budgetMs, "per measurement; fewer repetitions above it");
   app.add_option("--device", s.device, "Vulkan device name substring");

@@ -522,5 +522,64 @@ TEST(Bvh, TiesGoToTheLowestTriangle) {
   }
 }
 
+// The sphere bent and stretched: every vertex moves, none coincide.
+std::vector<glm::vec3> deformed(const std::vector<glm::vec3>& rest, double amount) {
+  std::vector<glm::vec3> out;
+  for (const glm::vec3& p : rest) {
+    const double a = amount * p.y;  // twist about y, growing with height
+    const glm::dvec3 q(std::cos(a) * p.x - std::sin(a) * p.z, 1.5 * p.y + 0.3 * p.x * p.x,
+                       std::sin(a) * p.x + std::cos(a) * p.z);
+    out.push_back(glm::vec3(q + glm::dvec3(2.0, -1.0, 0.5)));
+  }
+  return out;
+}
+
+void expectSameHit(const std::optional<SurfacePoint>& a, const std::optional<SurfacePoint>& b,
+                   int q) {
+  ASSERT_EQ(a.has_value(), b.has_value()) << "query " << q;
+  if (!a) return;
+  EXPECT_EQ(a->triangle, b->triangle) << "query " << q;
+  EXPECT_EQ(a->barycentric, b->barycentric) << "query " << q;
+  EXPECT_EQ(a->position, b->position) << "query " << q;
+  EXPECT_EQ(a->distance, b->distance) << "query " << q;
+}
+
+TEST(Bvh, RefittedAnswersAsBuiltOnTheNewPositions) {
+  const TestMesh m = uvSphere(24, 48);
+  Bvh refitted(m.positions, m.indices);
+  EXPECT_TRUE(refitted.fittedTo(m.positions));
+  for (const double amount : {0.3, 2.5}) {  // a mild pose, and one far from the build's
+    const std::vector<glm::vec3> moved = deformed(m.positions, amount);
+    EXPECT_FALSE(refitted.fittedTo(moved));
+    ASSERT_TRUE(refitted.refit(moved));
+    EXPECT_TRUE(refitted.fittedTo(moved));
+    const Bvh built(moved, m.indices);
+    std::mt19937 rng(5);
+    for (int q = 0; q < 500; ++q) {
+      const glm::dvec3 p = glm::dvec3(2.0, -1.0, 0.5) + randomIn(rng, -2.5, 2.5);
+      expectSameHit(refitted.closestPoint(p), built.closestPoint(p), q);
+      const glm::dvec3 origin =
+          glm::dvec3(2.0, -1.0, 0.5) + 4.0 * glm::normalize(randomIn(rng, -1, 1));
+      const glm::dvec3 d = glm::dvec3(2.0, -1.0, 0.5) + randomIn(rng, -1.0, 1.0) - origin;
+      expectSameHit(refitted.raycast(origin, d), built.raycast(origin, d), q);
+    }
+  }
+}
+
+TEST(Bvh, RefitRefusesAnotherSetOfTrianglesWithArea) {
+  const TestMesh m = uvSphere(8, 16);
+  Bvh bvh(m.positions, m.indices);
+  const std::size_t nodes = bvh.nodeCount();
+  std::vector<glm::vec3> collapsed = m.positions;
+  // triangle 40 loses its area: a build would skip it
+  collapsed[m.indices[3 * 40 + 1]] = collapsed[m.indices[3 * 40]];
+  EXPECT_FALSE(bvh.refit(collapsed));
+  std::vector<glm::vec3> fewer(m.positions.begin(), m.positions.end() - 1);
+  EXPECT_FALSE(bvh.refit(fewer));
+  // unchanged by the refusals
+  EXPECT_TRUE(bvh.fittedTo(m.positions));
+  EXPECT_EQ(bvh.nodeCount(), nodes);
+}
+
 }  // namespace
 }  // namespace locshade::mesh

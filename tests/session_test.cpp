@@ -391,6 +391,30 @@ TEST_F(SessionTest, StrokesReuseTheirFramesPoseAndBvhWhileCurrent) {
   EXPECT_TRUE(sameState(stateOf(s.offsets()), stateOf(plain.offsets())));
 }
 
+// A stroke on another frame of a skinned scene refits the BVH built on the
+// first frame instead of building one, and resolves its samples exactly as a
+// BVH built on that frame does.
+TEST_F(SessionTest, ANewFrameRefitsTheBvhAndResolvesAsABuildWould) {
+  const scene::Scene man = scene::load(testing::asset("CesiumMan/CesiumMan.gltf"));
+  const Shot shot = sampleShot("cesiumman-animated.json", "CesiumMan/CesiumMan.gltf");
+  // frame 0 first, then frame 24: built at 0, refitted to 24
+  Session a(context(), man, shot.log, smallFrames());
+  const StrokeRecord first = a.apply(shot.log.strokes[0]);
+  const StrokeRecord second = a.apply(shot.log.strokes[1]);
+  EXPECT_TRUE(first.bvhBuilt);
+  EXPECT_TRUE(second.bvhBuilt);
+  EXPECT_EQ(a.resolver().bvhBuilds(), 1u);
+  EXPECT_EQ(a.resolver().bvhRefits(), 1u);
+  // a pick at frame 24 first: built at 24, refitted to 0, and frame 24's kept
+  Session b(context(), man, shot.log, smallFrames());
+  ASSERT_TRUE(b.pick(24, {0.5, 0.45}).has_value());
+  b.apply(shot.log.strokes[0]);
+  EXPECT_FALSE(b.apply(shot.log.strokes[1]).bvhBuilt);
+  EXPECT_EQ(b.resolver().bvhBuilds(), 1u);
+  EXPECT_EQ(b.resolver().bvhRefits(), 1u);
+  EXPECT_TRUE(sameState(stateOf(a.offsets()), stateOf(b.offsets())));
+}
+
 // The log a session writes parses back to the log it holds, and replays with
 // locshade-replay to frames byte-identical to the session's own.
 TEST_F(SessionTest, WrittenLogReplaysToTheSessionsFrames) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <utility>
@@ -213,6 +214,23 @@ void checkIndices(std::span<const glm::vec3> positions, std::span<const std::uin
   }
 }
 
+// Whether triangle t has a finite, non-zero area (the build skips the others).
+bool hasArea(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices,
+             std::uint32_t t) {
+  const glm::dvec3 a(positions[indices[3 * t]]), b(positions[indices[3 * t + 1]]),
+      c(positions[indices[3 * t + 2]]);
+  const double area2 = glm::length(glm::cross(b - a, c - a));
+  return area2 > 0.0 && std::isfinite(area2);
+}
+
+// The node box stored for build-time bounds `b`: padded by `pad` and
+// rounded outward to float.
+void storeBox(const Box& b, const glm::dvec3& pad, glm::vec3& lo, glm::vec3& hi) {
+  const glm::dvec3 l = glm::dvec3(b.lo) - pad, h = glm::dvec3(b.hi) + pad;
+  lo = {roundDown(l.x), roundDown(l.y), roundDown(l.z)};
+  hi = {roundUp(h.x), roundUp(h.y), roundUp(h.z)};
+}
+
 // The triangles with a finite, non-zero area; `scale` gets the largest
 // distance of their corners from the origin.
 std::vector<BuildRef> collectTriangles(std::span<const glm::vec3> positions,
@@ -224,9 +242,7 @@ std::vector<BuildRef> collectTriangles(std::span<const glm::vec3> positions,
     const glm::vec3& a = positions[indices[3 * t]];
     const glm::vec3& b = positions[indices[3 * t + 1]];
     const glm::vec3& c = positions[indices[3 * t + 2]];
-    const double area2 =
-        glm::length(glm::cross(glm::dvec3(b) - glm::dvec3(a), glm::dvec3(c) - glm::dvec3(a)));
-    if (!(area2 > 0.0) || !std::isfinite(area2)) continue;
+    if (!hasArea(positions, indices, t)) continue;
     BuildRef& r = refs.emplace_back();
     for (const glm::vec3* p : {&a, &b, &c}) r.box.grow(*p);
     r.centroid = (a + b + c) / 3.0f;
@@ -240,6 +256,7 @@ std::vector<BuildRef> collectTriangles(std::span<const glm::vec3> positions,
 
 Bvh::Bvh(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices) {
   checkIndices(positions, indices);
+  input_.assign(positions.begin(), positions.end());
   positions_.assign(positions.begin(), positions.end());
   indices_.assign(indices.begin(), indices.end());
   double scale = 0.0;
@@ -263,11 +280,10 @@ Bvh::Bvh(std::span<const glm::vec3> positions, std::span<const std::uint32_t> in
       bounds.grow(refs[i].box);
       centroidBounds.grow(refs[i].centroid);
     }
-    const glm::dvec3 lo = glm::dvec3(bounds.lo) - pad, hi = glm::dvec3(bounds.hi) + pad;
-    nodes_.push_back({{roundDown(lo.x), roundDown(lo.y), roundDown(lo.z)},
-                      {roundUp(hi.x), roundUp(hi.y), roundUp(hi.z)},
-                      task.begin,
-                      task.end - task.begin});
+    Node& node = nodes_.emplace_back();
+    storeBox(bounds, pad, node.lo, node.hi);
+    node.first = task.begin;
+    node.count = task.end - task.begin;
     const std::uint32_t mid = splitRange(refs, task.begin, task.end, bounds, centroidBounds);
     if (mid == task.begin) continue;  // leaf
     nodes_[index].count = 0;
@@ -277,6 +293,43 @@ Bvh::Bvh(std::span<const glm::vec3> positions, std::span<const std::uint32_t> in
   }
   order_.resize(refs.size());
   for (std::size_t i = 0; i < refs.size(); ++i) order_[i] = refs[i].triangle;
+}
+
+bool Bvh::fittedTo(std::span<const glm::vec3> positions) const {
+  return positions.size() == input_.size() &&
+         std::memcmp(positions.data(), input_.data(), positions.size_bytes()) == 0;
+}
+
+bool Bvh::refit(std::span<const glm::vec3> positions) {
+  if (positions.size() != input_.size()) return false;
+  // the same triangles have area: the tree's (in order_), and no other
+  std::vector<std::uint8_t> inTree(indices_.size() / 3, 0);
+  for (const std::uint32_t t : order_) inTree[t] = 1;
+  for (std::uint32_t t = 0; t < inTree.size(); ++t)
+    if ((inTree[t] != 0) != hasArea(positions, indices_, t)) return false;
+  // leaves from their triangles, inner nodes from their children: every
+  // child comes after its parent (depth-first order), so one backward sweep
+  std::vector<Box> boxes(nodes_.size());
+  double scale = 0.0;
+  for (std::size_t k = nodes_.size(); k-- > 0;) {
+    const Node& node = nodes_[k];
+    Box& box = boxes[k];
+    if (node.count > 0) {
+      for (std::uint32_t i = node.first; i < node.first + node.count; ++i)
+        for (std::uint32_t c = 0; c < 3; ++c) box.grow(positions[indices_[3 * order_[i] + c]]);
+      scale = std::max({scale, glm::length(glm::dvec3(box.lo)), glm::length(glm::dvec3(box.hi))});
+    } else {
+      box.grow(boxes[k + 1]);
+      box.grow(boxes[node.first]);
+    }
+  }
+  // the build's padding, from the same scale (the largest corner distance)
+  const glm::dvec3 pad(1e-9 * scale);
+  for (std::size_t k = 0; k < nodes_.size(); ++k)
+    storeBox(boxes[k], pad, nodes_[k].lo, nodes_[k].hi);
+  input_.assign(positions.begin(), positions.end());
+  positions_.assign(positions.begin(), positions.end());
+  return true;
 }
 
 std::optional<SurfacePoint> Bvh::raycast(glm::dvec3 origin, glm::dvec3 direction) const {

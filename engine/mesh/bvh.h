@@ -1,8 +1,9 @@
 #pragma once
 // A bounding volume hierarchy over one posed triangle mesh, for resolving
 // stroke samples: ray casts (screen samples) and closest-point queries (world
-// samples). Built per stroke frame from posed positions; O(T log T) build,
-// O(log T) typical query.
+// samples). Built once from posed positions (O(T log T): 20-40 ms for 100k
+// triangles here) and refitted to the positions of other frames (O(T), about
+// 2 ms); O(log T) typical query.
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -37,12 +38,26 @@ class Bvh {
 
   std::size_t nodeCount() const { return nodes_.size(); }
 
+  // Whether `positions` are, bit for bit, the positions the tree is fitted
+  // to (a rigid instance whose matrix did not change between frames).
+  bool fittedTo(std::span<const glm::vec3> positions) const;
+  // Fits the boxes to new positions of the same vertices, keeping the tree's
+  // triangles and their order: O(T) instead of a build's O(T log T). Queries
+  // then answer exactly what a tree built on `positions` answers (the same
+  // triangles, each tested the same way, boxes as conservative, the same
+  // tie rule); only their speed depends on how far the positions moved from
+  // those of the build. Returns false, changing nothing, when `positions`
+  // has another size or the triangles with a finite non-zero area are not
+  // those of the build (a build skips the others): build a new Bvh then.
+  bool refit(std::span<const glm::vec3> positions);
+
  private:
   struct Node {
     glm::vec3 lo, hi;
     std::uint32_t first;  // leaf: first triangle in order_; inner: right child
     std::uint32_t count;  // leaf: triangle count; inner: 0
   };
+  std::vector<glm::vec3> input_;  // the positions fitted to, as given
   std::vector<glm::dvec3> positions_;
   std::vector<std::uint32_t> indices_;
   std::vector<std::uint32_t> order_;

@@ -148,28 +148,38 @@ edit::FloatField SurfaceResolver::term(std::size_t instance, edit::ColumnKey col
 }
 
 const mesh::Bvh& SurfaceResolver::bvh(std::size_t instance) {
-  auto it = std::find_if(bvhs_.begin(), bvhs_.end(),
-                         [&](const auto& entry) { return entry.first == posedKey_; });
-  if (it == bvhs_.end()) {
-    if (bvhs_.size() == kBvhFrames) bvhs_.pop_front();
-    bvhs_.emplace_back(posedKey_, std::vector<std::unique_ptr<mesh::Bvh>>(scene_.instances.size()));
-    it = std::prev(bvhs_.end());
+  if (bvhs_.size() != scene_.instances.size()) bvhs_.resize(scene_.instances.size());
+  std::deque<FittedBvh>& trees = bvhs_[instance];
+  // The posed positions of a frame are the same whenever it is posed, so a
+  // tree fitted to the frame stays valid across re-poses.
+  for (const FittedBvh& t : trees)
+    if (t.fitted == posedKey_) return *t.tree;
+  const auto start = Clock::now();
+  const edit::PositionField f = positions(instance);
+  const std::uint32_t n = renderer_.gpuScene().instances()[instance].vertexCount;
+  std::vector<glm::vec3> world(n);
+  for (std::uint32_t v = 0; v < n; ++v) world[v] = glm::vec3(f.at(v));
+  // a tree to fit: the oldest when all are taken, else a copy of the newest
+  std::unique_ptr<mesh::Bvh> tree;
+  if (trees.size() == kBvhFrames) {
+    tree = std::move(trees.front().tree);
+    trees.pop_front();
+  } else if (!trees.empty()) {
+    tree = std::make_unique<mesh::Bvh>(*trees.back().tree);
   }
-  std::unique_ptr<mesh::Bvh>& slot = it->second[instance];
-  if (!slot) {
-    const auto start = Clock::now();
-    // The posed positions of a frame are the same whenever it is posed, so
-    // a BVH stays valid for its frame across re-poses.
-    const edit::PositionField f = positions(instance);
-    const std::uint32_t n = renderer_.gpuScene().instances()[instance].vertexCount;
-    std::vector<glm::vec3> world(n);
-    for (std::uint32_t v = 0; v < n; ++v) world[v] = glm::vec3(f.at(v));
-    slot = std::make_unique<mesh::Bvh>(world, scene_.primitive(scene_.instances[instance]).indices);
+  if (tree && tree->fittedTo(world)) {
+    // the same positions as that tree's frame (a rigid instance that did not move)
+  } else if (tree && tree->refit(world)) {
+    ++bvhRefits_;
     builtBvh_ = true;
+  } else {
+    tree = std::make_unique<mesh::Bvh>(world, scene_.primitive(scene_.instances[instance]).indices);
     ++bvhBuilds_;
-    bvhMs_ += msSince(start);
+    builtBvh_ = true;
   }
-  return *slot;
+  trees.push_back({posedKey_, std::move(tree)});
+  bvhMs_ += msSince(start);
+  return *trees.back().tree;
 }
 
 std::optional<SurfaceHit> SurfaceResolver::nearest(int only, bool ray, glm::dvec3 a, glm::dvec3 b) {

@@ -6,7 +6,10 @@
 // frame unless the renderer still holds the pose this resolver made there
 // (render::Renderer::poseGeneration), so rendering other frames between
 // strokes never changes what a stroke computes; and it keeps the welded
-// topology per primitive and the BVHs of the last few posed frames.
+// topology per primitive and, per instance, the BVHs of the last few posed
+// frames: built once, on the first frame that needs one, and refitted for
+// each frame after (mesh::Bvh::refit), or reused as they are where the
+// positions did not change (a rigid instance whose matrix stayed).
 #include <cstddef>
 #include <cstdint>
 #include <deque>
@@ -35,6 +38,10 @@ struct ResolvedStroke {
   std::vector<std::uint32_t> seeds;    // welded vertices the footprint grows from
 };
 
+// BVHs of this many posed frames are kept per instance (a painter paints on
+// a few; a frame not among them refits the oldest).
+inline constexpr std::size_t kBvhFrames = 4;
+
 // A point on a primitive, found by a pick or a sample.
 struct SurfaceHit {
   std::size_t instance = 0;
@@ -50,9 +57,6 @@ struct ScreenStroke {
   std::string target;  // the name that selects the instance ("" : the scene's only one)
   std::vector<SurfaceHit> hits;
 };
-
-// BVHs of this many posed frames are kept (a painter paints on a few).
-inline constexpr std::size_t kBvhFrames = 4;
 
 class SurfaceResolver {
  public:
@@ -94,8 +98,8 @@ class SurfaceResolver {
   // frame, posing it first. Throws locshade::Error naming the sample (a ray
   // that hits nothing, samples on two primitives, ...).
   ResolvedStroke resolve(const edit::Stroke& stroke, std::size_t index);
-  // Whether the last resolve() built a BVH (false: reused), and the
-  // milliseconds it spent on BVHs.
+  // Whether the last resolve() built or refitted a BVH (false: reused as it
+  // was), and the milliseconds it spent on BVHs.
   bool builtBvh() const { return builtBvh_; }
   double bvhMs() const { return bvhMs_; }
 
@@ -111,9 +115,11 @@ class SurfaceResolver {
   ScreenStroke screenStroke(int frame, const std::vector<glm::dvec2>& uvs,
                             const render::CameraState* camera, const std::string& field);
 
-  // Counters for tests: pose() calls that ran the passes, BVHs built.
+  // Counters for tests: pose() calls that ran the passes, BVHs built, BVHs
+  // refitted.
   std::uint64_t posesRun() const { return posesRun_; }
   std::uint64_t bvhBuilds() const { return bvhBuilds_; }
+  std::uint64_t bvhRefits() const { return bvhRefits_; }
 
  private:
   const mesh::Bvh& bvh(std::size_t instance);
@@ -134,11 +140,15 @@ class SurfaceResolver {
   std::optional<PosedFrame> posed_;
   std::uint64_t posedGeneration_ = 0;
   std::size_t posedLights_ = 0;
-  // BVHs per posed frame (per instance, built on first use), oldest first.
-  std::deque<std::pair<PoseKey, std::vector<std::unique_ptr<mesh::Bvh>>>> bvhs_;
+  // Per instance, BVHs and the poses they are fitted to, oldest first.
+  struct FittedBvh {
+    PoseKey fitted;
+    std::unique_ptr<mesh::Bvh> tree;
+  };
+  std::vector<std::deque<FittedBvh>> bvhs_;
   bool builtBvh_ = false;
   double bvhMs_ = 0.0;
-  std::uint64_t posesRun_ = 0, bvhBuilds_ = 0;
+  std::uint64_t posesRun_ = 0, bvhBuilds_ = 0, bvhRefits_ = 0;
 };
 
 }  // namespace locshade::session
