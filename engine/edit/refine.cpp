@@ -6,74 +6,20 @@
 #include <limits>
 #include <string>
 
-#include <Eigen/SparseCholesky>
-#include <Eigen/SparseCore>
-
+#include "edit/wendland.h"
 #include "error.h"
 
 namespace locshade::edit {
 namespace {
 
 using Kind = ConstraintPoint::Kind;
+using detail::PointGrid;
 
 // Pins closer than this × ρ to another pin are one pin. Both are valued 0,
 // so no dipole forms and only coincidence is a problem: the pair's
 // eigenvalue is ~10δ² (1e-5 at 1e-3), which fp64 Cholesky still resolves,
 // and g at the merged point is within ~1e-3·|∇g|·ρ of 0.
 constexpr double kPinMerge = 1e-3;
-
-// Points binned in a uniform grid of cell size `cell`, sorted by cell key:
-// all points within r ≤ cell of x are in the 27 cells around x's.
-class PointGrid {
- public:
-  PointGrid(std::span<const glm::dvec3> points, double cell) : cell_(cell) {
-    assert(cell > 0.0);
-    lo_ = glm::dvec3(std::numeric_limits<double>::infinity());
-    for (const glm::dvec3& p : points) lo_ = glm::min(lo_, p);
-    entries_.reserve(points.size());
-    for (std::size_t i = 0; i < points.size(); ++i)
-      entries_.push_back({key(cellOf(points[i])), static_cast<std::uint32_t>(i)});
-    std::sort(entries_.begin(), entries_.end());
-  }
-  // Calls f(index) for every point within r (≤ cell) of x, possibly some a
-  // little farther: the caller checks the distance.
-  template <class F>
-  void near(glm::dvec3 x, F&& f) const {
-    const glm::ivec3 c = cellOf(x);
-    // x is the key's lowest field: the three cells along x are one key range
-    const int x0 = std::max(c.x - 1, 0);
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dz = -1; dz <= 1; ++dz) {
-        const glm::ivec3 n(x0, c.y + dy, c.z + dz);
-        if (n.y < 0 || n.z < 0) continue;
-        const std::uint64_t first = key(n), last = key(glm::ivec3(c.x + 1, n.y, n.z));
-        auto it = std::lower_bound(entries_.begin(), entries_.end(), Entry{first, 0});
-        for (; it != entries_.end() && it->key <= last; ++it) f(it->index);
-      }
-  }
-
- private:
-  struct Entry {
-    std::uint64_t key;
-    std::uint32_t index;
-    bool operator<(const Entry& o) const {
-      return key < o.key || (key == o.key && index < o.index);
-    }
-  };
-  glm::ivec3 cellOf(glm::dvec3 p) const {
-    const glm::dvec3 q = glm::floor((p - lo_) / cell_);
-    // cells past 2²⁰ per axis (a region a million supports wide) alias, which
-    // only costs extra distance checks
-    return glm::ivec3(glm::clamp(q, glm::dvec3(-1.0), glm::dvec3(double(1 << 20))));
-  }
-  static std::uint64_t key(glm::ivec3 c) {
-    const auto u = [](int v) { return static_cast<std::uint64_t>(v) & 0x1FFFFF; };
-    return u(c.x) | (u(c.y) << 21) | (u(c.z) << 42);
-  }
-  double cell_;
-  glm::dvec3 lo_;
-  std::vector<Entry> entries_;
-};
 
 // What the stroke asks of each vertex of D, and where f₀ left it.
 struct Region {
@@ -126,42 +72,14 @@ struct Sites {
 
 // Weights c with Σ_j c_j ψ(‖x_i − x_j‖/ρ) = value_i: a sparse SPD solve.
 std::vector<double> solveSites(const Sites& sites, double rho) {
-  const auto n = static_cast<Eigen::Index>(sites.x.size());
-  const PointGrid grid(sites.x, rho);
-  std::vector<Eigen::Triplet<double>> entries;
-  for (std::size_t i = 0; i < sites.x.size(); ++i)
-    grid.near(sites.x[i], [&](std::uint32_t j) {
-      if (j > i) return;  // the lower triangle
-      const double s = glm::length(sites.x[i] - sites.x[j]) / rho;
-      if (s < 1.0)
-        entries.emplace_back(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j),
-                             wendland(s));
-    });
-  Eigen::SparseMatrix<double> a(n, n);
-  a.setFromTriplets(entries.begin(), entries.end());
-  const Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower> llt(a);
-  if (llt.info() != Eigen::Success)
-    throw Error("refine: the local correction's system is not positive definite (" +
-                    std::to_string(n) + " sites, support " + std::to_string(rho) +
-                    "): coincident sites",
-                Error::Kind::Runtime);
-  const Eigen::VectorXd c = llt.solve(Eigen::Map<const Eigen::VectorXd>(sites.value.data(), n));
-  return {c.data(), c.data() + n};
+  return detail::wendlandWeights(sites.x, sites.value, rho, "refine");
 }
 
 // g at x from the sites within ρ, summed in ascending site order (the order
 // evaluateCorrection uses, so both give the same bits).
 double sumAt(const PointGrid& grid, const Sites& sites, const std::vector<double>& c, double rho,
              glm::dvec3 x, std::vector<std::uint32_t>& scratch) {
-  scratch.clear();
-  grid.near(x, [&](std::uint32_t j) { scratch.push_back(j); });
-  std::sort(scratch.begin(), scratch.end());
-  double g = 0.0;
-  for (const std::uint32_t j : scratch) {
-    const double s = glm::length(x - sites.x[j]) / rho;
-    if (s < 1.0) g += c[j] * wendland(s);
-  }
-  return g;
+  return detail::wendlandSum(grid, sites.x, c, rho, x, scratch);
 }
 
 std::vector<glm::dvec3> keepPoints(std::span<const ConstraintPoint> constraints) {
@@ -302,13 +220,6 @@ class Fitter {
 };
 
 }  // namespace
-
-double wendland(double s) {
-  if (s >= 1.0) return 0.0;
-  const double t = 1.0 - s;
-  const double t2 = t * t;
-  return t2 * t2 * (4.0 * s + 1.0);
-}
 
 RefinedOffsets refinedOffsets(const Footprint& footprint, const mesh::Topology& topology,
                               std::span<const double> firstFit, const LocalCorrection& correction) {

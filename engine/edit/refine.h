@@ -45,6 +45,7 @@
 #include "edit/constraints.h"
 #include "edit/fields.h"
 #include "edit/footprint.h"
+#include "edit/wendland.h"
 #include "mesh/topology.h"
 
 namespace locshade::edit {
@@ -123,8 +124,7 @@ struct RefinedOffsets {
 RefinedOffsets refinedOffsets(const Footprint& footprint, const mesh::Topology& topology,
                               std::span<const double> firstFit, const LocalCorrection& correction);
 
-// ψ(s) of the correction (s = r / ρ ≥ 0).
-double wendland(double s);
+// ψ(s) of the correction (s = r / ρ ≥ 0): edit::wendland (edit/wendland.h).
 // g(x) in fp64, x in world units: the reference for a GPU evaluation.
 double evaluateCorrection(const LocalCorrection& correction, glm::dvec3 x);
 
