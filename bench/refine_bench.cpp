@@ -26,6 +26,7 @@
 #include "bench_meshes.h"
 #include "bench_stats.h"
 #include "clock.h"
+#include "edit/constraint_correction.h"
 #include "edit/constraints.h"
 #include "edit/footprint.h"
 #include "edit/rbf.h"
@@ -241,14 +242,22 @@ Sample runOnce(const MeshRig& m, const Geometry& g, bool global) {
   return s;
 }
 
-int gSolveOnly = 0;  // --solve-only N: time N solves of the stroke's constraints, nothing else
+int gSolveOnly = 0;      // --solve-only N: time N solves of the stroke's constraints, nothing else
+bool gTwoScale = false;  // --two-scale: with --solve-only, also the editor's constraint correction
 
 void solveOnly(const char* name, const MeshRig& m, const Geometry& g) {
   const edit::Footprint fp = footprintOf(m, g);
   const auto pts = edit::extractConstraints(fp, m.topo, m.positions(), m.termField(), m.zeroField(),
                                             0.5, edit::BoundaryBrush::Light);
-  std::vector<double> t, cpu;
-  std::size_t w = 0;
+  std::vector<double> t, cpu, fitMs, regionMs;
+  std::size_t w = 0, targets = 0, merged = 0;
+  double resid = 0.0;
+  const Split sp = split(pts);
+  std::vector<glm::dvec3> x(fp.size());
+  for (std::size_t i = 0; i < fp.size(); ++i)
+    x[i] = glm::dvec3(m.pos[m.topo.representative[fp.vertices[i]]]);
+  const double support =
+      session::kCorrectionSupport * edit::medianEdgeLength(fp, m.topo, m.positions());
   for (int r = 0; r < gSolveOnly; ++r) {
     const auto start = Clock::now();
     const double c0 = cpuMs();
@@ -257,9 +266,26 @@ void solveOnly(const char* name, const MeshRig& m, const Geometry& g) {
     t.push_back(msSince(start));
     cpu.push_back(cpuMs() - c0);
     w = s.fit().centres.size();
+    resid = s.fit().residual;
+    if (!gTwoScale || !s.greedy) continue;
+    // the editor's constraint correction on the coarse fit (session/brushes.cpp)
+    auto t0 = Clock::now();
+    std::vector<double> res = edit::evaluateRbf(s.fit(), sp.xs);
+    for (std::size_t i = 0; i < res.size(); ++i) res[i] = sp.ys[i] - res[i];
+    const edit::ConstraintCorrection corr = edit::fitConstraintCorrection(sp.xs, res, support);
+    fitMs.push_back(msSince(t0));
+    resid = corr.residual;
+    merged = corr.merged;
+    t0 = Clock::now();
+    targets = edit::correctionAt(corr, x).indices.size();
+    regionMs.push_back(msSince(t0));
   }
-  std::printf("%-16s l %5zu w %5zu solve median %.2f ms wall, %.2f ms cpu (n %d)\n", name,
-              pts.size(), w, median(t), median(cpu), gSolveOnly);
+  std::printf("%-16s l %5zu w %5zu solve median %.2f ms wall, %.2f ms cpu (n %d), resid %.1e", name,
+              pts.size(), w, median(t), median(cpu), gSolveOnly, resid);
+  if (!fitMs.empty())
+    std::printf(" | correction: fit %.2f, at D %.2f ms (%zu targets, %zu points merged)",
+                median(fitMs), median(regionMs), targets, merged);
+  std::printf("\n");
   std::fflush(stdout);
 }
 
@@ -314,7 +340,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 100000));
   app.add_option("--bust", bustPath, "the 50k-vertex nefertiti bust .glb (skipped when missing)")
       ->capture_default_str();
+  app.add_flag("--two-scale", gTwoScale,
+               "with --solve-only: greedy to the coarse tolerance, then the editor's constraint "
+               "correction (session/settings.h), timed in its parts");
   CLI11_PARSE(app, argc, argv);
+  if (gTwoScale && !std::getenv("TOL")) setenv("TOL", "1e-2", 0);
   const bool global = !noGlobal;
   auto want = [&](const std::string& n) {
     return only.empty() || n.find(only) != std::string::npos;

@@ -135,6 +135,14 @@ session::EditorSettings greedyAlways(double tolerance) {
   session::EditorSettings e;
   e.solve.denseLimit = 0;
   e.solve.greedyTolerance = tolerance;
+  e.solve.constraintCorrection = false;
+  return e;
+}
+// Greedy centres to 1e-3 and no constraint correction above the dense
+// limit: the default of the first two performance rounds.
+session::EditorSettings withoutCorrection() {
+  session::EditorSettings e;
+  e.solve.constraintCorrection = false;
   return e;
 }
 session::EditorSettings thinned(ThinFn thin) {
@@ -841,11 +849,11 @@ void sectionBust(gpu::Context& context, const Settings& s, Results& results) {
     const Measured reference = measure(
         context, caseOn(still, "static", "fp64-cpu", {}, cpuReference()), 1, s.budgetMs, true);
     results.add(reference.row);
-    const std::pair<std::string, std::optional<bool>> variants[] = {{"default", {}},
-                                                                    {"refine-off", false}};
-    for (const auto& [variant, refine] : variants) {
-      Measured m =
-          measure(context, caseOn(still, "static", variant, refine, {}), s.reps, s.budgetMs, true);
+    const std::tuple<std::string, std::optional<bool>, session::EditorSettings> variants[] = {
+        {"default", {}, {}}, {"no-correction", {}, withoutCorrection()}, {"refine-off", false, {}}};
+    for (const auto& [variant, refine, settings] : variants) {
+      Measured m = measure(context, caseOn(still, "static", variant, refine, settings), s.reps,
+                           s.budgetMs, true);
       if (variant == "default") m.row.maxDeltaO = maxAbsDiff(m.offsets, reference.offsets);
       results.add(m.row);
     }

@@ -383,8 +383,11 @@ Constraints subset(const Constraints& all, const std::vector<std::size_t>& chose
 }
 
 // Farthest-point sample of `count` constraints, starting from the one
-// farthest from the centroid. O(l · count).
-std::vector<std::size_t> farthestPointSample(const std::vector<glm::dvec3>& u, std::size_t count) {
+// farthest from the centroid (ties to the lowest index). O(l · count), on
+// squared distances. With `nearest`, it gets every point's squared distance
+// to its nearest pick (0 at the picks).
+std::vector<std::size_t> farthestPointSample(const std::vector<glm::dvec3>& u, std::size_t count,
+                                             std::vector<double>* nearest = nullptr) {
   std::vector<std::size_t> chosen;
   std::vector<double> dist(u.size(), std::numeric_limits<double>::infinity());
   std::size_t next = 0;
@@ -392,20 +395,22 @@ std::vector<std::size_t> farthestPointSample(const std::vector<glm::dvec3>& u, s
     if (glm::dot(u[i], u[i]) > glm::dot(u[next], u[next])) next = i;
   while (chosen.size() < count) {
     chosen.push_back(next);
-    dist[next] = -1.0;
+    dist[next] = 0.0;
     std::size_t best = next;
     double bestDist = -1.0;
+    const glm::dvec3 x = u[next];
     for (std::size_t i = 0; i < u.size(); ++i) {
-      if (dist[i] < 0.0) continue;
-      dist[i] = std::min(dist[i], glm::length(u[i] - u[next]));
+      const glm::dvec3 d = u[i] - x;
+      dist[i] = std::min(dist[i], glm::dot(d, d));
       if (dist[i] > bestDist) {
         bestDist = dist[i];
         best = i;
       }
     }
-    if (bestDist < 0.0) break;
+    if (!(bestDist > 0.0)) break;  // every point is a pick (or coincides with one)
     next = best;
   }
+  if (nearest) *nearest = std::move(dist);
   return chosen;
 }
 
@@ -824,14 +829,28 @@ RbfGreedySolver::RbfGreedySolver(std::span<const glm::dvec3> points, std::span<c
   for (std::size_t i : st.inc->anchors()) st.inFit[i] = true;
   std::vector<std::size_t> batch;
   const std::size_t first = std::max<std::size_t>(1, std::min(options.initialCentres, cap));
-  for (std::size_t i : farthestPointSample(st.p.constraints.u, first)) {
-    if (st.inFit[i] || st.inc->anchors().size() + batch.size() >= cap) continue;
+  std::vector<double> sampled;  // squared distances to the nearest pick
+  const std::vector<std::size_t> picks = farthestPointSample(st.p.constraints.u, first, &sampled);
+  bool capped = false;  // a pick the cap left out
+  for (std::size_t i : picks) {
+    if (st.inFit[i]) continue;  // an anchor
+    if (st.inc->anchors().size() + batch.size() >= cap) {
+      capped = true;
+      continue;
+    }
     st.inFit[i] = true;
     batch.push_back(i);
   }
   if (options.selection == RbfGreedySelection::Spread) {
-    st.nearest.grow(st.p.constraints, st.inc->anchors());
-    for (const std::size_t i : batch) st.nearest.add(st.p.constraints, i);
+    // the centres so far are the anchors and the picks (all of them, unless
+    // the cap dropped some): nearest distances from the sample's own
+    if (!capped) {
+      st.nearest.d2 = std::move(sampled);
+      for (const std::size_t j : st.inc->anchors()) st.nearest.add(st.p.constraints, j);
+    } else {
+      st.nearest.grow(st.p.constraints, st.inc->anchors());
+      for (const std::size_t i : batch) st.nearest.add(st.p.constraints, i);
+    }
   }
   if (!st.run(std::move(batch))) st.refit();
 }

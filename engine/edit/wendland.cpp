@@ -20,7 +20,8 @@ double wendland(double s) {
 namespace detail {
 
 std::vector<double> wendlandWeights(std::span<const glm::dvec3> centres,
-                                    std::span<const double> values, double rho, const char* what) {
+                                    std::span<const double> values, double rho, const char* what,
+                                    double* residual) {
   assert(centres.size() == values.size());
   const auto n = static_cast<Eigen::Index>(centres.size());
   const PointGrid grid(centres, rho);
@@ -41,7 +42,12 @@ std::vector<double> wendlandWeights(std::span<const glm::dvec3> centres,
                     std::to_string(n) + " sites, support " + std::to_string(rho) +
                     "): coincident sites",
                 Error::Kind::Runtime);
-  const Eigen::VectorXd c = llt.solve(Eigen::Map<const Eigen::VectorXd>(values.data(), n));
+  const Eigen::Map<const Eigen::VectorXd> v(values.data(), n);
+  const Eigen::VectorXd c = llt.solve(v);
+  if (residual) {
+    const Eigen::VectorXd ac = a.selfadjointView<Eigen::Lower>() * c;
+    *residual = n > 0 ? (ac - v).cwiseAbs().maxCoeff() : 0.0;
+  }
   return {c.data(), c.data() + n};
 }
 

@@ -77,9 +77,11 @@ class PointGrid {
 // Weights c with Σ_j c_j ψ(‖x_i − x_j‖/ρ) = values_i for every centre i: a
 // sparse SPD solve (simplicial Cholesky). Throws locshade::Error (Runtime)
 // naming `what` when the system is not positive definite (coincident
-// centres).
+// centres). With `residual`, it gets max_i |Σ_j c_j ψ_ij − values_i| (fp64,
+// the solve's own rounding).
 std::vector<double> wendlandWeights(std::span<const glm::dvec3> centres,
-                                    std::span<const double> values, double rho, const char* what);
+                                    std::span<const double> values, double rho, const char* what,
+                                    double* residual = nullptr);
 
 // The sum at x from the centres within ρ, summed in ascending centre order
 // (the order a plain loop over every centre uses, so both give the same

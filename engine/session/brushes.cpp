@@ -7,6 +7,7 @@
 
 #include "clock.h"
 #include "edit/brush_twins.h"
+#include "edit/constraint_correction.h"
 #include "edit/constraints.h"
 #include "edit/rbf.h"
 #include "edit/refine.h"
@@ -170,14 +171,27 @@ class SmoothStroke : public PreparedStroke {
 // ---- light and dark (boundary) -------------------------------------------------
 
 // The RBF of a boundary stroke across its refinement passes: dense up to
-// SolveSettings::denseLimit points, else greedy; a greedy fit takes
-// refinement's points by extending (no fresh start) when none of them merges
-// with a point it has.
+// SolveSettings::denseLimit points, else greedy (to the coarse tolerance,
+// with the constraint correction on top, SolveSettings::constraintCorrection);
+// a greedy fit takes refinement's points by extending (no fresh start) when
+// none of them merges with a point it has.
 class BoundarySolve {
  public:
-  BoundarySolve(std::size_t index, const SolveSettings& settings)
-      : index_(index), settings_(settings) {}
+  // support: the correction's ρ in world units (0: no correction).
+  BoundarySolve(std::size_t index, const SolveSettings& settings, double support)
+      : index_(index), settings_(settings), support_(support) {}
   const edit::RbfFit& fit() const { return greedy_ ? greedy_->fit() : dense_; }
+  // Empty unless a greedy fit was corrected.
+  const edit::ConstraintCorrection& correction() const { return correction_; }
+  // max |f + g − y| over the points of the last solve (fp64).
+  double residual() const { return residual_; }
+  std::string method() const {
+    if (correction_.empty()) return fit().method;
+    char text[128];
+    std::snprintf(text, sizeof text, " + constraint correction (%zu sites, support %.3g)",
+                  correction_.centres.size(), correction_.support);
+    return fit().method + text;
+  }
 
   void solve(std::span<const edit::ConstraintPoint> points) {
     std::vector<glm::dvec3> xs;
@@ -188,31 +202,52 @@ class BoundarySolve {
       if (points.size() > settings_.denseLimit) {
         edit::RbfGreedyOptions options;
         options.fit.solver = settings_.denseSolver;
-        greedy_ =
-            std::make_unique<edit::RbfGreedySolver>(xs, ys, settings_.greedyTolerance, options);
+        greedy_ = std::make_unique<edit::RbfGreedySolver>(xs, ys, greedyTolerance(), options);
       } else {
         edit::RbfOptions options;
         options.solver = settings_.denseSolver;
         dense_ = edit::solveRbf(xs, ys, options);
       }
+      correct(xs, ys);
     } catch (const Error& error) {
       throw failed(error);
     }
   }
-  // True when the greedy fit took `extra` as they are.
-  bool extend(std::span<const edit::ConstraintPoint> extra) {
+  // True when the greedy fit took `extra` as they are; `all`: every point
+  // now (extra merged in), which the correction is fitted to again.
+  bool extend(std::span<const edit::ConstraintPoint> extra,
+              std::span<const edit::ConstraintPoint> all) {
     if (!greedy_) return false;
     std::vector<glm::dvec3> xs;
     std::vector<double> ys;
     split(extra, xs, ys);
     try {
-      return greedy_->extend(xs, ys);
+      if (!greedy_->extend(xs, ys)) return false;
+      split(all, xs, ys);
+      correct(xs, ys);
+      return true;
     } catch (const Error& error) {
       throw failed(error);
     }
   }
 
  private:
+  double greedyTolerance() const {
+    return corrects() ? settings_.coarseTolerance : settings_.greedyTolerance;
+  }
+  bool corrects() const { return settings_.constraintCorrection && support_ > 0.0; }
+
+  // The correction of a greedy fit at every point, and the residual after it.
+  void correct(const std::vector<glm::dvec3>& xs, const std::vector<double>& ys) {
+    correction_ = {};
+    residual_ = fit().residual;
+    if (!greedy_ || !corrects()) return;
+    std::vector<double> r = edit::evaluateRbf(fit(), xs);
+    for (std::size_t i = 0; i < r.size(); ++i) r[i] = ys[i] - r[i];
+    correction_ = edit::fitConstraintCorrection(xs, r, support_);
+    residual_ = correction_.residual;
+  }
+
   static void split(std::span<const edit::ConstraintPoint> points, std::vector<glm::dvec3>& xs,
                     std::vector<double>& ys) {
     xs.resize(points.size());
@@ -228,8 +263,11 @@ class BoundarySolve {
 
   std::size_t index_;
   const SolveSettings& settings_;
+  double support_;
   std::unique_ptr<edit::RbfGreedySolver> greedy_;
   edit::RbfFit dense_;
+  edit::ConstraintCorrection correction_;
+  double residual_ = 0.0;
 };
 
 // Whether some edge of the welded graph has exactly one end in C (∂C is
@@ -263,7 +301,9 @@ class BoundaryStroke : public PreparedStroke {
  public:
   BoundaryStroke(BrushPasses& passes, const StrokeInputs& in,
                  std::vector<edit::ConstraintPoint> all, StrokeRecord& rec)
-      : passes_(passes), all_(std::move(all)), solver_(in.index, passes.settings.solve) {
+      : passes_(passes),
+        all_(std::move(all)),
+        solver_(in.index, passes.settings.solve, correctionSupport(passes.settings.solve, in)) {
     const SolveSettings& s = passes.settings.solve;
     points_ = s.thin ? s.thin(all_) : all_;
     const auto t = Clock::now();
@@ -295,11 +335,12 @@ class BoundaryStroke : public PreparedStroke {
       const edit::RbfFit& fit = solver_.fit();
       rec.constraintPoints = points_.size();
       rec.constraints = fit.centres.size();
-      rec.solver = fit.method;
-      rec.residual = fit.residual;
+      rec.solver = solver_.method();
+      rec.residual = solver_.residual();
       rec.condition = fit.conditionEstimate;
       t = Clock::now();
       evaluate(in, fit, targets, out);
+      applyCorrection(in, out, current);
       rec.evalMs += msSince(t);
       if (!in.refine || pass == passes_.settings.solve.maxRefinePasses) break;
       if (pass == 0 && passes_.settings.solve.refinement == Refinement::Local) {
@@ -318,7 +359,8 @@ class BoundaryStroke : public PreparedStroke {
       points_.insert(points_.end(), extra.begin(), extra.end());
       points_ = edit::mergeConstraints(points_, tolerance);
       // nothing merged: the extra points are new, and a greedy fit extends
-      if (points_.size() != before + extra.size() || !solver_.extend(extra)) solver_.solve(points_);
+      if (points_.size() != before + extra.size() || !solver_.extend(extra, points_))
+        solver_.solve(points_);
       if (passes_.settings.solve.thin) {
         all_.insert(all_.end(), extra.begin(), extra.end());
         all_ = edit::mergeConstraints(all_, tolerance);
@@ -328,7 +370,7 @@ class BoundaryStroke : public PreparedStroke {
     }
     // Thinned: the residual over every point the stroke asked for, not only
     // the subset solved (the thinning variants' accuracy).
-    if (passes_.settings.solve.thin) rec.residual = residualOver(solver_.fit(), all_);
+    if (passes_.settings.solve.thin) rec.residual = residualOver(solver_, all_);
     const edit::RegionMetrics metrics =
         edit::regionMetrics(fp, in.topology, in.term, old, current, in.threshold, brush);
     rec.fracCOk = metrics.fracCOk;
@@ -336,11 +378,41 @@ class BoundaryStroke : public PreparedStroke {
   }
 
  private:
-  static double residualOver(const edit::RbfFit& fit, std::span<const edit::ConstraintPoint> p) {
+  static double residualOver(const BoundarySolve& solve, std::span<const edit::ConstraintPoint> p) {
     double r = 0.0;
     for (const edit::ConstraintPoint& c : p)
-      r = std::max(r, std::abs(edit::evaluateRbf(fit, c.position) - c.value));
+      r = std::max(r, std::abs(edit::evaluateRbf(solve.fit(), c.position) +
+                               edit::evaluateCorrection(solve.correction(), c.position) - c.value));
     return r;
+  }
+
+  // The correction's support: SolveSettings::correctionSupport median edges of D.
+  static double correctionSupport(const SolveSettings& s, const StrokeInputs& in) {
+    if (!s.constraintCorrection) return 0.0;
+    return s.correctionSupport * edit::medianEdgeLength(in.footprint, in.topology, in.positions);
+  }
+
+  // Adds the constraint correction (none for a dense fit) to the first
+  // evaluation's values (fp32, as stored: `current`) at the copies of the
+  // vertices of D within its support: a host write into the mapped keyframe
+  // buffer, as refinement writes (the evaluation above waited for the GPU).
+  void applyCorrection(const StrokeInputs& in, const OffsetTarget& out,
+                       const edit::FloatField& current) {
+    const edit::ConstraintCorrection& correction = solver_.correction();
+    if (correction.empty()) return;
+    const edit::Footprint& fp = in.footprint;
+    std::vector<glm::dvec3> x(fp.size());
+    for (std::size_t i = 0; i < fp.size(); ++i)
+      x[i] = in.positions.at(in.topology.representative[fp.vertices[i]]);
+    const edit::CorrectionValues g = edit::correctionAt(correction, x);
+    float* keys = out.keys.as<float>().data();
+    for (std::size_t k = 0; k < g.indices.size(); ++k) {
+      const std::uint32_t w = fp.vertices[g.indices[k]];
+      const auto value =
+          static_cast<float>(current.at(in.topology.representative[w]) + g.values[k]);
+      for (const std::uint32_t c : in.topology.copiesOf(w))
+        keys[std::size_t{c} * out.columns + out.column] = value;
+    }
   }
 
   // The local correction on top of the first fit, whose values (fp32, as

@@ -28,6 +28,22 @@ namespace locshade::session {
 inline constexpr std::size_t kDenseSolveLimit = 256;
 inline constexpr double kGreedyTolerance = 1e-3;
 
+// Above kDenseSolveLimit, by default, a two-scale fit (edit/constraint_correction.h):
+// greedy centres only to kCoarseTolerance, then a compactly supported
+// correction at every constraint point (support kCorrectionSupport median
+// edge lengths of D) makes the fit interpolate all of them (residual ~1e-12
+// instead of 1e-3). The centres a greedy fit needs follow the roughness of
+// the constraint values: a broad light stroke on a 50k-vertex bust (l = 2,940)
+// kept 1,601 centres at 1e-3 and 662 at 1e-2 (solve ~50 ms against ~13 ms),
+// while the correction is a sparse solve of about a millisecond. 1e-2 bounds
+// the correction by about that much near the constraint points (half of
+// refinement's margin), so it seldom moves a vertex across the threshold
+// that the coarse fit had right. Support 2: each point's bump reaches the
+// vertices of the edge it lies on and overlaps its neighbours' along the
+// boundary curve, so g is a continuous band rather than isolated spikes.
+inline constexpr double kCoarseTolerance = 1e-2;
+inline constexpr double kCorrectionSupport = 2.0;
+
 // Refinement stops after this many extra solves even if some vertex is still
 // in the wrong state (the record then shows frac_C_ok < 1). Each pass adds the
 // wrong vertices as centres; measured strokes settle in 1-3 passes, the
@@ -57,7 +73,12 @@ struct SolveSettings {
   // Dense up to this many constraint points, greedy above (0: always greedy;
   // SIZE_MAX: always dense).
   std::size_t denseLimit = kDenseSolveLimit;
-  double greedyTolerance = kGreedyTolerance;
+  double greedyTolerance = kGreedyTolerance;  // without the correction
+  // The two-scale fit above denseLimit (false: greedy to greedyTolerance, the
+  // fit of the first two performance rounds).
+  bool constraintCorrection = true;
+  double coarseTolerance = kCoarseTolerance;
+  double correctionSupport = kCorrectionSupport;  // median edge lengths of D
   edit::RbfSolver denseSolver = edit::RbfSolver::NullSpace;
   std::size_t maxRefinePasses = kMaxRefinePasses;
   // Rounds of the local correction (edit::LocalRefineOptions::maxRounds; each
