@@ -38,7 +38,7 @@ std::size_t SceneRig::vertexCount() const {
 CsvWriter::CsvWriter(const std::string& path) : out_(path) {
   out_ << "section,case,variant,path,mesh_vertices,d_vertices,c_vertices,constraints_extracted,"
           "constraint_points,centres,refine_passes,reps,pose_ms,bvh_ms,footprint_ms,constraints_ms,"
-          "solve_ms,evaluation_ms,smoothing_ms,transfer_ms,total_ms,residual,frac_c_ok,"
+          "solve_ms,evaluation_ms,smoothing_ms,transfer_ms,total_ms,cpu_ms,residual,frac_c_ok,"
           "region_error,max_abs_delta_o,method\n";
 }
 
@@ -53,7 +53,7 @@ void CsvWriter::write(const Row& r) {
        << r.meshVertices << ',' << r.dVertices << ',' << r.cVertices << ',' << r.extracted << ','
        << r.solved << ',' << r.centres << ',' << r.refinePasses << ',' << r.reps << ',';
   for (double v : {r.ms.pose, r.ms.bvh, r.ms.footprint, r.ms.constraints, r.ms.solve,
-                   r.ms.evaluation, r.ms.smoothing, r.ms.transfer, r.ms.total, r.residual,
+                   r.ms.evaluation, r.ms.smoothing, r.ms.transfer, r.ms.total, r.ms.cpu, r.residual,
                    r.fracCOk, r.regionError, r.maxDeltaO}) {
     num(v) << ',';
   }

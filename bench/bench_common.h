@@ -37,6 +37,7 @@ struct PhaseMs {
   double bvh = 0.0;  // the part of pose spent on the frame's BVH
   double pose = 0.0, footprint = 0.0, constraints = 0.0, solve = 0.0, evaluation = 0.0,
          smoothing = 0.0, transfer = 0.0, total = 0.0;
+  double cpu = 0.0;  // process CPU time of the trial, all threads
 };
 
 // A printed table row / CSV row of one measured variant. Sizes and fidelity

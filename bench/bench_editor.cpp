@@ -10,7 +10,7 @@ namespace {
 
 // Per-phase samples of trials, reduced to a row of medians.
 struct Samples {
-  std::vector<double> bvh, pose, foot, constr, solve, eval, smooth, xfer, total;
+  std::vector<double> bvh, pose, foot, constr, solve, eval, smooth, xfer, total, cpu;
   session::StrokeRecord last;
 
   void add(const StrokeTrials::Trial& t) {
@@ -24,6 +24,7 @@ struct Samples {
     smooth.push_back(r.smoothMs + (t.extra ? t.extra->footprintMs + t.extra->smoothMs : 0.0));
     xfer.push_back(r.transferMs);
     total.push_back(t.totalMs());
+    cpu.push_back(t.cpuMs);
     last = r;
   }
 
@@ -42,7 +43,7 @@ struct Samples {
     r.refinePasses = last.refinePasses;
     r.reps = reps;
     r.ms = {median(bvh),  median(pose),   median(foot), median(constr), median(solve),
-            median(eval), median(smooth), median(xfer), median(total)};
+            median(eval), median(smooth), median(xfer), median(total),  median(cpu)};
     r.residual = last.residual;
     r.fracCOk = last.fracCOk;
     r.regionError = last.regionError;
@@ -82,6 +83,7 @@ StrokeTrials::Trial StrokeTrials::run(std::span<const edit::Stroke> strokes, boo
     while (applied > 0) editor_->undo(changes[--applied]);
   };
   Trial trial;
+  const double cpu0 = cpuMs();
   try {
     for (; applied < strokes.size(); ++applied) {
       const session::StrokeRecord rec =
@@ -93,6 +95,7 @@ StrokeTrials::Trial StrokeTrials::run(std::span<const edit::Stroke> strokes, boo
     undoAll();
     throw;
   }
+  trial.cpuMs = cpuMs() - cpu0;
   if (keepOffsets) {
     const auto instance = static_cast<std::size_t>(trial.stroke.instance);
     const std::size_t k = *editor_->offsets().timeline().find(trial.stroke.frame);

@@ -41,6 +41,9 @@ class StrokeTrials {
     // With keepOffsets: the measured stroke's keyframe on its instance after
     // the last stroke of the trial ([glTF vertex][columns]).
     std::vector<float> offsets;
+    // CPU time of the whole process (every thread: ours, lavapipe's) over the
+    // applied strokes: steadier than the walls when others share the cores.
+    double cpuMs = 0.0;
     double totalMs() const { return stroke.totalMs + (extra ? extra->totalMs : 0.0); }
   };
   Trial run(bool keepOffsets = false);

@@ -49,6 +49,7 @@ struct Settings {
   bool quick = false;
   double budgetMs = 4000.0;    // per measurement: fewer repetitions above it
   std::string filter;          // only strokes whose name contains it
+  std::string variant;         // table1 and bust: only this variant (empty: all)
   std::string malloc = "cli";  // cli: as locshade-replay; default: glibc defaults
   std::string device;
   // the team's 50k-vertex bust (read by path; skipped when missing)
@@ -84,19 +85,20 @@ void printHeader(const std::string& title) {
 
 void printRowHeader() {
   std::printf(
-      "%-26s %-22s %7s %5s %5s %5s %4s %3s %6s %6s %7s %7s %7s %7s %7s %7s %8s %8s %7s %8s\n",
+      "%-26s %-22s %7s %5s %5s %5s %4s %3s %6s %6s %7s %7s %7s %7s %7s %7s %8s %7s %8s %7s %8s\n",
       "case", "variant", "|D|", "l", "l'", "w", "ref", "n", "pose", "bvh", "foot", "constr",
-      "solve", "eval", "smooth", "xfer", "total", "resid", "regerr", "max|do|");
+      "solve", "eval", "smooth", "xfer", "total", "cpu", "resid", "regerr", "max|do|");
 }
 
 void printRow(const Row& r) {
   std::printf(
-      "%-26s %-22s %7zu %5s %5s %5zu %4zu %3zu %6s %6s %7s %7s %7s %7s %7s %7s %8s %8s %7s %8s\n",
+      "%-26s %-22s %7zu %5s %5s %5zu %4zu %3zu %6s %6s %7s %7s %7s %7s %7s %7s %8s %7s %8s %7s %8s\n",
       r.caseName.c_str(), r.variant.c_str(), r.dVertices, count(r.extracted).c_str(),
       count(r.solved).c_str(), r.centres, r.refinePasses, r.reps, fmt(r.ms.pose).c_str(),
       fmt(r.ms.bvh).c_str(), fmt(r.ms.footprint).c_str(), fmt(r.ms.constraints).c_str(),
       fmt(r.ms.solve).c_str(), fmt(r.ms.evaluation).c_str(), fmt(r.ms.smoothing).c_str(),
-      fmt(r.ms.transfer).c_str(), fmt(r.ms.total).c_str(), sci(r.residual).c_str(),
+      fmt(r.ms.transfer).c_str(), fmt(r.ms.total).c_str(), fmt(r.ms.cpu).c_str(),
+      sci(r.residual).c_str(),
       fmt(r.regionError, 4).c_str(), sci(r.maxDeltaO).c_str());
   std::fflush(stdout);
 }
@@ -537,6 +539,7 @@ void sectionTable1(gpu::Context& context, SceneRig& sphere, const std::string& m
       session::EditorSettings settings;
     };
     std::vector<Variant> variants{{"default", {}, {}},
+                                  {"no-correction", {}, withoutCorrection()},
                                   {"refine-off", false, {}},
                                   {"refine-global", {}, globalRefinement()},
                                   {"fp64-cpu", {}, cpuReference()}};
@@ -546,6 +549,7 @@ void sectionTable1(gpu::Context& context, SceneRig& sphere, const std::string& m
     }
     std::map<std::string, Row> rows;
     for (const Variant& v : variants) {
+      if (!s.variant.empty() && v.name != s.variant) continue;
       const Row row = measure(context,
                               syntheticCase("table1", mesh + "/" + st.name, v.name, sphere, st,
                                             v.refine, v.settings),
@@ -771,12 +775,13 @@ BustStroke placeBustStroke(gpu::Context& context, SceneRig& rig, const BustCase&
 // stroke an artist paints on a frame. Medians as measure().
 Row measureFirstOnFrame(gpu::Context& context, const StrokeCase& c, std::size_t reps, int frames) {
   StrokeTrials trials(context, *c.rig, c.log, c.timed, 0, c.settings);
-  std::vector<double> bvh, pose, foot, constr, solve, eval, total;
+  std::vector<double> bvh, pose, foot, constr, solve, eval, total, cpu;
   session::StrokeRecord last;
   for (std::size_t r = 0; r <= reps; ++r) {
     edit::Stroke stroke = c.log.strokes[c.timed];
     stroke.frame = 1 + static_cast<int>(r % static_cast<std::size_t>(frames - 1));
-    last = trials.run(std::span<const edit::Stroke>(&stroke, 1), false).stroke;
+    const StrokeTrials::Trial t = trials.run(std::span<const edit::Stroke>(&stroke, 1), false);
+    last = t.stroke;
     if (r == 0) continue;  // warm-up (pipelines of a new key)
     bvh.push_back(last.bvhMs);
     pose.push_back(last.poseMs);
@@ -785,6 +790,7 @@ Row measureFirstOnFrame(gpu::Context& context, const StrokeCase& c, std::size_t 
     solve.push_back(last.solveMs);
     eval.push_back(last.evalMs);
     total.push_back(last.totalMs);
+    cpu.push_back(t.cpuMs);
   }
   Row row;
   row.section = c.section;
@@ -806,6 +812,7 @@ Row measureFirstOnFrame(gpu::Context& context, const StrokeCase& c, std::size_t 
   row.ms.solve = median(solve);
   row.ms.evaluation = median(eval);
   row.ms.total = median(total);
+  row.ms.cpu = median(cpu);
   row.residual = last.residual;
   row.fracCOk = last.fracCOk;
   row.regionError = last.regionError;
@@ -841,17 +848,23 @@ void sectionBust(gpu::Context& context, const Settings& s, Results& results) {
       c.settings = std::move(settings);
       return c;
     };
+    const auto wanted = [&](const std::string& v) { return s.variant.empty() || s.variant == v; };
     for (const auto& [rig, name] : {std::pair<SceneRig*, const char*>{&still, "static"},
                                     std::pair<SceneRig*, const char*>{&bent, "bent"}}) {
+      if (!wanted("first-on-frame")) continue;
       results.add(measureFirstOnFrame(context, caseOn(*rig, name, "first-on-frame", {}, {}), s.reps,
                                       kBustFrames));
     }
-    const Measured reference = measure(
-        context, caseOn(still, "static", "fp64-cpu", {}, cpuReference()), 1, s.budgetMs, true);
-    results.add(reference.row);
+    Measured reference;
+    if (wanted("fp64-cpu") || wanted("default")) {
+      reference = measure(context, caseOn(still, "static", "fp64-cpu", {}, cpuReference()), 1,
+                          s.budgetMs, true);
+      results.add(reference.row);
+    }
     const std::tuple<std::string, std::optional<bool>, session::EditorSettings> variants[] = {
         {"default", {}, {}}, {"no-correction", {}, withoutCorrection()}, {"refine-off", false, {}}};
     for (const auto& [variant, refine, settings] : variants) {
+      if (!wanted(variant)) continue;
       Measured m = measure(context, caseOn(still, "static", variant, refine, settings), s.reps,
                            s.budgetMs, true);
       if (variant == "default") m.row.maxDeltaO = maxAbsDiff(m.offsets, reference.offsets);
@@ -1048,7 +1061,10 @@ int main(int argc, char** argv) {
   app.add_option("--table1-vertices", s.table1Vertices, "sphere size for the Table 1 strokes");
   app.add_option("--budget-ms", s.budgetMs, "per measurement; fewer repetitions above it");
   app.add_option("--device", s.device, "Vulkan device name substring");
-  app.add_option("--filter", s.filter, "only strokes whose name contains this (table1, variants)");
+  app.add_option("--filter", s.filter,
+                 "only strokes whose name contains this (table1, bust, variants)");
+  app.add_option("--variant", s.variant,
+                 "table1 and bust: only this variant (default, refine-off, first-on-frame, ...)");
   app.add_option("--malloc", s.malloc,
                  "cli: glibc settings of locshade-replay (trim and mmap thresholds 256 MiB); "
                  "default: glibc's own")

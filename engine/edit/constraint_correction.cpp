@@ -3,12 +3,66 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
 
 #include "edit/wendland.h"
 
 namespace locshade::edit {
 
 using detail::PointGrid;
+
+namespace {
+
+// The cells (of size `cell`, over the centres' bounding box) that hold a
+// centre or touch one that does: a point within `cell` of a centre lies in
+// one of them. A bitmap, or when the box would need more than kMaxCells
+// cells (centres spread over a region a thousand supports wide), no filter.
+class Occupancy {
+ public:
+  static constexpr std::size_t kMaxCells = std::size_t{1} << 24;  // 2 MB of bits
+
+  Occupancy(std::span<const glm::dvec3> centres, double cell) : cell_(cell) {
+    lo_ = glm::dvec3(std::numeric_limits<double>::infinity());
+    glm::dvec3 hi(-std::numeric_limits<double>::infinity());
+    for (const glm::dvec3& c : centres) {
+      lo_ = glm::min(lo_, c);
+      hi = glm::max(hi, c);
+    }
+    lo_ -= glm::dvec3(cell);  // one cell of margin on every side
+    const glm::dvec3 cells = glm::floor((hi - lo_) / cell) + 2.0;
+    if (!(cells.x * cells.y * cells.z <= double(kMaxCells))) return;  // no filter
+    dims_ = glm::ivec3(cells);
+    bits_.assign(std::size_t(dims_.x) * std::size_t(dims_.y) * std::size_t(dims_.z), 0);
+    for (const glm::dvec3& c : centres) {
+      const glm::ivec3 q(glm::floor((c - lo_) / cell));
+      // clamped: rounding may put a centre on the margin's cell
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx)
+            bits_[index(glm::clamp(q + glm::ivec3(dx, dy, dz), glm::ivec3(0), dims_ - 1))] = 1;
+    }
+  }
+  bool near(glm::dvec3 p) const {
+    if (bits_.empty()) return true;
+    const glm::dvec3 q = glm::floor((p - lo_) / cell_);
+    if (!(q.x >= 0.0 && q.y >= 0.0 && q.z >= 0.0 && q.x < dims_.x && q.y < dims_.y &&
+          q.z < dims_.z))
+      return false;
+    return bits_[index(glm::ivec3(q))] != 0;
+  }
+
+ private:
+  std::size_t index(glm::ivec3 q) const {
+    return (std::size_t(q.z) * std::size_t(dims_.y) + std::size_t(q.y)) * std::size_t(dims_.x) +
+           std::size_t(q.x);
+  }
+  double cell_;
+  glm::dvec3 lo_;
+  glm::ivec3 dims_{0};
+  std::vector<std::uint8_t> bits_;
+};
+
+}  // namespace
 
 ConstraintCorrection fitConstraintCorrection(std::span<const glm::dvec3> points,
                                              std::span<const double> residuals, double support) {
@@ -53,27 +107,38 @@ CorrectionValues correctionAt(const ConstraintCorrection& correction,
   CorrectionValues out;
   if (correction.empty() || x.empty()) return out;
   const double rho = correction.support;
-  // scattered from each centre, in ascending centre order, to the points of
-  // x within ρ: every point's sum takes its terms in the order of
+  // candidates: the points in or next to a cell of a centre (cells of ρ),
+  // so that only they are binned below (the centres lie on curves; most of
+  // a stroke's region is far from them)
+  const Occupancy occupied(correction.centres, rho);
+  std::vector<std::uint32_t> candidates;
+  std::vector<glm::dvec3> cx;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (occupied.near(x[i])) {
+      candidates.push_back(static_cast<std::uint32_t>(i));
+      cx.push_back(x[i]);
+    }
+  // scattered from each centre, in ascending centre order, to the
+  // candidates within ρ: every point's sum takes its terms in the order of
   // evaluateCorrection's loop
-  const PointGrid grid(x, rho);
-  std::vector<double> sum(x.size(), 0.0);
-  std::vector<std::uint8_t> near(x.size(), 0);
+  const PointGrid grid(cx, rho);
+  std::vector<double> sum(cx.size(), 0.0);
+  std::vector<std::uint8_t> near(cx.size(), 0);
   for (std::size_t j = 0; j < correction.centres.size(); ++j) {
     const glm::dvec3 c = correction.centres[j];
     const double w = correction.weights[j];
-    grid.near(c, [&](std::uint32_t i) {
-      const double s = glm::length(x[i] - c) / rho;
+    grid.near(c, [&](std::uint32_t k) {
+      const double s = glm::length(cx[k] - c) / rho;
       if (s < 1.0) {
-        sum[i] += w * wendland(s);
-        near[i] = 1;
+        sum[k] += w * wendland(s);
+        near[k] = 1;
       }
     });
   }
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    if (!near[i]) continue;
-    out.indices.push_back(static_cast<std::uint32_t>(i));
-    out.values.push_back(sum[i]);
+  for (std::size_t k = 0; k < cx.size(); ++k) {
+    if (!near[k]) continue;
+    out.indices.push_back(candidates[k]);
+    out.values.push_back(sum[k]);
   }
   return out;
 }

@@ -237,11 +237,13 @@ class BoundarySolve {
   }
   bool corrects() const { return settings_.constraintCorrection && support_ > 0.0; }
 
-  // The correction of a greedy fit at every point, and the residual after it.
+  // The correction of a greedy fit at every point, and the residual after
+  // it; none where the coarse fit meets the fine tolerance by itself (smooth
+  // values: the greedy fit to greedyTolerance would have stopped there too).
   void correct(const std::vector<glm::dvec3>& xs, const std::vector<double>& ys) {
     correction_ = {};
     residual_ = fit().residual;
-    if (!greedy_ || !corrects()) return;
+    if (!greedy_ || !corrects() || residual_ <= settings_.greedyTolerance) return;
     std::vector<double> r = edit::evaluateRbf(fit(), xs);
     for (std::size_t i = 0; i < r.size(); ++i) r[i] = ys[i] - r[i];
     correction_ = edit::fitConstraintCorrection(xs, r, support_);

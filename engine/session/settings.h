@@ -29,10 +29,13 @@ inline constexpr std::size_t kDenseSolveLimit = 256;
 inline constexpr double kGreedyTolerance = 1e-3;
 
 // Above kDenseSolveLimit, by default, a two-scale fit (edit/constraint_correction.h):
-// greedy centres only to kCoarseTolerance, then a compactly supported
-// correction at every constraint point (support kCorrectionSupport median
-// edge lengths of D) makes the fit interpolate all of them (residual ~1e-12
-// instead of 1e-3). The centres a greedy fit needs follow the roughness of
+// greedy centres only to kCoarseTolerance, then, unless that fit already
+// meets kGreedyTolerance everywhere (smooth values, where the fine fit costs
+// as little),
+// a compactly supported correction at every constraint point (support
+// kCorrectionSupport median edge lengths of D) makes the fit interpolate
+// all of them (residual ≤ 1e-4, from points merged into a neighbour's
+// centre, instead of 1e-3). The centres a greedy fit needs follow the roughness of
 // the constraint values: a broad light stroke on a 50k-vertex bust (l = 2,940)
 // kept 1,601 centres at 1e-3 and 662 at 1e-2 (solve ~50 ms against ~13 ms),
 // while the correction is a sparse solve of about a millisecond. 1e-2 bounds
