@@ -31,20 +31,21 @@ inline constexpr double kGreedyTolerance = 1e-3;
 // Above kDenseSolveLimit, by default, a two-scale fit (edit/constraint_correction.h):
 // greedy centres only to kCoarseTolerance, then, unless that fit already
 // meets kGreedyTolerance everywhere (smooth values, where the fine fit costs
-// as little),
-// a compactly supported correction at every constraint point (support
-// kCorrectionSupport median edge lengths of D) makes the fit interpolate
-// all of them (residual ≤ 1e-4, from points merged into a neighbour's
-// centre, instead of 1e-3). The centres a greedy fit needs follow the roughness of
-// the constraint values: a broad light stroke on a 50k-vertex bust (l = 2,940)
-// kept 1,601 centres at 1e-3 and 662 at 1e-2 (solve ~50 ms against ~13 ms),
-// while the correction is a sparse solve of about a millisecond. 1e-2 bounds
-// the correction by about that much near the constraint points (half of
-// refinement's margin), so it seldom moves a vertex across the threshold
-// that the coarse fit had right. Support 2: each point's bump reaches the
-// vertices of the edge it lies on and overlaps its neighbours' along the
-// boundary curve, so g is a continuous band rather than isolated spikes.
-inline constexpr double kCoarseTolerance = 1e-2;
+// as little), a compactly supported correction at every constraint point
+// (support kCorrectionSupport median edge lengths of D) makes the fit
+// interpolate all of them (residual ≤ 1e-4, from points merged into a neighbour's
+// centre, instead of 1e-3). The centres a greedy fit needs follow the
+// roughness of the constraint values: a broad light stroke on a 50k-vertex
+// bust (l = 2,940) kept 1,601 centres at 1e-3, 670 at 1e-2 and 483 at 2e-2
+// (the stroke's solve phase, refinement included, 193 / 45 / 18 ms in one
+// run under load), while the correction is a sparse solve of a few
+// milliseconds. 2e-2 bounds the correction by
+// about refinement's margin near the constraint points, so the vertices it
+// moves across the threshold are few and refinement puts them right (region
+// error stays 0). Support 2: each point's bump reaches the vertices of the
+// edge it lies on and overlaps its neighbours' along the boundary curve, so
+// g is a continuous band rather than isolated spikes.
+inline constexpr double kCoarseTolerance = 2e-2;
 inline constexpr double kCorrectionSupport = 2.0;
 
 // Refinement stops after this many extra solves even if some vertex is still
