@@ -75,13 +75,6 @@ std::vector<double> solveSites(const Sites& sites, double rho) {
   return detail::wendlandWeights(sites.x, sites.value, rho, "refine");
 }
 
-// g at x from the sites within ρ, summed in ascending site order (the order
-// evaluateCorrection uses, so both give the same bits).
-double sumAt(const PointGrid& grid, const Sites& sites, const std::vector<double>& c, double rho,
-             glm::dvec3 x, std::vector<std::uint32_t>& scratch) {
-  return detail::wendlandSum(grid, sites.x, c, rho, x, scratch);
-}
-
 std::vector<glm::dvec3> keepPoints(std::span<const ConstraintPoint> constraints) {
   std::vector<glm::dvec3> keep;
   for (const ConstraintPoint& p : constraints)
@@ -184,22 +177,30 @@ class Fitter {
     return hit;
   }
 
-  // targets_: D within ρ of a site, ascending; values_: g there.
+  // targets_: D within ρ of a site, ascending; values_: g there, scattered
+  // from each site in ascending site order (the order of
+  // evaluateCorrection's loop, so both give the same bits).
   void evaluate() {
     ++epoch_;
     targets_.clear();
-    for (const glm::dvec3& s : sites_.x)
-      grid_.near(s, [&](std::uint32_t i) {
-        if (stamp_[i] == epoch_ || glm::length(region_.x[i] - s) >= rho_) return;
-        stamp_[i] = epoch_;
-        targets_.push_back(i);
+    if (sums_.size() != region_.x.size()) sums_.assign(region_.x.size(), 0.0);
+    for (std::size_t j = 0; j < sites_.x.size(); ++j) {
+      const glm::dvec3 site = sites_.x[j];
+      const double c = weights_[j];
+      grid_.near(site, [&](std::uint32_t i) {
+        const double s = glm::length(region_.x[i] - site) / rho_;
+        if (s >= 1.0) return;
+        if (stamp_[i] != epoch_) {
+          stamp_[i] = epoch_;
+          targets_.push_back(i);
+          sums_[i] = 0.0;
+        }
+        sums_[i] += c * wendland(s);
       });
+    }
     std::sort(targets_.begin(), targets_.end());
-    const PointGrid siteGrid(sites_.x, rho_);
     values_.resize(targets_.size());
-    std::vector<std::uint32_t> scratch;
-    for (std::size_t k = 0; k < targets_.size(); ++k)
-      values_[k] = sumAt(siteGrid, sites_, weights_, rho_, region_.x[targets_[k]], scratch);
+    for (std::size_t k = 0; k < targets_.size(); ++k) values_[k] = sums_[targets_[k]];
   }
 
   const Region& region_;
@@ -215,6 +216,7 @@ class Fitter {
   std::vector<double> weights_;
   std::vector<std::uint32_t> targets_;
   std::vector<double> values_;
+  std::vector<double> sums_;  // per local index, valid where stamp_ is epoch_
   std::vector<std::uint32_t> stamp_;
   std::uint32_t epoch_ = 0;
 };
