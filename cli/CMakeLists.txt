@@ -27,7 +27,8 @@ add_custom_command(OUTPUT ${paint_static}
   COMMENT "Embedding web/paint" VERBATIM)
 # The protocol and the request guard, without Beast (unit-tested);
 # Beast stays inside server.cpp (one slow translation unit).
-add_library(locshade_paint STATIC paint/protocol.cpp paint/fields.cpp paint/guard.cpp ${paint_static})
+add_library(locshade_paint STATIC paint/protocol.cpp paint/fields.cpp paint/frame_encoding.cpp
+  paint/guard.cpp ${paint_static})
 target_include_directories(locshade_paint PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(locshade_paint PUBLIC locshade_engine)
 add_executable(locshade-paint paint/main.cpp paint/server.cpp common.cpp)

@@ -14,6 +14,7 @@
 
 #include "edit/stroke_log.h"
 #include "error.h"
+#include "paint/frame_encoding.h"
 #include "paint/guard.h"
 #include "paint/protocol.h"
 #include "scene/load.h"
@@ -368,6 +369,99 @@ TEST_F(PaintProtocolTest, BeforeAfterIsTheUneditedFrameBesideTheEditedOne) {
     ASSERT_EQ(both.compare(y * 2 * row, row, unedited, y * row, row), 0) << "row " << y;
     ASSERT_EQ(both.compare(y * 2 * row + row, row, edited, y * row, row), 0) << "row " << y;
   }
+}
+
+// --- frame encodings (docs/painter-protocol.md, "Frame encodings") ---
+
+// The decoder twin of web/paint/client.js's decodeFrame, written from the
+// protocol's text: 8-byte records, a little-endian uint32 count then R, G, B,
+// A. Empty when the records do not make exactly `pixels` pixels.
+std::string decodeRuns(const std::string& runs, std::size_t pixels) {
+  std::string out;
+  if (runs.size() % 8 != 0) return {};
+  for (std::size_t k = 0; k < runs.size(); k += 8) {
+    std::uint32_t count = 0;
+    for (std::size_t b = 4; b-- > 0;)
+      count = (count << 8) | static_cast<unsigned char>(runs[k + b]);
+    if (count == 0 || out.size() / 4 + count > pixels) return {};
+    for (std::uint32_t i = 0; i < count; ++i) out.append(runs, k + 4, 4);
+  }
+  return out.size() == pixels * 4 ? out : std::string{};
+}
+
+std::vector<std::uint8_t> bytesOf(const std::string& s) {
+  return {s.begin(), s.end()};
+}
+
+TEST(FrameEncodingTest, RunsDecodeToTheSamePixels) {
+  // Flat rows with a run crossing a row end, a single odd pixel; then a
+  // one-pixel image.
+  const std::size_t w = 7, h = 3;
+  std::string image(w * h * 4, '\0');
+  for (std::size_t i = 0; i < w * h; ++i) {
+    const unsigned char tone = i < 9 ? 0x33 : (i == 12 ? 0xFE : 0x80);
+    image[4 * i] = static_cast<char>(tone);
+    image[4 * i + 1] = static_cast<char>(tone / 2);
+    image[4 * i + 2] = static_cast<char>(i < 9 ? 1 : 2);
+    image[4 * i + 3] = static_cast<char>(0xFF);
+  }
+  FrameEncoding used = FrameEncoding::Raw;
+  const std::string runs = encodeFrame(bytesOf(image), FrameEncoding::Runs, used);
+  EXPECT_EQ(used, FrameEncoding::Runs);
+  EXPECT_EQ(encodingName(used), "runs");
+  // 9 dark pixels (crossing the first row's end), 3 mid, the odd one, 8 mid.
+  ASSERT_EQ(runs.size(), 4u * 8u);
+  EXPECT_EQ(static_cast<unsigned char>(runs[0]), 9u);
+  EXPECT_EQ(static_cast<unsigned char>(runs[8]), 3u);
+  EXPECT_EQ(static_cast<unsigned char>(runs[16]), 1u);
+  EXPECT_EQ(static_cast<unsigned char>(runs[24]), 8u);
+  EXPECT_EQ(decodeRuns(runs, w * h), image);
+
+  // One pixel is 4 bytes raw against an 8-byte run: it travels raw.
+  const std::string one = encodeFrame(bytesOf(image.substr(48, 4)), FrameEncoding::Runs, used);
+  EXPECT_EQ(used, FrameEncoding::Raw);
+  EXPECT_EQ(one, image.substr(48, 4));
+}
+
+TEST(FrameEncodingTest, NoisyImagesAndRawRequestsTravelRaw) {
+  // Every pixel differs from the next: runs would be twice the raw size.
+  std::string noisy(64 * 4, '\0');
+  for (std::size_t i = 0; i < noisy.size(); ++i) noisy[i] = static_cast<char>(i * 37 + 11);
+  FrameEncoding used = FrameEncoding::Runs;
+  EXPECT_EQ(encodeFrame(bytesOf(noisy), FrameEncoding::Runs, used), noisy);
+  EXPECT_EQ(used, FrameEncoding::Raw);
+  EXPECT_EQ(encodingName(used), "raw");
+  std::string flat(64 * 4, '\x33');
+  used = FrameEncoding::Runs;
+  EXPECT_EQ(encodeFrame(bytesOf(flat), FrameEncoding::Raw, used), flat);
+  EXPECT_EQ(used, FrameEncoding::Raw);
+}
+
+TEST_F(PaintProtocolTest, RunsFramesDecodeToTheRawFrame) {
+  auto painter = open();
+  send(*painter, std::string(R"({"type":"paint","frame":0,)") + kDrag + "," + kDark + "}");
+  for (const char* view : {"toon", "before-after"}) {
+    const std::string head = std::string(R"({"type":"render","frame":0,"view":")") + view + "\"";
+    const Reply raw = send(*painter, head + "}");
+    const Reply runs = send(*painter, head + R"(,"encoding":"runs"})");
+    ASSERT_EQ(raw.frames.size(), 1u);
+    ASSERT_EQ(runs.frames.size(), 1u);
+    EXPECT_EQ(raw.texts.back()["encoding"], "raw");
+    EXPECT_EQ(runs.texts.back()["encoding"], "runs");
+    const std::size_t pixels = raw.texts.back()["width"].get<std::size_t>() *
+                               raw.texts.back()["height"].get<std::size_t>();
+    EXPECT_LT(runs.frames[0].size(), raw.frames[0].size() / 4) << view;
+    EXPECT_EQ(decodeRuns(runs.frames[0], pixels), raw.frames[0]) << view;
+  }
+  // A paint's render asks for its frame the same way.
+  const Reply undone = send(*painter, R"({"type":"undo","render":{"frame":0,"encoding":"runs"}})");
+  ASSERT_EQ(undone.frames.size(), 1u);
+  EXPECT_EQ(decodeRuns(undone.frames[0], 192 * 108), frameOf(*painter));
+  const Reply bad = send(*painter, R"({"type":"render","frame":0,"encoding":"png"})");
+  ASSERT_EQ(bad.texts.size(), 1u);
+  EXPECT_NE(bad.texts[0]["message"].get<std::string>().find("render.encoding: must be"),
+            std::string::npos)
+      << bad.texts[0];
 }
 
 // --- state.brushes against the stroke-log reader ---

@@ -9,6 +9,7 @@
 #include "edit/stroke_log.h"
 #include "error.h"
 #include "gpu/context.h"
+#include "gpu/host_allocator.h"
 #include "paint/guard.h"
 #include "paint/protocol.h"
 #include "paint/server.h"
@@ -143,6 +144,10 @@ int serve(const Arguments& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // As locshade-replay: llvmpipe's per-frame memory and each frame's 2 MB
+  // copies stay in the heap instead of faulting in again every frame
+  // (gpu/host_allocator.h).
+  gpu::tuneHostAllocator();
   cli::setProgramName("locshade-paint");
   CLI::App app{
       "locshade-paint: paint toon light and shade on a glTF scene in a browser "

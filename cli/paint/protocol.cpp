@@ -8,6 +8,7 @@
 #include "error.h"
 #include "io/atomic_file.h"
 #include "paint/fields.h"
+#include "paint/frame_encoding.h"
 #include "replay/report.h"
 #include "shaders/layout.h"
 
@@ -18,6 +19,7 @@ struct Painter::RenderSpec {
   int frame = 0;
   session::View view = session::View::Toon;
   std::optional<render::CameraState> camera;
+  FrameEncoding encoding = FrameEncoding::Raw;  // version 1's, unless asked
 };
 
 // The parsed message: its type, id and the whole object.
@@ -75,7 +77,7 @@ std::string errorReply(std::string_view request, std::string_view message) {
 const std::vector<Painter::Handler>& Painter::handlers() {
   static const std::vector<Handler> table = {
       {"hello", {}, &Painter::onHello},
-      {"render", {"frame", "view", "camera"}, &Painter::onRender},
+      {"render", {"frame", "view", "camera", "encoding"}, &Painter::onRender},
       {"pick", {"frame", "uv", "camera", "radius"}, &Painter::onPick},
       {"paint", {"frame", "camera", "points", "stroke", "render"}, &Painter::onPaint},
       {"apply", {"stroke", "render"}, &Painter::onApply},
@@ -188,13 +190,18 @@ std::optional<Painter::RenderSpec> Painter::readRender(const Request& r) const {
     path += ".render";
     if (!spec->is_object()) refuse(path, "must be an object, got " + describe(*spec));
     for (const auto& [key, value] : spec->items())
-      if (key != "frame" && key != "view" && key != "camera")
-        refuse(path + "." + key, "unknown field (render takes frame, view, camera)");
+      if (key != "frame" && key != "view" && key != "camera" && key != "encoding")
+        refuse(path + "." + key, "unknown field (render takes frame, view, camera, encoding)");
   }
   RenderSpec out;
   out.frame = frameIn(required(*spec, path, "frame"), path + ".frame");
   out.view = readView(member(*spec, "view"), path + ".view");
   out.camera = readCamera(member(*spec, "camera"), path + ".camera");
+  if (const json* e = member(*spec, "encoding")) {
+    if (!e->is_string() || (*e != "raw" && *e != "runs"))
+      refuse(path + ".encoding", "must be \"raw\" or \"runs\", got " + describe(*e));
+    out.encoding = *e == "runs" ? FrameEncoding::Runs : FrameEncoding::Raw;
+  }
   return out;
 }
 
@@ -369,13 +376,18 @@ void Painter::renderInto(const RenderSpec& spec, Replies& replies) {
   const render::CameraState* camera = spec.camera ? &*spec.camera : nullptr;
   const render::FrameImage image = session_->render(frame, spec.view, camera);
   const double ms = msSince(start);
+  const auto encodeStart = Clock::now();
+  FrameEncoding used = FrameEncoding::Raw;
+  std::string pixels = encodeFrame(image.pixels, spec.encoding, used);
+  const double encodeMs = msSince(encodeStart);
   ordered_json j = {{"type", "frame"},
                     {"frame", spec.frame},
                     {"view", session::describeView(spec.view)},
                     {"width", image.width},
                     {"height", image.height},
                     {"camera", cameraJson(camera ? *camera : frame.state().camera)},
-                    {"ms", {{"render", ms}}}};
+                    {"ms", {{"render", ms}, {"encode", encodeMs}}},
+                    {"encoding", encodingName(used)}};
   // What the light and expression keys of this frame blend by.
   ordered_json lights = ordered_json::array();
   for (const render::LightState& light : frame.state().lights)
@@ -388,7 +400,7 @@ void Painter::renderInto(const RenderSpec& spec, Replies& replies) {
                                                     : std::get<std::string>(expression)] = weight;
   j["expression_weights"] = std::move(weights);
   replies.text(std::move(j));
-  replies.binary(std::string(image.pixels.begin(), image.pixels.end()));
+  replies.binary(std::move(pixels));
 }
 
 nlohmann::ordered_json Painter::stateJson() const {

@@ -1,8 +1,9 @@
 // The page's side of the painter's protocol (docs/painter-protocol.md,
-// version 1): one WebSocket beside the page, requests with ids, and their replies
+// version 2): one WebSocket beside the page, requests with ids, and their replies
 // matched back to them. It knows which reply ends which request and pairs each
-// `frame` message with the binary message of its pixels; what a reply means to
-// the page is the handlers' business.
+// `frame` message with the binary message of its pixels, which it asks for as
+// runs of equal pixels and decodes; what a reply means to the page is the
+// handlers' business.
 //
 // createClient(events):
 //   events.handlers[type](message, record): each text reply but `frame`; record is
@@ -23,6 +24,35 @@ const ENDS = {
   error: () => true,
 };
 
+// Pixels of a frame in `encoding` ("raw" or "runs", the frame message's) as
+// RGBA8, width × height × 4 bytes; null when they do not make that image.
+// "runs": 8-byte records, a little-endian uint32 count then R, G, B, A, in
+// row-major order (docs/painter-protocol.md, "Frame encodings").
+export function decodeFrame(encoding, buffer, width, height) {
+  const pixels = width * height;
+  if (encoding === 'raw' || encoding === undefined) return buffer.byteLength === pixels * 4 ? buffer : null;
+  if (encoding !== 'runs' || buffer.byteLength % 8 !== 0) return null;
+  const records = new DataView(buffer);
+  const words = new Uint32Array(buffer);  // R, G, B, A of record k at words[2k + 1], in memory order
+  const out = new Uint32Array(pixels);
+  let at = 0;
+  for (let k = 0; k < buffer.byteLength / 8; k += 1) {
+    const count = records.getUint32(8 * k, true);
+    if (count === 0 || at + count > pixels) return null;
+    out.fill(words[2 * k + 1], at, at + count);
+    at += count;
+  }
+  return at === pixels ? out.buffer : null;
+}
+
+// Every render is asked for as runs (the page decodes them): a toon frame is a
+// few percent of its raw size.
+function withRuns(type, fields) {
+  if (type === 'render') return { ...fields, encoding: 'runs' };
+  if (fields.render) return { ...fields, render: { ...fields.render, encoding: 'runs' } };
+  return fields;
+}
+
 export function createClient(events) {
   let socket = null;
   let connected = false;
@@ -39,7 +69,7 @@ export function createClient(events) {
   function request(type, fields = {}) {
     if (!connected) return null;
     const id = nextId++;
-    socket.send(JSON.stringify({ type, id, ...fields }));
+    socket.send(JSON.stringify({ type, id, ...withRuns(type, fields) }));
     const record = { id, type, start: performance.now(), expectsFrame: type === 'render' || 'render' in fields };
     pending.set(id, record);
     if (record.expectsFrame) framesPending++;
@@ -94,13 +124,14 @@ export function createClient(events) {
     }
     // The image's own size (before-after is twice the state's width).
     const { width, height } = message;
-    if (buffer.byteLength !== width * height * 4) {
-      events.error(`frame ${message.frame}: ${buffer.byteLength} bytes of pixels for ${width} × ${height}`);
+    const pixels = decodeFrame(message.encoding, buffer, width, height);
+    if (!pixels) {
+      events.error(`frame ${message.frame}: ${buffer.byteLength} bytes of ${message.encoding} pixels do not make ${width} × ${height}`);
       finish(message.id);
       return;
     }
     const record = pending.get(message.id);
-    events.frame(message, buffer, record);
+    events.frame(message, pixels, record);
     if (record) finish(record.id);
   }
 

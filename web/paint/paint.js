@@ -2,7 +2,7 @@
 // the strokes and the shading, and renders every frame; this page shows the
 // frames it sends 1:1, turns the mouse into strokes, picks and camera moves,
 // and lists what the session holds. It owns no shading logic. Everything goes
-// through one WebSocket in the messages of docs/painter-protocol.md (version 1),
+// through one WebSocket in the messages of docs/painter-protocol.md (version 2),
 // so what the page does, any other client can do.
 //
 // This module wires the parts: the protocol client (client.js), the stage with
@@ -11,7 +11,7 @@
 // expressions.js, session.js, timeline.js). What they share is `page` below;
 // everything else a part keeps to itself.
 import { createBrushPanel } from './brush.js';
-import { createClient } from './client.js';
+import { createClient, decodeFrame } from './client.js';
 import { createExpressionPanel } from './expressions.js';
 import { createGizmo } from './gizmo.js';
 import { createOrbitControls } from './orbit.js';
@@ -35,6 +35,8 @@ const hook = {
   lastSaved: null,
   latency: { applied: null, engine: null, shown: null },
   camera: null,
+  // The frame decoder the page uses, for clients of the page's origin (bench/paint-bench.mjs).
+  decodeFrame,
 };
 window.locshadePaint = hook;
 
