@@ -14,6 +14,7 @@
 #include "io/atomic_file.h"
 #include "io/image_queue.h"
 #include "io/sha256.h"
+#include "replay/export_face_map.h"
 #include "replay/output_folder.h"
 #include "replay/report.h"
 #include "scene/load.h"
@@ -42,10 +43,15 @@ void checkOptions(const ReplayOptions& o) {
   if (o.mtoon && o.mtoon->frame < 0)
     throw Error("--bake-frame: expected a frame >= 0, got " + std::to_string(o.mtoon->frame));
   if (o.mtoon) bake::checkBakeSize(o.mtoon->texture.size);
+  if (o.faceMap && o.faceMap->frame < 0)
+    throw Error("--bake-frame: expected a frame >= 0, got " + std::to_string(o.faceMap->frame));
+  if (o.faceMap) bake::checkBakeSize(o.faceMap->texture.size);
+  if (o.faceMap && o.faceMap->bits != 8 && o.faceMap->bits != 16)
+    throw Error("--face-bits: 8 or 16, got " + std::to_string(o.faceMap->bits));
   if (o.chunk && o.frames.kind != FrameSelection::Kind::Range)
     throw Error("--chunk: expected --frames A-B (or A), the chunk's range, got --frames " +
                 describeFrames(o.frames));
-  if (o.chunk && (o.exportPath || o.mtoon))
+  if (o.chunk && (o.exportPath || o.mtoon || o.faceMap))
     throw Error(
         "--chunk: a chunk writes no --export or --bake (every chunk would write it); pass them "
         "to the assemble step: locshade-replay assemble DIR --export PATH");
@@ -83,6 +89,17 @@ void describeSources(const session::Shot& shot, ReplayResult& result) {
   result.upAxis = shot.up == render::UpAxis::Z ? "z" : "y";
 }
 
+// The scene's facts, and the notes a first run needs: a guessed camera (and
+// how to change it), normals the loader computed.
+void describeScene(const session::Shot& shot, const std::string& clipReason, ReplayResult& result) {
+  result.scene = replay::describeScene(shot);
+  if (!clipReason.empty()) result.scene.clipReason = clipReason;
+  if (result.scene.cameraSource == "default")
+    result.notes.push_back("camera: " + result.scene.cameraReason);
+  for (const std::string& computed : result.scene.computed)
+    result.notes.push_back("computed " + computed);
+}
+
 void warn(const ReplayOptions& options, ReplayResult& result, const std::string& message) {
   if (options.strict) throw Error(message + " (--strict makes every warning an error)");
   result.warnings.push_back(message);
@@ -108,9 +125,12 @@ void warnAboutFrames(const session::Shot& shot, const edit::StrokeLog& log,
                " is past " + lastText + "; the pose of frame " + std::to_string(last) +
                " is held, and the stroke edits it");
   }
-  if (options.mtoon && options.mtoon->frame > last)
+  const int bakeFrame = options.mtoon     ? options.mtoon->frame
+                        : options.faceMap ? options.faceMap->frame
+                                          : 0;
+  if ((options.mtoon || options.faceMap) && bakeFrame > last)
     warn(options, result,
-         "--bake-frame: " + std::to_string(options.mtoon->frame) + " is past " + lastText +
+         "--bake-frame: " + std::to_string(bakeFrame) + " is past " + lastText +
              "; the bake blends the keyframes at that frame as the frames would");
   if (options.frames.kind == FrameSelection::Kind::Range && options.frames.last > last)
     warn(options, result,
@@ -221,8 +241,14 @@ ReplayResult runReplay(const ReplayOptions& options) {
   checkOptions(options);
 
   // Everything that can be refused is checked before anything is written.
-  const edit::StrokeLog log = edit::loadStrokeLog(options.strokes);
+  edit::StrokeLog log = edit::loadStrokeLog(options.strokes);
   const scene::Scene scene = scene::load(options.scene);
+  // Which clip plays, said in the report: the option's when the log names none.
+  const std::string clipReason =
+      options.animation && !log.animation ? "--animation " + *options.animation : "";
+  if (options.animation)
+    log =
+        session::withAnimation(std::move(log), *options.animation, scene, options.strokes.string());
   result.strokesSha256 = io::sha256File(options.strokes);
   result.sceneSha256 = io::sha256File(options.scene);
 
@@ -245,6 +271,7 @@ ReplayResult runReplay(const ReplayOptions& options) {
   result.notes = shot.notes;
   result.frameCount = shot.frameCount;
   describeSources(shot, result);
+  describeScene(shot, clipReason, result);
   const std::string logName = options.strokes.string();
   session.checkLog(log, logName);
   warnAboutFrames(shot, log, logName, options, result);
@@ -255,12 +282,19 @@ ReplayResult runReplay(const ReplayOptions& options) {
   const auto strokesStart = Clock::now();
   result.strokes = session.applyLog(log, logName);
   result.strokesMs = msSince(strokesStart);
+  for (const StrokeRecord& record : result.strokes)
+    if (const std::string coarse = session::coarseStrokeWarning(record); !coarse.empty())
+      warn(options, result, logName + ": " + coarse);
   result.keyframes = session.keyframes();
 
   // The bake before any frame: a material it refuses leaves nothing written.
   if (options.mtoon) {
     result.mtoon = bake::bakeMToon(context, session, *options.mtoon);
     for (const std::string& note : result.mtoon->notes) result.notes.push_back(note);
+  }
+  if (options.faceMap) {
+    result.faceMap = bake::bakeFaceMap(context, session, *options.faceMap);
+    for (const std::string& note : result.faceMap->notes) result.notes.push_back(note);
   }
   const std::vector<int> frames = selectFrames(options.frames, shot.frameCount, result.keyframes);
   if (options.writeFrames) {
@@ -271,9 +305,13 @@ ReplayResult runReplay(const ReplayOptions& options) {
 
   if (options.exportPath) {
     writeEditedScene(*options.exportPath, scene, shot, session.offsets(),
-                     result.mtoon ? &*result.mtoon : nullptr);
+                     result.mtoon ? &*result.mtoon : nullptr,
+                     result.faceMap ? &*result.faceMap : nullptr);
     result.outputs.push_back(*options.exportPath);
   }
+  if (result.faceMap)
+    for (const auto& path : writeFaceMapFiles(options.outDir, *result.faceMap))
+      result.outputs.push_back(path);
   result.totalMs = msSince(start);
   if (options.writeReport && (options.writeFrames || options.exportPath)) {
     std::filesystem::create_directories(options.outDir);

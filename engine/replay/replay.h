@@ -12,11 +12,13 @@
 #include <string>
 #include <vector>
 
+#include "bake/face_map.h"
 #include "bake/mtoon.h"
 #include "gpu/context.h"
 #include "render/renderer.h"
 #include "render/view.h"
 #include "replay/frames.h"
+#include "replay/info.h"
 #include "session/record.h"
 #include "session/settings.h"
 #include "session/views.h"
@@ -50,14 +52,21 @@ struct ReplayOptions {
   // --bake mtoon: the export's materials also get VRMC_materials_mtoon with
   // the offsets of mtoon->frame baked (bake/mtoon.h); needs exportPath.
   std::optional<bake::MToonOptions> mtoon;
+  // --bake face-map: the face threshold map of faceMap->face at
+  // faceMap->frame (bake/face_map.h), written into outDir as face-map.*
+  // and, with exportPath, into the export too.
+  std::optional<bake::FaceMapOptions> faceMap;
   std::string device;              // device name substring, empty: by capability
   session::EditorSettings editor;  // --cpu-reference, --skip-noop-strokes
   // Where no surface is drawn, sRGB and alpha (--background): opaque by
   // default, so that light meshes show against any viewer's page; alpha 0
   // (--background transparent) leaves the background out.
   glm::vec4 background = kDefaultBackground;
+  // --animation: the clip to play, by name or index (session::withAnimation:
+  // a log without "animation" plays it, a log naming another is refused).
+  std::optional<std::string> animation;
   // The default camera's up axis (no camera in the log or the scene):
-  // nullopt detects it from the scene's bounds (render::detectUpAxis).
+  // nullopt chooses it by the spec's rule (render::chooseUpAxis).
   std::optional<render::UpAxis> up;
   bool strict = false;     // every warning is an error (Kind::InvalidInput)
   bool overwrite = false;  // remove frames of another run from outDir (see runReplay)
@@ -112,8 +121,11 @@ struct ReplayResult {
   std::vector<std::string> warnings;      // also sent to ReplayOptions::onWarning
   std::string cameraSource, lightSource;  // "log", "scene" or "default"
   std::string upAxis;                     // of the default camera: "y" or "z"
+  // What the scene holds and how the shot sees it (report.json "scene").
+  SceneInfo scene;
   std::vector<ViewRange> views;
   std::optional<bake::MToonBake> mtoon;  // --bake mtoon: what was baked
+  std::optional<bake::FaceMap> faceMap;  // --bake face-map: what was baked
   // Messages of the Vulkan validation layer (only with options.validation).
   std::vector<std::string> validationMessages;
   double loadMs = 0.0, strokesMs = 0.0, framesMs = 0.0, totalMs = 0.0;

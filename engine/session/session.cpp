@@ -41,7 +41,12 @@ Session::Session(gpu::Context& context, const scene::Scene& scene, edit::StrokeL
     : context_(context),
       scene_(scene),
       settings_(settings),
-      core_(std::make_unique<Core>(context, scene, std::move(header), settings_)) {}
+      core_(std::make_unique<Core>(context, scene, std::move(header), settings_)) {
+  // Every compute pipeline the session can use exists now (renderer, brushes,
+  // store, composer); llvmpipe compiles each at its first dispatch, so that
+  // happens here rather than in the first stroke.
+  if (settings_.warmPipelines) context_.warmComputePipelines();
+}
 
 Session::~Session() = default;
 
@@ -164,6 +169,16 @@ render::FrameImage Session::render(const PosedFrame& frame, View view,
 
 std::vector<render::OffsetBinding> Session::offsetsAt(const PosedFrame& frame) {
   return core_->editor.offsetsAt(frame);
+}
+
+std::vector<render::OffsetBinding> Session::offsetsWithoutLightKeysAt(const PosedFrame& frame) {
+  return core_->editor.offsetsWithoutLightKeysAt(frame);
+}
+
+Session::PosedNormals Session::posedNormals(int frame, std::size_t instance) {
+  SurfaceResolver& resolver = core_->editor.resolver();
+  resolver.pose(frame);
+  return {&resolver.normalBuffer(instance), resolver.positionModel(instance)};
 }
 
 int Session::timelineFrames() const {

@@ -39,11 +39,15 @@ struct SessionSettings {
   render::RenderSettings render;
   EditorSettings editor;
   // The default camera's up axis (when neither log nor scene has a camera);
-  // nullopt: detected from the scene's bounds (render::detectUpAxis).
+  // nullopt: chosen by the spec's rule (render::chooseUpAxis).
   std::optional<render::UpAxis> up;
   // Frames on a front end's timeline (the painter's --frames); nullopt: the
   // animation's frames, or kStaticTimelineFrames for a scene without one.
   std::optional<int> timeline;
+  // Dispatch every compute pipeline once when the session opens (see the
+  // constructor). false only to measure what that saves
+  // (bench/first_stroke_bench.cpp).
+  bool warmPipelines = true;
 };
 
 // The shading of one light at a surface point, interpolated from the
@@ -62,7 +66,9 @@ class Session {
   // `header`: fps, animation, units, shading, lights, camera, refine. Its
   // strokes are not applied (the session starts unedited): applyLog applies
   // a log's. Throws locshade::Error when the header does not fit the scene
-  // (an unknown animation, say).
+  // (an unknown animation, say). Opening dispatches every compute pipeline a
+  // stroke can use once (gpu::Context::warmComputePipelines), so the first
+  // stroke costs what a later one does.
   Session(gpu::Context& context, const scene::Scene& scene, edit::StrokeLog header,
           const SessionSettings& settings);
   ~Session();
@@ -139,6 +145,21 @@ class Session {
   }
   // The raster pass's offsets at `frame` (Editor::offsetsAt).
   std::vector<render::OffsetBinding> offsetsAt(const PosedFrame& frame);
+  // The same without the light keys' layer: the keyframe blend and the
+  // expression deltas (Editor::offsetsWithoutLightKeysAt). The bindings
+  // (offsetsAt's too) stay valid until the next call of either.
+  std::vector<render::OffsetBinding> offsetsWithoutLightKeysAt(const PosedFrame& frame);
+  // The normals the shading passes read for `instance` at `frame`, posing it
+  // first (deform and shading-term passes), and the matrix whose linear part
+  // takes them to world space as terms.comp does (identity for deformed
+  // instances, whose normals are world space already). The buffer holds 3
+  // floats per glTF vertex and stays valid until another frame is posed or
+  // rendered.
+  struct PosedNormals {
+    const gpu::Buffer* buffer = nullptr;
+    glm::dmat4 model{1.0};
+  };
+  PosedNormals posedNormals(int frame, std::size_t instance);
   // Frames on a front end's timeline: SessionSettings::timeline, extended to
   // cover the applied strokes and those a redo would apply again.
   int timelineFrames() const;
