@@ -421,7 +421,15 @@ TEST_F(SessionTest, StrokesReuseTheirFramesPoseAndBvhWhileCurrent) {
 // BVH built on that frame does.
 TEST_F(SessionTest, ANewFrameRefitsTheBvhAndResolvesAsABuildWould) {
   const scene::Scene man = scene::load(testing::asset("CesiumMan/CesiumMan.gltf"));
-  const Shot shot = sampleShot("cesiumman-animated.json", "CesiumMan/CesiumMan.gltf");
+  // The walk cycle's two strokes as screen samples (the sample log holds
+  // triangle samples, which need no BVH), on frames 0 and 24.
+  Shot shot = sampleShot("cesiumman-animated.json", "CesiumMan/CesiumMan.gltf");
+  shot.log = edit::parseStrokeLog(R"({"locshade":1,"strokes":[
+    {"frame":0,"brush":"light","radius":0.045,"band":0.03,
+     "samples":[{"screen":[0.5,0.40]},{"screen":[0.5,0.45]},{"screen":[0.5,0.50]}]},
+    {"frame":24,"brush":"dark","radius":0.045,"band":0.03,
+     "samples":[{"screen":[0.5,0.40]},{"screen":[0.5,0.45]},{"screen":[0.5,0.50]}]}]})",
+                                  "screen.json");
   // frame 0 first, then frame 24: built at 0, refitted to 24
   Session a(context(), man, shot.log, smallFrames());
   const StrokeRecord first = a.apply(shot.log.strokes[0]);
