@@ -21,7 +21,8 @@
 // scrub >= 60 frames/s, first frame <= 2 s, all at 960x540. Prints medians
 // only; no target is asserted (shared machines).
 // Usage: node bench/paint-bench.mjs [--paint build/cli/locshade-paint] [--reps 15]
-//        [--size 960x540] [--validation off] [--bust PATH]
+//        [--size 960x540] [--validation off] [--bust PATH] [--encodings raw,runs]
+// (--encodings raw: a server of protocol version 1, which knows no runs)
 import { spawn } from 'node:child_process';
 import { existsSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -34,11 +35,11 @@ const ROOT = fileURLToPath(new URL('..', import.meta.url));
 // browser tests: tests/web, npm ci); Node 20 has no WebSocket without a flag.
 const WebSocketClient = createRequire(join(ROOT, 'tests/web/package.json'))('playwright-core/lib/utilsBundle').ws;
 
-const args = { paint: join(ROOT, 'build/cli/locshade-paint'), reps: '15', size: '960x540', validation: 'off', bust: '/work/shared/assets/gltf/static/nefertiti.glb' };
+const args = { paint: join(ROOT, 'build/cli/locshade-paint'), reps: '15', size: '960x540', validation: 'off', bust: '/work/shared/assets/gltf/static/nefertiti.glb', encodings: 'raw,runs' };
 for (let i = 2; i < process.argv.length; i += 2) {
   const key = process.argv[i].replace(/^--/, '');
   if (!(key in args) || process.argv[i + 1] === undefined) {
-    console.error('usage: node bench/paint-bench.mjs [--paint BIN] [--reps N] [--size WxH] [--validation off|core] [--bust PATH]');
+    console.error('usage: node bench/paint-bench.mjs [--paint BIN] [--reps N] [--size WxH] [--validation off|core] [--bust PATH] [--encodings raw,runs]');
     process.exit(2);
   }
   args[key] = process.argv[i + 1];
@@ -140,7 +141,8 @@ async function firstFrame(browser, scene, extra = []) {
 // what every render asks for ("raw", version 1's, or "runs").
 const PAGE_CLIENT = `
 window.benchClient = async (encoding) => {
-  const { decodeFrame } = window.locshadePaint;
+  // a version 1 page has no decoder: its frames are raw
+  const decodeFrame = window.locshadePaint.decodeFrame ?? ((encoding, buffer) => buffer);
   const socket = new WebSocket(new URL('ws', location.href).href.replace(/^http/, 'ws'));
   socket.binaryType = 'arraybuffer';
   await new Promise((r) => { socket.onopen = r; });
@@ -166,7 +168,8 @@ window.benchClient = async (encoding) => {
     const done = waiting; waiting = null; const got = replies; replies = [];
     done(got);
   };
-  const withEncoding = (m) => (m.type === 'render' ? { ...m, encoding } : m.render ? { ...m, render: { ...m.render, encoding } } : m);
+  // raw is asked for by sending no field (a version 1 server refuses one)
+  const withEncoding = (m) => (encoding === 'raw' ? m : m.type === 'render' ? { ...m, encoding } : m.render ? { ...m, render: { ...m.render, encoding } } : m);
   // Sends a request that ends with a frame; resolves with its text replies.
   const withFrame = (message) => new Promise((resolve) => { waiting = resolve; socket.send(JSON.stringify(withEncoding(message))); });
   // Sends a request that ends with one text reply of type \`until\`.
@@ -250,8 +253,8 @@ function reportScrub(name, encoding, c) {
     `server render median ${median(c.renders).toFixed(1)} ms per frame`);
 }
 
-// Both encodings, interleaved: raw, runs, raw, runs.
-const ENCODINGS = ['raw', 'runs', 'raw', 'runs'];
+// The encodings asked for, each twice, interleaved: raw, runs, raw, runs.
+const ENCODINGS = [...args.encodings.split(','), ...args.encodings.split(',')];
 
 const browser = await launchChromium();
 try {
