@@ -92,14 +92,14 @@ void printRowHeader() {
 
 void printRow(const Row& r) {
   std::printf(
-      "%-26s %-22s %7zu %5s %5s %5zu %4zu %3zu %6s %6s %7s %7s %7s %7s %7s %7s %8s %7s %8s %7s %8s\n",
+      "%-26s %-22s %7zu %5s %5s %5zu %4zu %3zu %6s %6s %7s %7s %7s %7s %7s %7s %8s %7s %8s %7s "
+      "%8s\n",
       r.caseName.c_str(), r.variant.c_str(), r.dVertices, count(r.extracted).c_str(),
       count(r.solved).c_str(), r.centres, r.refinePasses, r.reps, fmt(r.ms.pose).c_str(),
       fmt(r.ms.bvh).c_str(), fmt(r.ms.footprint).c_str(), fmt(r.ms.constraints).c_str(),
       fmt(r.ms.solve).c_str(), fmt(r.ms.evaluation).c_str(), fmt(r.ms.smoothing).c_str(),
       fmt(r.ms.transfer).c_str(), fmt(r.ms.total).c_str(), fmt(r.ms.cpu).c_str(),
-      sci(r.residual).c_str(),
-      fmt(r.regionError, 4).c_str(), sci(r.maxDeltaO).c_str());
+      sci(r.residual).c_str(), fmt(r.regionError, 4).c_str(), sci(r.maxDeltaO).c_str());
   std::fflush(stdout);
 }
 
@@ -563,6 +563,17 @@ void sectionTable1(gpu::Context& context, SceneRig& sphere, const std::string& m
       return rows.count(name) ? rows[name].ms.total : -1.0;
     };
     char line[512];
+    if (!s.variant.empty()) {
+      // one variant measured (--variant): the others have no figure to print
+      if (!rows.count(s.variant)) continue;
+      const Row& only = rows[s.variant];
+      std::snprintf(line, sizeof line,
+                    "  |D| %zu, l %zu extracted (paper %zu): target %.0f ms; %s %.1f ms (%.1fx)",
+                    only.dVertices, only.extracted, st.table1L, target, s.variant.c_str(),
+                    only.ms.total, only.ms.total / target);
+      summary.push_back(line);
+      continue;
+    }
     std::snprintf(line, sizeof line,
                   "  |D| %zu, l %zu extracted (paper %zu): target %.0f ms; editor default %.1f ms "
                   "(%.0fx), refine-global %.1f ms, refine-off %.1f ms (%.0fx); thinned to l = %zu: "
