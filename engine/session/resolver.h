@@ -6,7 +6,10 @@
 // frame unless the renderer still holds the pose this resolver made there
 // (render::Renderer::poseGeneration), so rendering other frames between
 // strokes never changes what a stroke computes; and it keeps the welded
-// topology per primitive and the BVHs of the last few posed frames.
+// topology per primitive and, per instance, the BVHs of the last few posed
+// frames: built once, on the first frame that needs one, and refitted for
+// each frame after (mesh::Bvh::refit), or reused as they are where the
+// positions did not change (a rigid instance whose matrix stayed).
 #include <cstddef>
 #include <cstdint>
 #include <deque>
@@ -61,7 +64,8 @@ struct ScreenStroke {
 int findTarget(const scene::Scene& scene, const std::string& name);
 std::string targetName(const scene::Scene& scene, std::size_t instance);
 
-// BVHs of this many posed frames are kept (a painter paints on a few).
+// BVHs of this many posed frames are kept per instance (a painter paints on
+// a few; a frame not among them refits the oldest).
 inline constexpr std::size_t kBvhFrames = 4;
 
 class SurfaceResolver {
@@ -107,8 +111,10 @@ class SurfaceResolver {
   // frame, posing it first. Throws locshade::Error naming the sample (a ray
   // that hits nothing, samples on two primitives, ...).
   ResolvedStroke resolve(const edit::Stroke& stroke, std::size_t index);
-  // Whether the last resolve() built a BVH (false: reused).
+  // Whether the last resolve() built or refitted a BVH (false: reused as it
+  // was), and the milliseconds it spent on BVHs.
   bool builtBvh() const { return builtBvh_; }
+  double bvhMs() const { return bvhMs_; }
 
   // The surface under screen point uv ([0, 1]², top-left origin) at `frame`
   // seen by `camera` (nullptr: the shot's camera at that frame), posing the
@@ -122,9 +128,11 @@ class SurfaceResolver {
   ScreenStroke screenStroke(int frame, const std::vector<glm::dvec2>& uvs,
                             const render::CameraState* camera, const std::string& field);
 
-  // Counters for tests: pose() calls that ran the passes, BVHs built.
+  // Counters for tests: pose() calls that ran the passes, BVHs built, BVHs
+  // refitted.
   std::uint64_t posesRun() const { return posesRun_; }
   std::uint64_t bvhBuilds() const { return bvhBuilds_; }
+  std::uint64_t bvhRefits() const { return bvhRefits_; }
 
  private:
   const mesh::Bvh& bvh(std::size_t instance);
@@ -145,10 +153,15 @@ class SurfaceResolver {
   std::optional<PosedFrame> posed_;
   std::uint64_t posedGeneration_ = 0;
   std::size_t posedLights_ = 0;
-  // BVHs per posed frame (per instance, built on first use), oldest first.
-  std::deque<std::pair<PoseKey, std::vector<std::unique_ptr<mesh::Bvh>>>> bvhs_;
+  // Per instance, BVHs and the poses they are fitted to, oldest first.
+  struct FittedBvh {
+    PoseKey fitted;
+    std::unique_ptr<mesh::Bvh> tree;
+  };
+  std::vector<std::deque<FittedBvh>> bvhs_;
   bool builtBvh_ = false;
-  std::uint64_t posesRun_ = 0, bvhBuilds_ = 0;
+  double bvhMs_ = 0.0;
+  std::uint64_t posesRun_ = 0, bvhBuilds_ = 0, bvhRefits_ = 0;
 };
 
 }  // namespace locshade::session
