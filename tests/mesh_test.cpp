@@ -553,6 +553,8 @@ TEST(Bvh, BuildsOverDenormalExtentsAndCoordinatesNearTheFloatRange) {
   const auto near = wide.raycast({-1, 0.2, 0.2}, {1, 0, 0});
   ASSERT_TRUE(near.has_value());
   EXPECT_EQ(near->triangle, 0u);
+}
+
 // The sphere bent and stretched: every vertex moves, none coincide.
 std::vector<glm::vec3> deformed(const std::vector<glm::vec3>& rest, double amount) {
   std::vector<glm::vec3> out;
