@@ -15,50 +15,50 @@ namespace locshade::replay {
 using nlohmann::json;
 
 json strokeJson(const StrokeRecord& s) {
-  json out = {{"index", s.index},
-              {"frame", s.frame},
-              {"brush", edit::describe(s.brush)},
-              {"channel", edit::describe(s.channel)},
-              {"light", s.light},
-              {"instance", s.instance},
-              {"c_vertices", s.cVertices},
-              {"d_vertices", s.dVertices},
-              {"constraint_points", s.constraintPoints},
-              {"constraints", s.constraints},
-              {"solver", s.solver},
-              {"refine_passes", s.refinePasses},
-              {"refinement", s.refinement},
-              // null where not finite (no solve, or none that conditions):
-              // the report holds finite numbers only (io/finite_json.h).
-              {"residual", io::numberOrNull(s.residual)},
-              {"condition", io::numberOrNull(s.condition)},
-              // Region fidelity applies to the boundary brushes only; an
-              // error over a C of no area is infinite: null, as documented.
-              {"frac_C_ok", edit::isBoundary(s.brush) ? io::numberOrNull(s.fracCOk) : json(nullptr)},
-              {"region_error",
-               edit::isBoundary(s.brush) ? io::numberOrNull(s.regionError) : json(nullptr)},
-              {"skipped", s.skipped},
-              // The stroke's sample points in the painted state (a mesh
-              // coarser than the brush leaves some as they were).
-              {"samples_checked", s.samplesChecked},
-              {"samples_wrong", s.samplesWrong},
-              {"samples_coarse", s.samplesCoarse},
-              {"sample_edge", s.samplesWrong ? json(s.sampleEdge) : json(nullptr)},
-              {"reach_radius", s.samplesCoarse ? json(s.reachRadius) : json(nullptr)},
-              {"warning", s.samplesWrong ? json(session::coarseStrokeWarning(s)) : json(nullptr)},
-              {"pose_reused", !s.posed},
-              {"bvh_reused", !s.bvhBuilt},
-              {"undo_bytes", s.undoBytes},
-              {"note", s.note},
-              {"ms",
-               {{"pose", s.poseMs},
-                {"footprint", s.footprintMs},
-                {"constraints", s.constraintsMs},
-                {"solve", s.solveMs},
-                {"evaluation", s.evalMs},
-                {"smoothing", s.smoothMs},
-                {"transfer", s.transferMs},
-                {"total", s.totalMs}}}};
+  json out = {
+      {"index", s.index},
+      {"frame", s.frame},
+      {"brush", edit::describe(s.brush)},
+      {"channel", edit::describe(s.channel)},
+      {"light", s.light},
+      {"instance", s.instance},
+      {"c_vertices", s.cVertices},
+      {"d_vertices", s.dVertices},
+      {"constraint_points", s.constraintPoints},
+      {"constraints", s.constraints},
+      {"solver", s.solver},
+      {"refine_passes", s.refinePasses},
+      {"refinement", s.refinement},
+      // null where not finite (no solve, or none that conditions):
+      // the report holds finite numbers only (io/finite_json.h).
+      {"residual", io::numberOrNull(s.residual)},
+      {"condition", io::numberOrNull(s.condition)},
+      // Region fidelity applies to the boundary brushes only; an
+      // error over a C of no area is infinite: null, as documented.
+      {"frac_C_ok", edit::isBoundary(s.brush) ? io::numberOrNull(s.fracCOk) : json(nullptr)},
+      {"region_error", edit::isBoundary(s.brush) ? io::numberOrNull(s.regionError) : json(nullptr)},
+      {"skipped", s.skipped},
+      // The stroke's sample points in the painted state (a mesh
+      // coarser than the brush leaves some as they were).
+      {"samples_checked", s.samplesChecked},
+      {"samples_wrong", s.samplesWrong},
+      {"samples_coarse", s.samplesCoarse},
+      {"sample_edge", s.samplesWrong ? json(s.sampleEdge) : json(nullptr)},
+      {"reach_radius", s.samplesCoarse ? json(s.reachRadius) : json(nullptr)},
+      {"warning", s.samplesWrong ? json(session::coarseStrokeWarning(s)) : json(nullptr)},
+      {"pose_reused", !s.posed},
+      {"bvh_reused", !s.bvhBuilt},
+      {"undo_bytes", s.undoBytes},
+      {"note", s.note},
+      {"ms",
+       {{"pose", s.poseMs},
+        {"footprint", s.footprintMs},
+        {"constraints", s.constraintsMs},
+        {"solve", s.solveMs},
+        {"evaluation", s.evalMs},
+        {"smoothing", s.smoothMs},
+        {"transfer", s.transferMs},
+        {"total", s.totalMs}}}};
   out["key"] = edit::describe(s.key);
   if (s.key == edit::KeyKind::Light)
     out["light_direction"] = {s.lightDirection.x, s.lightDirection.y, s.lightDirection.z};
