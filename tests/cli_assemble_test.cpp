@@ -26,6 +26,7 @@
 #include "replay/assemble.h"
 #include "replay/output_folder.h"
 #include "testing/assets.h"
+#include "testing/cli.h"
 #include "testing/gpu.h"
 
 namespace locshade {
@@ -34,25 +35,11 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-#define EXPECT_CONTAINS(haystack, needle) \
-  EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << (haystack)
-
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
+using testing::CliRun;
 
 // Runs `locshade-replay <args>` in `cwd` (a shell command line).
 CliRun replay(const std::string& args, const fs::path& cwd) {
-  const fs::path out = cwd / ".stdout", err = cwd / ".stderr";
-  const std::string command = "cd '" + cwd.string() + "' && " + LOCSHADE_REPLAY_BINARY + " " +
-                              args + " >'" + out.string() + "' 2>'" + err.string() + "'";
-  const int status = std::system(command.c_str());
-  CliRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = testing::readFile(out);
-  r.err = testing::readFile(err);
-  return r;
+  return testing::runCli(LOCSHADE_REPLAY_BINARY, args, cwd);
 }
 
 // The sample shot's log and scene, quoted for a command line.

@@ -18,6 +18,7 @@
 #include "io/image.h"
 #include "io/png_read.h"
 #include "testing/assets.h"
+#include "testing/cli.h"
 
 namespace locshade {
 namespace {
@@ -25,30 +26,16 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
+using testing::CliRun;
 
 // Runs `[env] locshade-replay <args>` in `cwd` (a shell command line: quote paths).
 CliRun replay(const std::string& args, const fs::path& cwd, const std::string& env = "") {
-  const fs::path out = cwd / ".stdout", err = cwd / ".stderr";
-  const std::string command = "cd '" + cwd.string() + "' && " + env + " " + LOCSHADE_REPLAY_BINARY +
-                              " " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
-  const int status = std::system(command.c_str());
-  CliRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = testing::readFile(out);
-  r.err = testing::readFile(err);
-  return r;
+  return testing::runCli(LOCSHADE_REPLAY_BINARY, args, cwd, env);
 }
 
 std::string src(const std::string& relative) {
   return "'" + (testing::sourceDir() / relative).string() + "'";
 }
-
-#define EXPECT_CONTAINS(haystack, needle) \
-  EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << (haystack)
 
 bool junitValidates(const fs::path& file, std::string& log) {
   const fs::path out = file.parent_path() / "xmllint.log";

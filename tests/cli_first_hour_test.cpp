@@ -25,6 +25,7 @@
 #include "scene/pose.h"
 #include "scene/reference.h"
 #include "testing/assets.h"
+#include "testing/cli.h"
 
 namespace locshade {
 namespace {
@@ -32,22 +33,11 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
+using testing::CliRun;
 
 // Runs `binary <args>` in `cwd` (a shell command line: quote paths).
 CliRun run(const std::string& binary, const std::string& args, const fs::path& cwd) {
-  const fs::path out = cwd / ".stdout", err = cwd / ".stderr";
-  const std::string command = "cd '" + cwd.string() + "' && " + binary + " " + args + " >'" +
-                              out.string() + "' 2>'" + err.string() + "'";
-  const int status = std::system(command.c_str());
-  CliRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = testing::readFile(out);
-  r.err = testing::readFile(err);
-  return r;
+  return testing::runCli(binary, args, cwd);
 }
 
 CliRun replay(const std::string& args, const fs::path& cwd) {
@@ -61,9 +51,6 @@ std::string q(const fs::path& path) {
 void write(const fs::path& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
-
-#define EXPECT_CONTAINS(haystack, needle) \
-  EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << (haystack)
 
 // A shared asset (../shared/assets/gltf/<relative>, beside the repository or
 // its worktree; LOCSHADE_SHARED_ASSETS overrides), or nullopt.

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "testing/assets.h"
+#include "testing/cli.h"
 #include "testing/gltf_builder.h"
 
 namespace locshade {
@@ -25,25 +26,10 @@ using nlohmann::json;
 using testing::GltfBuilder;
 using testing::kFloat;
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-  long peakMiB = 0;  // the largest resident set of any child so far (getrusage)
-};
+using testing::CliRun;
 
 CliRun replay(const std::string& args, const fs::path& cwd) {
-  const fs::path out = cwd / ".stdout", err = cwd / ".stderr";
-  const std::string command = "cd '" + cwd.string() + "' && " + LOCSHADE_REPLAY_BINARY + " " +
-                              args + " >'" + out.string() + "' 2>'" + err.string() + "'";
-  const int status = std::system(command.c_str());
-  CliRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = testing::readFile(out);
-  r.err = testing::readFile(err);
-  rusage usage{};
-  getrusage(RUSAGE_CHILDREN, &usage);
-  r.peakMiB = usage.ru_maxrss / 1024;
-  return r;
+  return testing::runCli(LOCSHADE_REPLAY_BINARY, args, cwd);
 }
 
 void write(const fs::path& path, const std::string& text) {
@@ -51,9 +37,6 @@ void write(const fs::path& path, const std::string& text) {
 }
 
 constexpr const char* kEmptyLog = R"({"locshade": 1, "strokes": []})";
-
-#define EXPECT_CONTAINS(haystack, needle) \
-  EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << (haystack)
 
 // 700 bytes of glTF: a POSITION accessor with no bufferView (zeros) of 44.7
 // million vertices, just under the decode cap, and a sparse part. It took

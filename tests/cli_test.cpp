@@ -22,6 +22,7 @@
 #include "scene/pose.h"
 #include "scene/reference.h"
 #include "testing/assets.h"
+#include "testing/cli.h"
 #include "testing/gltf_builder.h"
 
 namespace locshade {
@@ -30,22 +31,11 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
+using testing::CliRun;
 
 // Runs `locshade-replay <args>` in `cwd` (a shell command line: quote paths).
 CliRun replay(const std::string& args, const fs::path& cwd) {
-  const fs::path out = cwd / ".stdout", err = cwd / ".stderr";
-  const std::string command = "cd '" + cwd.string() + "' && " + LOCSHADE_REPLAY_BINARY + " " +
-                              args + " >'" + out.string() + "' 2>'" + err.string() + "'";
-  const int status = std::system(command.c_str());
-  CliRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = testing::readFile(out);
-  r.err = testing::readFile(err);
-  return r;
+  return testing::runCli(LOCSHADE_REPLAY_BINARY, args, cwd);
 }
 
 std::string src(const std::string& relative) {
@@ -66,9 +56,6 @@ fs::path cloneLike(const fs::path& parent) {
 void write(const fs::path& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
-
-#define EXPECT_CONTAINS(haystack, needle) \
-  EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << (haystack)
 
 // ---- every --help example runs from a clone ---------------------------------
 
