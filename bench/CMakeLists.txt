@@ -7,6 +7,7 @@ add_executable(locshade-bench-strokes
   bench_loop.cpp
   bench_meshes.cpp
   bench_plot.cpp
+  bandwidth.cpp
   bust_cases.cpp)
 target_include_directories(locshade-bench-strokes PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 locshade_add_shaders(locshade_bench_shaders rbf_eval_ssbo.comp bare_raster.vert bare_raster.frag)
@@ -18,9 +19,10 @@ target_compile_definitions(locshade-bench-strokes PRIVATE
 set_source_files_properties(bench_loop.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 
 # Frame throughput (frame replay, scaling, memory); runs locshade-replay as a child.
-add_executable(locshade-bench-frames frame_bench.cpp bench_meshes.cpp bare_raster.cpp)
+add_executable(locshade-bench-frames frame_bench.cpp bench_meshes.cpp bare_raster.cpp
+  bench_plot.cpp bandwidth.cpp)
 target_link_libraries(locshade-bench-frames PRIVATE locshade_engine locshade_bench_shaders
-  CLI11::CLI11)
+  locshade_oiio CLI11::CLI11 Threads::Threads)
 add_dependencies(locshade-bench-frames locshade-replay)
 target_compile_definitions(locshade-bench-frames PRIVATE LOCSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   LOCSHADE_REPLAY_BINARY="$<TARGET_FILE:locshade-replay>")

@@ -98,8 +98,41 @@ std::vector<std::size_t> paretoFront(const std::vector<PlotPoint>& points, int g
 
 namespace {
 
+void drawSeriesLines(OIIO::ImageBuf& img, const PlotPanel& panel, const Axes& a,
+                     double yFloor) {
+  std::set<int> series;
+  for (const PlotPoint& p : panel.points) series.insert(p.series);
+  for (int s : series) {
+    std::vector<PlotPoint> pts;
+    for (const PlotPoint& p : panel.points)
+      if (p.series == s && p.x > 0.0) pts.push_back(p);
+    std::sort(pts.begin(), pts.end(),
+              [](const PlotPoint& l, const PlotPoint& r) { return l.x < r.x; });
+    const std::array<float, 3> c = colour(s);
+    for (std::size_t k = 1; k < pts.size(); ++k)
+      IBA::render_line(img, a.px(pts[k - 1].x), a.py(std::max(pts[k - 1].y, yFloor)),
+                       a.px(pts[k].x), a.py(std::max(pts[k].y, yFloor)), c);
+  }
+}
+
+void drawParetoFronts(OIIO::ImageBuf& img, const PlotPanel& panel, const Axes& a, double yFloor) {
+  const float axis[3] = {0.2f, 0.2f, 0.2f};
+  const auto clampY = [&](double y) { return std::max(y, yFloor); };
+  std::set<int> groups;
+  for (const PlotPoint& p : panel.points) groups.insert(p.group);
+  for (int g : groups) {
+    const std::vector<std::size_t> front = paretoFront(panel.points, g);
+    for (std::size_t k = 1; k < front.size(); ++k) {
+      const PlotPoint& p = panel.points[front[k - 1]];
+      const PlotPoint& q = panel.points[front[k]];
+      IBA::render_line(img, a.px(p.x), a.py(clampY(p.y)), a.px(q.x), a.py(clampY(p.y)), axis);
+      IBA::render_line(img, a.px(q.x), a.py(clampY(p.y)), a.px(q.x), a.py(clampY(q.y)), axis);
+    }
+  }
+}
+
 void drawPanel(OIIO::ImageBuf& img, const PlotPanel& panel, const Axes& frame,
-               const std::string& xLabel) {
+               const std::string& xLabel, PlotLines lines) {
   Axes a = frame;
   double xmin = INFINITY, xmax = 0, ymax = panel.yFloor;
   for (const PlotPoint& p : panel.points) {
@@ -129,25 +162,18 @@ void drawPanel(OIIO::ImageBuf& img, const PlotPanel& panel, const Axes& frame,
   text(img, (a.left + a.right) / 2, a.bottom + 50, xLabel, 18, IBA::TextAlignX::Center);
   text(img, a.left, a.top - 12, panel.yLabel, 18);
 
+  if (lines == PlotLines::SeriesByX)
+    drawSeriesLines(img, panel, a, panel.yFloor);
+  else
+    drawParetoFronts(img, panel, a, panel.yFloor);
   const auto clampY = [&](double y) { return std::max(y, panel.yFloor); };
-  std::set<int> groups;
-  for (const PlotPoint& p : panel.points) groups.insert(p.group);
-  for (int g : groups) {
-    const std::vector<std::size_t> front = paretoFront(panel.points, g);
-    for (std::size_t k = 1; k < front.size(); ++k) {
-      const PlotPoint& p = panel.points[front[k - 1]];
-      const PlotPoint& q = panel.points[front[k]];
-      IBA::render_line(img, a.px(p.x), a.py(clampY(p.y)), a.px(q.x), a.py(clampY(p.y)), axis);
-      IBA::render_line(img, a.px(q.x), a.py(clampY(p.y)), a.px(q.x), a.py(clampY(q.y)), axis);
-    }
-  }
   for (const PlotPoint& p : panel.points)
     if (p.x > 0.0) marker(img, a.px(p.x), a.py(clampY(p.y)), colour(p.series));
 }
 
 }  // namespace
 
-bool writeParetoPlot(const std::filesystem::path& path, const PlotSpec& spec, std::string& error) {
+bool writePlot(const std::filesystem::path& path, const PlotSpec& spec, std::string& error) {
   constexpr int kLegend = 290;
   const int panels = std::max<int>(1, static_cast<int>(spec.panels.size()));
   const int width = panels * spec.panelWidth + kLegend;
@@ -159,7 +185,7 @@ bool writeParetoPlot(const std::filesystem::path& path, const PlotSpec& spec, st
   for (int i = 0; i < static_cast<int>(spec.panels.size()); ++i) {
     const int x0 = i * spec.panelWidth;
     const Axes frame{x0 + 90, 70, x0 + spec.panelWidth - 30, spec.height - 90, 0, 1, 0, 1};
-    drawPanel(img, spec.panels[static_cast<std::size_t>(i)], frame, spec.xLabel);
+    drawPanel(img, spec.panels[static_cast<std::size_t>(i)], frame, spec.xLabel, spec.lines);
   }
   for (std::size_t s = 0; s < spec.series.size(); ++s) {
     const int y = 90 + static_cast<int>(s) * 26;

@@ -1,8 +1,9 @@
 #pragma once
-// A PNG scatter plot of run time against error on log-log axes, with the
-// Pareto front (no other point both faster and more accurate) of each group
-// of points drawn as a line. Drawn with OpenImageIO's render_* calls; labels
-// need a system font (render_text), and the plot is still written without one.
+// PNG plots on log-log axes, drawn with OpenImageIO's render_* calls (labels
+// need a system font, render_text; the plot is still written without one):
+// - run time against error, with the Pareto front (no other point both
+//   faster and more accurate) of each group of points drawn as a line;
+// - cost curves: each series' points joined in order of x.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -23,15 +24,20 @@ struct PlotPanel {
   std::vector<PlotPoint> points;
 };
 
+// How points are joined: the Pareto front of each group (stepped, black), or
+// each series by increasing x (in the series' colour).
+enum class PlotLines { ParetoFront, SeriesByX };
+
 struct PlotSpec {
   std::string title, xLabel;
+  PlotLines lines = PlotLines::ParetoFront;
   std::vector<std::string> series;  // legend, by PlotPoint::series
   std::vector<PlotPanel> panels;    // side by side, sharing the x label
   int panelWidth = 700, height = 760;
 };
 
 // Writes the plot to `path` (PNG). Returns false with `error` set on failure.
-bool writeParetoPlot(const std::filesystem::path& path, const PlotSpec& spec, std::string& error);
+bool writePlot(const std::filesystem::path& path, const PlotSpec& spec, std::string& error);
 
 // Indices of the Pareto-optimal points of `points` within `group`
 // (minimising x and y), by increasing x.

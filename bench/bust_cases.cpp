@@ -27,21 +27,24 @@ std::vector<glm::dvec3> segment(glm::dvec3 a, glm::dvec3 b, double spacing) {
   return out;
 }
 
+BustCase leeBust(const std::filesystem::path& sourceDir, std::size_t minVertices,
+                 std::string name) {
+  // The light of the sample logs on LeePerrySmith (strokes/lee-*.json); the
+  // stroke runs down the shaded cheek, where L.N is 0.25-0.45.
+  BustCase c;
+  c.name = std::move(name);
+  c.scene = subdividedScene(sourceDir / "assets/LeePerrySmith/LeePerrySmith.glb", minVertices,
+                            SubdividedNormals::Interpolate);
+  c.header = headerWithLight({0.55, -0.45, -0.7});
+  c.path = segment({0.8, 1.6, 1.8}, {0.8, 0.6, 1.9}, 0.1);
+  c.radiusGuess = 0.3;
+  return c;
+}
+
 std::vector<BustCase> bustCases(const std::filesystem::path& sourceDir,
                                 const std::filesystem::path& nefertiti) {
   std::vector<BustCase> cases;
-  {
-    // The light of the sample logs on LeePerrySmith (strokes/lee-*.json); the
-    // stroke runs down the shaded cheek, where L.N is 0.25-0.45.
-    BustCase c;
-    c.name = "lee-x4";
-    c.scene = subdividedScene(sourceDir / "assets/LeePerrySmith/LeePerrySmith.glb", 30'000,
-                              SubdividedNormals::Interpolate);
-    c.header = headerWithLight({0.55, -0.45, -0.7});
-    c.path = segment({0.8, 1.6, 1.8}, {0.8, 0.6, 1.9}, 0.1);
-    c.radiusGuess = 0.3;
-    cases.push_back(std::move(c));
-  }
+  cases.push_back(leeBust(sourceDir, 30'000, "lee-x4"));
   if (std::filesystem::exists(nefertiti)) {
     // Light from the front left; the stroke runs down the shaded side of the
     // face (the bust is about 240 x 360 x 495 units).

@@ -33,7 +33,9 @@
 #include <string>
 #include <vector>
 
+#include "bandwidth.h"
 #include "bare_raster.h"
+#include "bench_plot.h"
 #include "bench_meshes.h"
 #include "bench_stats.h"
 #include "clock.h"
@@ -72,6 +74,8 @@ struct Options {
   int scalingFrames = 24;  // timed frames per scaling mesh
   int replayRuns = 3;      // timed replays (after one warm-up run)
   bool skipReplay = false, skipScaling = false, keep = false;
+  std::string curvePlot;  // the triangles x sizes sweep's PNG (empty: no sweep)
+  int curveFrames = 8;    // timed frames per sweep cell
   bool computeSkinning = true;  // also time each mesh with skinning through deform.comp
 };
 
@@ -431,6 +435,78 @@ std::string csvRow(const char* section, const std::string& name, const BenchCase
   return row;
 }
 
+// ---- cost curves: triangles x image size ------------------------------------
+
+// The bytes a frame must move at least, at the host's memory bandwidth:
+// every vertex's attributes fetched once by the vertex stage (position and
+// normal 12 B each, colour, joints, weights and the four keyframe vec4s 16 B
+// each: 136 B), every index once (4 B), and every pixel written once and
+// read out once (8 B). Depth, clears and the copies inside lavapipe are left
+// out, so real frames sit well above it: it says how far a frame is from
+// what no renderer could beat, the bare raster what lavapipe cannot beat.
+constexpr double kVertexBytes = 136.0, kIndexBytes = 4.0, kPixelBytes = 8.0;
+
+struct CurveSize {
+  std::uint32_t width, height;
+  std::string name() const { return std::to_string(width) + "x" + std::to_string(height); }
+};
+
+void runCurves(gpu::Context& context, const Options& o, const fs::path& dir,
+               std::vector<std::string>& csv) {
+  const bench::Bandwidth bw = bench::measureBandwidth();
+  const std::size_t triangles[] = {10'000, 32'000, 100'000, 316'000, 1'000'000, 2'000'000};
+  const CurveSize sizes[] = {{640, 360}, {1280, 720}, {1920, 1080}, {3840, 2160}};
+  std::printf(
+      "\nCost curves: per-frame wall against triangles (cube spheres, the same rig and strokes) "
+      "and image size, %d frames a cell; floor: the frame's bytes at the host's memory "
+      "bandwidth, %.1f GB/s (memcpy, %d threads, best of 5)\n",
+      o.curveFrames, bw.gbPerS(), bw.threads);
+  printFrameHeader();
+  bench::PlotSpec spec;
+  spec.title = "Frame cost against triangles and image size (medians)";
+  spec.xLabel = "triangles";
+  spec.lines = bench::PlotLines::SeriesByX;
+  bench::PlotPanel wall{"ms per frame: locshade, the bare raster, the bandwidth floor", 1e-2, {}};
+  bench::PlotPanel ratio{"frame wall / bare raster (target <= 1.2)", 1.0, {}};
+  for (const CurveSize& size : sizes) {
+    spec.series.push_back(size.name() + " locshade");
+    spec.series.push_back(size.name() + " bare raster");
+  }
+  spec.series.push_back("floor 640x360 (bandwidth)");
+  spec.series.push_back("floor 3840x2160 (bandwidth)");
+  for (const std::size_t t : triangles) {
+    const scene::Scene sphere = bench::sphereScene(t / 2);
+    const BenchCase c = makeCase(dir, "curve-" + std::to_string(t / 1000) + "k",
+                                 sphere.primitive(sphere.instances.at(0)));
+    for (std::size_t k = 0; k < std::size(sizes); ++k) {
+      Options at = o;
+      at.width = sizes[k].width;
+      at.height = sizes[k].height;
+      const FrameStats f = measureFrames(context, c, at, o.curveFrames);
+      printFrameRow(c.name + " " + sizes[k].name(), c, f);
+      csv.push_back(csvRow("curves", c.name + "@" + sizes[k].name(), c, f));
+      const double x = double(c.triangles);
+      const int series = 2 * static_cast<int>(k);
+      wall.points.push_back({x, f.wall, series});
+      wall.points.push_back({x, f.bare, series + 1});
+      ratio.points.push_back({x, f.ratio, series});
+      if (k == 0 || k + 1 == std::size(sizes)) {
+        const double bytes = kVertexBytes * double(c.vertices) +
+                             kIndexBytes * 3.0 * double(c.triangles) +
+                             kPixelBytes * double(at.width) * double(at.height);
+        wall.points.push_back({x, bw.floorMs(bytes), k == 0 ? 8 : 9});
+      }
+    }
+    if (!o.keep) fs::remove(c.glb);
+  }
+  spec.panels = {wall, ratio};
+  std::string error;
+  if (bench::writePlot(o.curvePlot, spec, error))
+    std::printf("curve plot: %s\n", o.curvePlot.c_str());
+  else
+    std::printf("curve plot not written: %s\n", error.c_str());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -448,6 +524,10 @@ int main(int argc, char** argv) {
   app.add_flag("--skip-scaling", o.skipScaling, "no N = 30k..1M series");
   app.add_flag("!--no-compute-skinning", o.computeSkinning,
                "no second row per mesh with skinning through deform.comp (the A/B)");
+  app.add_option("--curves", o.curvePlot,
+                 "also sweep triangles (10k-2M) x sizes (640x360-3840x2160) and write the plot "
+                 "to this PNG (~3 min)");
+  app.add_option("--curve-frames", o.curveFrames, "timed frames per sweep cell");
   app.add_flag("--keep", o.keep, "keep the generated scenes and stroke logs (folder printed)");
   CLI11_PARSE(app, argc, argv);
 
@@ -549,6 +629,7 @@ int main(int argc, char** argv) {
       }
       std::printf("\n");
     }
+    if (!o.curvePlot.empty()) runCurves(context, o, dir, csv);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "locshade-bench-frames: %s\n", e.what());
     fs::remove_all(dir);

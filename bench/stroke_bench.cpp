@@ -24,6 +24,7 @@
 #include <utility>
 #include <vector>
 
+#include "bandwidth.h"
 #include "bench_common.h"
 #include "bench_editor.h"
 #include "bench_eval.h"
@@ -44,6 +45,7 @@ struct Settings {
   std::size_t reps = 15;
   std::string csv = "bench-strokes.csv";
   std::string plot = "bench-strokes.png";
+  std::string curvePlot = "bench-strokes-curves.png";
   std::string sections = "loop,table1,full,bust,scaling,variants";
   std::size_t table1Vertices = 300'000;
   bool quick = false;
@@ -758,15 +760,16 @@ struct BustStroke {
 };
 
 // The broad light stroke along the case's path whose D holds about
-// kBustStrokeD welded vertices (band = radius), after a small warm-up stroke.
-BustStroke placeBustStroke(gpu::Context& context, SceneRig& rig, const BustCase& c) {
+// `targetD` welded vertices (band = radius), after a small warm-up stroke.
+BustStroke placeBustStroke(gpu::Context& context, SceneRig& rig, const BustCase& c,
+                           std::size_t targetD = kBustStrokeD) {
   // world points, which the editor snaps to the surface of the stroke's
   // frame through that frame's BVH (as screen samples cast rays through it)
   std::vector<edit::Sample> samples;
   for (const glm::dvec3& p : c.path) samples.push_back(edit::WorldPoint{p});
   StrokeSizer sizer(context, rig, c.header);
   std::map<double, std::pair<std::size_t, std::size_t>> trials;
-  const double r = searchStrokeRadius(c.radiusGuess, kBustStrokeD, [&](double radius) {
+  const double r = searchStrokeRadius(c.radiusGuess, targetD, [&](double radius) {
     const auto rec = sizer.probe(makeStroke(edit::Brush::Light, radius, radius, samples));
     trials[radius] = {rec ? rec->dVertices : 0, rec ? rec->constraintsExtracted : 0};
     return trials[radius].first;
@@ -884,6 +887,122 @@ void sectionBust(gpu::Context& context, const Settings& s, Results& results) {
   }
 }
 
+// ---- cost curves ------------------------------------------------------------
+
+// Large enough for |D| = 128k at most a third of the mesh (a stroke cannot
+// cover more of a sphere's lit side and still have a shade boundary).
+constexpr std::size_t kCurveVertices = 400'000;
+constexpr std::size_t kCurveDs[] = {1'000, 2'000, 4'000, 8'000, 16'000, 32'000, 64'000, 128'000};
+
+// What the stroke's evaluation pass (rbf_eval.comp) must move at least, per
+// vertex of D: its target pair (8 B) and posed position (12 B) read, its
+// offset (4 B) written.
+constexpr double kEvalBytesPerVertex = 24.0;
+
+void plotCurves(const Settings& s, const std::vector<Row>& sphere, const std::vector<Row>& bust,
+                const Bandwidth& bw, const std::string& bustName) {
+  PlotSpec spec;
+  spec.title = "Stroke cost against |D| (default mode, warm frame, medians)";
+  spec.xLabel = "|D| (welded vertices of the stroke region)";
+  spec.lines = PlotLines::SeriesByX;
+  spec.series = {"sphere: total",       "sphere: solve",      "sphere: evaluation",
+                 bustName + ": total",  bustName + ": solve", bustName + ": evaluation",
+                 "evaluation floor (memory bandwidth)",       "sphere: centres w",
+                 bustName + ": centres w"};
+  PlotPanel ms{"ms per stroke", 1e-3, {}}, centres{"RBF centres of the final fit (w)", 1.0, {}};
+  const auto add = [&](const std::vector<Row>& rows, int first) {
+    for (const Row& r : rows) {
+      const double d = double(r.dVertices);
+      ms.points.push_back({d, r.ms.total, first});
+      ms.points.push_back({d, r.ms.solve, first + 1});
+      ms.points.push_back({d, r.ms.evaluation, first + 2});
+      ms.points.push_back({d, bw.floorMs(kEvalBytesPerVertex * d), 6});
+      centres.points.push_back({d, double(r.centres), first == 0 ? 7 : 8});
+    }
+  };
+  add(sphere, 0);
+  add(bust, 3);
+  spec.panels = {ms, centres};
+  std::string error;
+  if (!writePlot(s.curvePlot, spec, error))
+    std::cout << "curve plot not written: " << error << "\n";
+  else
+    std::cout << "curve plot: " << s.curvePlot << "\n";
+}
+
+void printCurveTable(const std::string& mesh, const std::vector<Row>& rows, const Bandwidth& bw) {
+  std::printf("\n%s: median ms; kernel/us: RBF kernel evaluations (|D| x w) per microsecond of "
+              "evaluation; floor: the evaluation pass's bytes at %.1f GB/s\n",
+              mesh.c_str(), bw.gbPerS());
+  std::printf("%8s %7s %6s %8s %8s %8s %8s %8s %9s %9s\n", "|D|", "l", "w", "total", "foot",
+              "constr", "solve", "eval", "kernel/us", "floor ms");
+  for (const Row& r : rows)
+    std::printf("%8zu %7zu %6zu %8.2f %8.2f %8.2f %8.2f %8.2f %9.1f %9.4f\n", r.dVertices,
+                r.extracted, r.centres, r.ms.total, r.ms.footprint, r.ms.constraints, r.ms.solve,
+                r.ms.evaluation,
+                r.ms.evaluation > 0.0
+                    ? double(r.dVertices) * double(r.centres) / (r.ms.evaluation * 1e3)
+                    : 0.0,
+                bw.floorMs(kEvalBytesPerVertex * double(r.dVertices)));
+}
+
+// Stroke cost against |D| from 1k to 128k, default mode, each stroke on a
+// frame an earlier stroke posed: on a sphere and on LeePerrySmith subdivided
+// to the same size (its normals are a scan's: more centres per |D|), beside
+// the memory-bandwidth floor of the evaluation pass. Prints the tables and
+// writes the plot (--curve-plot).
+void sectionCurves(gpu::Context& context, const Settings& s, Results& results) {
+  const Bandwidth bw = measureBandwidth();
+  printHeader("Cost curves: stroke cost against |D| (1k-128k), default mode, on a sphere and a "
+              "subdivided bust of >= " + std::to_string(kCurveVertices) +
+              " vertices; host memory bandwidth " + fmt(bw.gbPerS(), 1) + " GB/s (memcpy, " +
+              std::to_string(bw.threads) + " threads, best of 5)");
+  printRowHeader();
+  std::vector<Row> sphereRows, bustRows;
+  {
+    SceneRig sphere(context, sphereScene(kCurveVertices));
+    std::vector<SyntheticStroke> strokes;
+    {
+      StrokeSizer sizer(context, sphere);
+      for (std::size_t d : kCurveDs) {
+        SyntheticStroke st;
+        st.name = "sphere/D" + std::to_string(d / 1000) + "k";
+        st.placement = placeStroke(sizer, d, 2.0, kStrokeTerm);
+        strokes.push_back(std::move(st));
+      }
+    }
+    for (const SyntheticStroke& st : strokes) {
+      const Row row =
+          measure(context, syntheticCase("curves", st.name, "default", sphere, st), s.reps,
+                  s.budgetMs)
+              .row;
+      results.add(row);
+      sphereRows.push_back(row);
+    }
+  }
+  const BustCase bc = leeBust(LOCSHADE_SOURCE_DIR, kCurveVertices, "lee-x64");
+  {
+    SceneRig bust(context, bc.scene);
+    for (std::size_t d : kCurveDs) {
+      const BustStroke st = placeBustStroke(context, bust, bc, d);
+      StrokeCase c;
+      c.section = "curves";
+      c.caseName = bc.name + "/D" + std::to_string(d / 1000) + "k";
+      c.variant = "default";
+      c.rig = &bust;
+      c.log = st.log;
+      c.timed = 1;
+      const Row row = measure(context, c, s.reps, s.budgetMs).row;
+      results.add(row);
+      bustRows.push_back(row);
+    }
+    printCurveTable("sphere (" + std::to_string(kCurveVertices) + " vertices)", sphereRows, bw);
+    printCurveTable(bc.name + " (" + std::to_string(bust.vertexCount()) + " glTF vertices)",
+                    bustRows, bw);
+  }
+  plotCurves(s, sphereRows, bustRows, bw, bc.name);
+}
+
 std::vector<SweepStroke> sampleStrokes(std::vector<std::unique_ptr<SceneRig>>& rigs,
                                        gpu::Context& context) {
   const fs::path root = LOCSHADE_SOURCE_DIR;
@@ -978,7 +1097,7 @@ void sectionVariants(gpu::Context& context, SceneRig* sphere,
   spec.panels = {region, delta};
   for (const char* name : kFamilyNames) spec.series.push_back(name);
   std::string error;
-  if (!writeParetoPlot(s.plot, spec, error))
+  if (!writePlot(s.plot, spec, error))
     std::cerr << "plot: " << error << "\n";
   else
     std::cout << "plot: " << s.plot << "\n";
@@ -1051,6 +1170,7 @@ int run(const Settings& s) {
   if (wants(s, "scaling")) sectionScaling(context, s, results);
   if (wants(s, "bust")) sectionBust(context, s, results);
   if (wants(s, "variants")) sectionVariants(context, sphere.get(), table1, s, results);
+  if (wants(s, "curves")) sectionCurves(context, s, results);
   std::cout << "csv: " << s.csv << "\n";
   return 0;
 }
@@ -1065,7 +1185,9 @@ int main(int argc, char** argv) {
   app.add_option("--csv", s.csv, "CSV output path");
   app.add_option("--plot", s.plot, "PNG output path (time against region error)");
   app.add_option("--sections", s.sections,
-                 "comma list of loop,table1,full,bust,scaling,variants, or all");
+                 "comma list of loop,table1,full,bust,scaling,variants,curves, or all "
+                 "(curves: the |D| sweep, not in the default list: ~10 min)");
+  app.add_option("--curve-plot", s.curvePlot, "PNG output path of the curves section");
   app.add_option("--bust", s.bust,
                  "the nefertiti bust .glb for the bust section (skipped when "
                  "missing; the section's lee-x4 bust is built from assets/)");
