@@ -17,6 +17,9 @@ gpu::GraphicsPipelineDesc describe() {
   d.attributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0}};
   d.colorFormat = VK_FORMAT_R8G8B8A8_UNORM;  // the renderer's PNG target
   d.name = "bare raster";
+  // The benchmark's meshes have no material (glTF's default: single-sided),
+  // so their frames cull back faces; the yardstick draws the same triangles.
+  d.cullMode = VK_CULL_MODE_BACK_BIT;
   return d;
 }
 

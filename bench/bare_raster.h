@@ -4,8 +4,9 @@
 // the same RenderTarget (clear, draw, copy to the host buffer), the same
 // submit-and-wait and the same copy of the pixels out of the mapped buffer,
 // but a shader that only transforms positions and writes a constant colour
-// (no varyings). A locshade frame's wall over this one's is the share of the
-// frame that is ours rather than lavapipe's floor.
+// (no varyings), back faces culled as the frames cull them. A locshade
+// frame's wall over this one's is the share of the frame that is ours rather
+// than lavapipe's floor.
 #include <glm/glm.hpp>
 
 #include <cstdint>

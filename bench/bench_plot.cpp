@@ -14,7 +14,7 @@ namespace {
 
 namespace IBA = OIIO::ImageBufAlgo;
 
-const std::array<std::array<float, 3>, 10> kColours{{{0.12f, 0.47f, 0.71f},
+const std::array<std::array<float, 3>, 11> kColours{{{0.12f, 0.47f, 0.71f},
                                                      {1.00f, 0.50f, 0.05f},
                                                      {0.17f, 0.63f, 0.17f},
                                                      {0.84f, 0.15f, 0.16f},
@@ -23,7 +23,8 @@ const std::array<std::array<float, 3>, 10> kColours{{{0.12f, 0.47f, 0.71f},
                                                      {0.89f, 0.47f, 0.76f},
                                                      {0.50f, 0.50f, 0.50f},
                                                      {0.74f, 0.74f, 0.13f},
-                                                     {0.09f, 0.75f, 0.81f}}};
+                                                     {0.09f, 0.75f, 0.81f},
+                                                     {0.10f, 0.10f, 0.35f}}};
 
 std::array<float, 3> colour(int series) {
   return kColours[static_cast<std::size_t>(std::max(series, 0)) % kColours.size()];
@@ -98,8 +99,7 @@ std::vector<std::size_t> paretoFront(const std::vector<PlotPoint>& points, int g
 
 namespace {
 
-void drawSeriesLines(OIIO::ImageBuf& img, const PlotPanel& panel, const Axes& a,
-                     double yFloor) {
+void drawSeriesLines(OIIO::ImageBuf& img, const PlotPanel& panel, const Axes& a, double yFloor) {
   std::set<int> series;
   for (const PlotPoint& p : panel.points) series.insert(p.series);
   for (int s : series) {

@@ -905,19 +905,22 @@ void plotCurves(const Settings& s, const std::vector<Row>& sphere, const std::ve
   spec.title = "Stroke cost against |D| (default mode, warm frame, medians)";
   spec.xLabel = "|D| (welded vertices of the stroke region)";
   spec.lines = PlotLines::SeriesByX;
-  spec.series = {"sphere: total",       "sphere: solve",      "sphere: evaluation",
-                 bustName + ": total",  bustName + ": solve", bustName + ": evaluation",
-                 "evaluation floor (memory bandwidth)",       "sphere: centres w",
-                 bustName + ": centres w"};
-  PlotPanel ms{"ms per stroke", 1e-3, {}}, centres{"RBF centres of the final fit (w)", 1.0, {}};
+  spec.series = {"sphere: total",      "sphere: solve",      "sphere: evaluation",
+                 bustName + ": total", bustName + ": solve", bustName + ": evaluation",
+                 "evaluation floor",   "sphere: w",          bustName + ": w",
+                 "sphere: l",          bustName + ": l"};
+  PlotPanel ms{"ms per stroke (floor: memory bandwidth)", 1e-3, {}},
+      centres{"constraint points l, RBF centres w", 1.0, {}};
   const auto add = [&](const std::vector<Row>& rows, int first) {
+    const bool isSphere = first == 0;
     for (const Row& r : rows) {
       const double d = double(r.dVertices);
       ms.points.push_back({d, r.ms.total, first});
       ms.points.push_back({d, r.ms.solve, first + 1});
       ms.points.push_back({d, r.ms.evaluation, first + 2});
       ms.points.push_back({d, bw.floorMs(kEvalBytesPerVertex * d), 6});
-      centres.points.push_back({d, double(r.centres), first == 0 ? 7 : 8});
+      centres.points.push_back({d, double(r.centres), isSphere ? 7 : 8});
+      centres.points.push_back({d, double(r.extracted), isSphere ? 9 : 10});
     }
   };
   add(sphere, 0);
@@ -931,19 +934,19 @@ void plotCurves(const Settings& s, const std::vector<Row>& sphere, const std::ve
 }
 
 void printCurveTable(const std::string& mesh, const std::vector<Row>& rows, const Bandwidth& bw) {
-  std::printf("\n%s: median ms; kernel/us: RBF kernel evaluations (|D| x w) per microsecond of "
-              "evaluation; floor: the evaluation pass's bytes at %.1f GB/s\n",
-              mesh.c_str(), bw.gbPerS());
+  std::printf(
+      "\n%s: median ms; kernel/us: RBF kernel evaluations (|D| x w) per microsecond of "
+      "evaluation; floor: the evaluation pass's bytes at %.1f GB/s\n",
+      mesh.c_str(), bw.gbPerS());
   std::printf("%8s %7s %6s %8s %8s %8s %8s %8s %9s %9s\n", "|D|", "l", "w", "total", "foot",
               "constr", "solve", "eval", "kernel/us", "floor ms");
   for (const Row& r : rows)
-    std::printf("%8zu %7zu %6zu %8.2f %8.2f %8.2f %8.2f %8.2f %9.1f %9.4f\n", r.dVertices,
-                r.extracted, r.centres, r.ms.total, r.ms.footprint, r.ms.constraints, r.ms.solve,
-                r.ms.evaluation,
-                r.ms.evaluation > 0.0
-                    ? double(r.dVertices) * double(r.centres) / (r.ms.evaluation * 1e3)
-                    : 0.0,
-                bw.floorMs(kEvalBytesPerVertex * double(r.dVertices)));
+    std::printf(
+        "%8zu %7zu %6zu %8.2f %8.2f %8.2f %8.2f %8.2f %9.1f %9.4f\n", r.dVertices, r.extracted,
+        r.centres, r.ms.total, r.ms.footprint, r.ms.constraints, r.ms.solve, r.ms.evaluation,
+        r.ms.evaluation > 0.0 ? double(r.dVertices) * double(r.centres) / (r.ms.evaluation * 1e3)
+                              : 0.0,
+        bw.floorMs(kEvalBytesPerVertex * double(r.dVertices)));
 }
 
 // Stroke cost against |D| from 1k to 128k, default mode, each stroke on a
@@ -953,10 +956,11 @@ void printCurveTable(const std::string& mesh, const std::vector<Row>& rows, cons
 // writes the plot (--curve-plot).
 void sectionCurves(gpu::Context& context, const Settings& s, Results& results) {
   const Bandwidth bw = measureBandwidth();
-  printHeader("Cost curves: stroke cost against |D| (1k-128k), default mode, on a sphere and a "
-              "subdivided bust of >= " + std::to_string(kCurveVertices) +
-              " vertices; host memory bandwidth " + fmt(bw.gbPerS(), 1) + " GB/s (memcpy, " +
-              std::to_string(bw.threads) + " threads, best of 5)");
+  printHeader(
+      "Cost curves: stroke cost against |D| (1k-128k), default mode, on a sphere and a "
+      "subdivided bust of >= " +
+      std::to_string(kCurveVertices) + " vertices; host memory bandwidth " + fmt(bw.gbPerS(), 1) +
+      " GB/s (memcpy, " + std::to_string(bw.threads) + " threads, best of 5)");
   printRowHeader();
   std::vector<Row> sphereRows, bustRows;
   {
@@ -972,10 +976,9 @@ void sectionCurves(gpu::Context& context, const Settings& s, Results& results) {
       }
     }
     for (const SyntheticStroke& st : strokes) {
-      const Row row =
-          measure(context, syntheticCase("curves", st.name, "default", sphere, st), s.reps,
-                  s.budgetMs)
-              .row;
+      const Row row = measure(context, syntheticCase("curves", st.name, "default", sphere, st),
+                              s.reps, s.budgetMs)
+                          .row;
       results.add(row);
       sphereRows.push_back(row);
     }

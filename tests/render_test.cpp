@@ -21,6 +21,7 @@
 #include "shaders/capture_toon_vert.h"
 #include "shaders/layout.h"
 #include "testing/assets.h"
+#include "testing/gltf_builder.h"
 #include "testing/golden.h"
 #include "testing/gpu.h"
 
@@ -604,6 +605,50 @@ TEST_F(RenderTest, PaletteMatchesPerPixelShading) {
 
 // Tipsify keeps every triangle with its winding and, on a mesh whose
 // triangles come in no useful order, cuts the vertices lavapipe shades again.
+// Pixels covered when one triangle in the z = 0 plane, seen from +z by the
+// default camera, is drawn: wound `indices` (0, 1, 2 faces the camera), its
+// material single- or double-sided, its node scaled by `scaleX`.
+std::size_t coveredPixels(gpu::Context& context, const std::vector<std::uint16_t>& indices,
+                          bool doubleSided, float scaleX, const std::string& name) {
+  testing::GltfBuilder b = testing::triangleBuilder(testing::kTriangle, indices);
+  b.doc()["materials"] = {{{"doubleSided", doubleSided}}};
+  b.doc()["meshes"][0]["primitives"][0]["material"] = 0;
+  b.doc()["nodes"][0]["scale"] = {scaleX, 1.0f, 1.0f};
+  const std::filesystem::path path = testing::tempDir() / (name + ".gltf");
+  std::ofstream(path) << b.gltf().dump();
+  const scene::Scene scene = scene::load(path);
+  render::RenderSettings settings;
+  settings.width = 64;
+  settings.height = 64;
+  render::Renderer renderer(context, scene, settings);
+  Posed posed = poseAt(scene, 0, renderer.aspect());
+  posed.frame.pose = &posed.pose;
+  const render::FrameImage image = renderer.render(posed.frame);
+  std::size_t covered = 0;
+  for (std::size_t p = 3; p < image.pixels.size(); p += 4) covered += image.pixels[p] != 0;
+  return covered;
+}
+
+// glTF's doubleSided: back faces of single-sided materials are culled, of
+// double-sided ones drawn; a mirroring node (negative determinant) turns the
+// front faces clockwise, so its triangle is culled exactly when unmirrored
+// winding would face away.
+TEST_F(RenderTest, BackFacesAreCulledUnlessTheMaterialIsDoubleSided) {
+  const std::vector<std::uint16_t> front{0, 1, 2}, back{0, 2, 1};
+  const std::size_t drawn = coveredPixels(context(), front, false, 1.0f, "front");
+  EXPECT_GT(drawn, 200u);  // about half of the 64 x 64 frame the camera fits it in
+  EXPECT_EQ(coveredPixels(context(), back, false, 1.0f, "back"), 0u);
+  EXPECT_EQ(coveredPixels(context(), back, true, 1.0f, "back-double"), drawn);
+  // Mirrored, the triangle covers other pixel centres: compare with itself
+  // drawn double-sided.
+  const std::size_t mirrored =
+      coveredPixels(context(), front, true, -1.0f, "front-mirrored-double");
+  EXPECT_GT(mirrored, 200u);
+  EXPECT_EQ(coveredPixels(context(), front, false, -1.0f, "front-mirrored"), mirrored);
+  EXPECT_EQ(coveredPixels(context(), back, false, -1.0f, "back-mirrored"), 0u);
+  EXPECT_EQ(coveredPixels(context(), back, true, -1.0f, "back-mirrored-double"), mirrored);
+}
+
 TEST_F(RenderTest, TriangleOrderKeepsTrianglesAndCutsRepeatedShading) {
   // A 100 x 100 grid, its triangles shuffled deterministically.
   constexpr std::uint32_t kSide = 100;

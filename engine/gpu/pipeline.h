@@ -109,6 +109,11 @@ struct GraphicsPipelineDesc {
   std::vector<VkVertexInputAttributeDescription> attributes;
   VkFormat colorFormat = VK_FORMAT_R8G8B8A8_UNORM;
   VkPrimitiveTopology topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+  // Faces culled (front faces counter-clockwise); with dynamicCulling the
+  // command buffer sets both before each draw instead (vkCmdSetCullMode,
+  // vkCmdSetFrontFace: core in Vulkan 1.3).
+  VkCullModeFlags cullMode = VK_CULL_MODE_NONE;
+  bool dynamicCulling = false;
   std::string name;  // debug-utils object name (validation messages)
 };
 

@@ -75,6 +75,8 @@ GpuScene::GpuScene(gpu::Context& context, const scene::Scene& scene)
     b.vertexCount = static_cast<std::uint32_t>(prim.vertexCount());
     b.indexCount = static_cast<std::uint32_t>(prim.indices.size());
     b.skinned = scene::isSkinnedInstance(scene, inst);
+    b.doubleSided = prim.material >= 0 &&
+                    scene.materials.at(static_cast<std::size_t>(prim.material)).doubleSided;
     b.morphTargets = static_cast<std::uint32_t>(prim.targets.size());
     for (const auto& t : prim.targets) b.morphNormals = b.morphNormals || !t.normalDeltas.empty();
 

@@ -18,6 +18,7 @@ struct InstanceBuffers {
   bool skinned = false;
   bool morphNormals = false;
   bool uniformJoints = false;  // skinned with at most kUniformJoints joints (deform.comp)
+  bool doubleSided = false;    // its material's: false culls back faces
   bool deforms() const { return skinned || morphTargets > 0; }
 
   gpu::Buffer restPos;        // 3 floats per vertex, mesh space

@@ -288,11 +288,13 @@ ToonDraw Renderer::toonDraw(const FrameState& frame, std::size_t instance) const
     d.push.clipFromLocal = glm::mat4(viewProj * model);  // composed in double
     const glm::mat4 rows = glm::transpose(glm::mat4(model));
     for (int r = 0; r < 3; ++r) d.push.worldFromLocal[r] = rows[r];
+    if (glm::determinant(glm::dmat3(model)) < 0.0) d.frontFace = VK_FRONT_FACE_CLOCKWISE;
   } else {
     d.push.clipFromLocal = glm::mat4(viewProj);  // skinned and deformed vertices are world space
     for (int r = 0; r < 3; ++r) d.push.worldFromLocal[r] = glm::mat4(1.0f)[r];
   }
   d.push.params.x = offsets ? offsets->weight : 0.0f;
+  if (b.doubleSided) d.cull = VK_CULL_MODE_NONE;
 
   const bool skinned = v.source == layout::kVertexSkinned;
   const bool rest = v.source != layout::kVertexDeformed;
@@ -329,6 +331,8 @@ void Renderer::recordRaster(VkCommandBuffer cb, const FrameState& frame) {
     rasterLayout_.bind(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, {&frameData_, d.jointBlock, d.palette},
                        &d.push, sizeof(d.push));
     bindToonStreams(cb, d);
+    vkCmdSetCullMode(cb, d.cull);
+    vkCmdSetFrontFace(cb, d.frontFace);
     vkCmdBindIndexBuffer(cb, b.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
     vkCmdDrawIndexed(cb, b.indexCount, 1, 0, 0, 0);
   }

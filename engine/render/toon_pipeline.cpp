@@ -43,6 +43,7 @@ gpu::GraphicsPipelineDesc toonPipelineDesc(const ToonVariant& v, VkFormat colorF
   d.specialization = v.specialization();
   d.colorFormat = colorFormat;
   d.name = "toon";
+  d.dynamicCulling = true;  // per draw, from the instance's material and transform
   const std::uint32_t keyStride = sizeof(float) * std::max(v.offsetColumns, 1u);
   d.bindings = {
       {kStreamPosition, 3 * sizeof(float), VK_VERTEX_INPUT_RATE_VERTEX},

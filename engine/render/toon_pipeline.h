@@ -56,6 +56,11 @@ struct ToonDraw {
   const gpu::Buffer* jointBlock = nullptr;
   const gpu::Buffer* palette = nullptr;
   std::array<const gpu::Buffer*, kToonStreams> streams{};
+  // Back faces are culled unless the material is double-sided; a mirroring
+  // node transform (negative determinant) turns the front faces clockwise,
+  // as glTF defines winding.
+  VkCullModeFlags cull = VK_CULL_MODE_BACK_BIT;
+  VkFrontFace frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
 };
 
 // Binds d.streams as vertex buffers 0..kToonStreams-1 (whole buffers).

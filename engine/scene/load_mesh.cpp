@@ -271,6 +271,7 @@ std::vector<Material> loadMaterials(const LoadContext& ctx) {
     Material material;
     material.name = m.name;
     material.baseColorFactor = glm::vec4(factor[0], factor[1], factor[2], factor[3]);
+    material.doubleSided = m.doubleSided;
     out.push_back(std::move(material));
   }
   return out;

@@ -59,6 +59,10 @@ struct Mesh {
 struct Material {
   std::string name;
   glm::vec4 baseColorFactor{1.0f};  // linear RGBA
+  // glTF's doubleSided: false (the default, also of the default material)
+  // means back faces are culled, as the glTF specification asks and glTF
+  // players (three.js, Blender's importer) do.
+  bool doubleSided = false;
 };
 
 struct Skin {
