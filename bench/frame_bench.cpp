@@ -1,9 +1,10 @@
 // locshade-bench-frames: frame throughput at 1280x720 (docs/performance.md,
 // "Frame replay", "Scaling", "Memory"). Prints medians next to the targets:
 //   per frame (deform + keyframe blend + shading terms + raster + readback)
-//   <= 1.5x a bare raster of the same triangles in the same run (the yardstick),
+//   <= 1.2x a bare raster of the same triangles in the same run (the yardstick),
 //   a 120-frame 720p PNG replay <= 3.5 s wall, its peak RSS <= 250 MB,
-// and the per-frame cost for N = 30k, 100k, 300k, 1M vertices.
+// the per-frame cost for N = 30k, 100k, 300k, 1M vertices, and with --curves
+// the sweep of triangles x image sizes, plotted.
 //
 // Every mesh gets the same two-joint skin and a 120-frame bend animation
 // (written as a .glb to a temporary folder), and a stroke log with two
@@ -57,9 +58,10 @@ using bench::cpuMs;
 using bench::median;
 using nlohmann::json;
 
-// Target: a frame within 1.5x of what lavapipe needs to draw the same
-// triangles at all (the bare-raster yardstick measured in the same run).
-constexpr double kFrameTargetRatio = 1.5;
+// Target: a frame within 1.2x of what lavapipe needs to draw the same
+// triangles at all (the bare-raster yardstick measured in the same run);
+// round 2's target was 1.5x, met at 1.39-1.45x.
+constexpr double kFrameTargetRatio = 1.2;
 constexpr double kReplayTargetS = 3.5;
 constexpr double kRssTargetMb = 250.0;
 constexpr int kShotFrames = 120;        // the animation: frames 0..119 at 24 fps

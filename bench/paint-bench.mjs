@@ -201,7 +201,10 @@ async function strokes(page, points, encoding) {
       const applied = replies.find((m) => m.type === 'applied');
       const frame = replies.find((m) => m.type === 'frame');
       if (!applied) return { error: JSON.stringify(replies) };
-      if (r > 0) rows.push({ total, received, decode: replies.decoded - replies.received, bytes: replies.bytes, stroke: applied.record.ms.total, render: frame.ms.render, encode: frame.ms.encode ?? 0, d: applied.record.d_vertices });
+      // The same frame rendered again with nothing changed: what the render
+      // costs apart from the stroke that preceded it.
+      const again = (await client.withFrame({ type: 'render', frame: 0 })).find((m) => m.type === 'frame');
+      if (r > 0) rows.push({ total, received, decode: replies.decoded - replies.received, bytes: replies.bytes, stroke: applied.record.ms.total, render: frame.ms.render, again: again.ms.render, encode: frame.ms.encode ?? 0, d: applied.record.d_vertices });
       await client.untilType({ type: 'undo' }, 'state');
     }
     return { rows };
@@ -226,7 +229,7 @@ function reportStrokes(name, encoding, s) {
   if (s.error) throw new Error(`a stroke on ${name} was refused: ${s.error}`);
   const col = (k) => median(s.rows.map((r) => r[k]));
   console.log(`stroke (${name}, ${encoding}, |D| ${s.rows[0].d}, ${(col('bytes') / 1024).toFixed(0)} KiB): message to frame received median ${col('received').toFixed(1)} ms, drawn ${col('total').toFixed(1)} ms: ` +
-    `stroke ${col('stroke').toFixed(1)}, render ${col('render').toFixed(1)}, encode ${col('encode').toFixed(2)}, rest to received (picks, JSON, transfer) ${(col('received') - col('stroke') - col('render') - col('encode')).toFixed(1)}, decode ${col('decode').toFixed(2)} ms`);
+    `stroke ${col('stroke').toFixed(1)}, render ${col('render').toFixed(1)}, encode ${col('encode').toFixed(2)}, rest to received (picks, JSON, transfer) ${(col('received') - col('stroke') - col('render') - col('encode')).toFixed(1)}, decode ${col('decode').toFixed(2)} ms; the frame rendered again unchanged: render ${col('again').toFixed(1)} ms`);
 }
 
 async function scrub(page, encoding) {
