@@ -26,6 +26,7 @@ layout(constant_id = 14) const uint kEncodeSrgb = 1;
 // base colour is not interpolated and no pixel pays for shade() and pow().
 layout(constant_id = 15) const uint kPalette = 0;
 layout(std140, binding = 2) uniform Palette { vec4 palette[kPaletteEntries]; };
+#include "toon_palette.glsl"
 
 layout(location = 0) in vec4 inColor;
 // (diffuse, specular) of lights 0, 1 and of lights 2, 3 (toon.vert): one
@@ -80,18 +81,6 @@ vec3 classes(vec4 diffuse, vec4 specular) {
     level[l] = highlight ? 1.0 : lit ? 128.0 / 255.0 : 0.0;
   }
   return level;
-}
-
-// The palette entry of this pixel: per light, shade / lit / lit + highlight,
-// as shade() decides them.
-uint paletteIndex(vec4 diffuse, vec4 specular) {
-  uint index = 0u;
-  for (uint l = 0u; l < kLights; ++l) {
-    uint lit = diffuse[l] >= frame.shading.x ? 1u : 0u;
-    uint highlight = lit & (specular[l] >= frame.shading.y ? 1u : 0u);
-    index |= (lit + highlight) << (2u * l);
-  }
-  return index;
 }
 
 void main() {

@@ -4,6 +4,8 @@
 #include <cassert>
 
 #include "shaders/toon_frag.h"
+#include "shaders/toon_narrow_frag.h"
+#include "shaders/toon_narrow_vert.h"
 #include "shaders/toon_vert.h"
 
 namespace locshade::render {
@@ -38,8 +40,12 @@ gpu::GraphicsPipelineDesc toonPipelineDesc(const ToonVariant& v, VkFormat colorF
   for ([[maybe_unused]] std::int32_t column : v.slotColumn)
     assert(column < static_cast<std::int32_t>(layout::kOffsetSlots));
   gpu::GraphicsPipelineDesc d;
-  d.vertexSpirv = locshade_spv_toon_vert;
-  d.fragmentSpirv = locshade_spv_toon_frag;
+  // A palette with at most two lights needs one varying (toon_narrow.vert).
+  const bool narrow = v.palette && v.lights <= 2;
+  d.vertexSpirv = narrow ? std::span<const std::uint32_t>(locshade_spv_toon_narrow_vert)
+                         : std::span<const std::uint32_t>(locshade_spv_toon_vert);
+  d.fragmentSpirv = narrow ? std::span<const std::uint32_t>(locshade_spv_toon_narrow_frag)
+                           : std::span<const std::uint32_t>(locshade_spv_toon_frag);
   d.specialization = v.specialization();
   d.colorFormat = colorFormat;
   d.name = "toon";
