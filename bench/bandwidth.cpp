@@ -27,8 +27,7 @@ Bandwidth measureBandwidth(int threads, std::size_t bufferBytes, int reps) {
       });
     for (std::thread& t : pool) t.join();
     const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-            .count();
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     best = std::max(best, 2.0 * double(part) * threads / ms);
   }
   return Bandwidth{best, threads, bufferBytes};

@@ -42,8 +42,7 @@ std::vector<BustCase> bustCases(const std::filesystem::path& sourceDir,
 
 // LeePerrySmith midpoint-subdivided until it has at least `minVertices` glTF
 // vertices (normals interpolated), with lee-x4's light, path and radius guess.
-BustCase leeBust(const std::filesystem::path& sourceDir, std::size_t minVertices,
-                 std::string name);
+BustCase leeBust(const std::filesystem::path& sourceDir, std::size_t minVertices, std::string name);
 
 // Points from a to b, one per `spacing` of length (at least 2).
 std::vector<glm::dvec3> segment(glm::dvec3 a, glm::dvec3 b, double spacing);

@@ -36,8 +36,8 @@
 
 #include "bandwidth.h"
 #include "bare_raster.h"
-#include "bench_plot.h"
 #include "bench_meshes.h"
+#include "bench_plot.h"
 #include "bench_stats.h"
 #include "clock.h"
 #include "edit/stroke_log.h"
@@ -64,7 +64,7 @@ using nlohmann::json;
 constexpr double kFrameTargetRatio = 1.2;
 constexpr double kReplayTargetS = 3.5;
 constexpr double kRssTargetMb = 250.0;
-constexpr int kShotFrames = 120;        // the animation: frames 0..119 at 24 fps
+constexpr int kShotFrames = 120;  // the animation: frames 0..119 at 24 fps
 constexpr double kFps = 24.0;
 
 struct Options {
@@ -76,8 +76,8 @@ struct Options {
   int scalingFrames = 24;  // timed frames per scaling mesh
   int replayRuns = 3;      // timed replays (after one warm-up run)
   bool skipReplay = false, skipScaling = false, keep = false;
-  std::string curvePlot;  // the triangles x sizes sweep's PNG (empty: no sweep)
-  int curveFrames = 8;    // timed frames per sweep cell
+  std::string curvePlot;        // the triangles x sizes sweep's PNG (empty: no sweep)
+  int curveFrames = 8;          // timed frames per sweep cell
   bool computeSkinning = true;  // also time each mesh with skinning through deform.comp
 };
 
@@ -572,7 +572,8 @@ int main(int argc, char** argv) {
       const FrameStats s = measureFrames(context, c, o, o.frames);
       printFrameRow(c.name, c, s);
       csv.push_back(csvRow("frame", c.name, c, s));
-      if (o.computeSkinning) {  // the A/B: skinning through deform.comp, the path the vertex stage replaced
+      if (o.computeSkinning) {  // the A/B: skinning through deform.comp, the path the vertex stage
+                                // replaced
         const FrameStats k = measureFrames(context, c, o, o.frames, false);
         printFrameRow(c.name + " deform.comp", c, k);
         csv.push_back(csvRow("frame-compute-skinning", c.name, c, k));
