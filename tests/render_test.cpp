@@ -609,8 +609,14 @@ TEST_F(RenderTest, PaletteMatchesPerPixelShading) {
 // default camera, is drawn: wound `indices` (0, 1, 2 faces the camera), its
 // material single- or double-sided, its node scaled by `scaleX`.
 std::size_t coveredPixels(gpu::Context& context, const std::vector<std::uint16_t>& indices,
-                          bool doubleSided, float scaleX, const std::string& name) {
+                          bool doubleSided, float scaleX, const std::string& name,
+                          bool morphed = false) {
   testing::GltfBuilder b = testing::triangleBuilder(testing::kTriangle, indices);
+  if (morphed) {  // a morph target of zero deltas: deform.comp places the vertices
+    const int deltas = b.addAccessor(std::vector<float>(9, 0.0f), testing::kFloat, "VEC3", 3);
+    b.doc()["meshes"][0]["primitives"][0]["targets"] = {{{"POSITION", deltas}}};
+    b.doc()["meshes"][0]["weights"] = {0.5};
+  }
   b.doc()["materials"] = {{{"doubleSided", doubleSided}}};
   b.doc()["meshes"][0]["primitives"][0]["material"] = 0;
   b.doc()["nodes"][0]["scale"] = {scaleX, 1.0f, 1.0f};
@@ -624,6 +630,9 @@ std::size_t coveredPixels(gpu::Context& context, const std::vector<std::uint16_t
   Posed posed = poseAt(scene, 0, renderer.aspect());
   posed.frame.pose = &posed.pose;
   const render::FrameImage image = renderer.render(posed.frame);
+  EXPECT_EQ(renderer.toonDraw(posed.frame, 0).variant.source,
+            morphed ? gpu::layout::kVertexDeformed : gpu::layout::kVertexRigid)
+      << name;
   std::size_t covered = 0;
   for (std::size_t p = 3; p < image.pixels.size(); p += 4) covered += image.pixels[p] != 0;
   return covered;
@@ -647,6 +656,11 @@ TEST_F(RenderTest, BackFacesAreCulledUnlessTheMaterialIsDoubleSided) {
   EXPECT_EQ(coveredPixels(context(), front, false, -1.0f, "front-mirrored"), mirrored);
   EXPECT_EQ(coveredPixels(context(), back, false, -1.0f, "back-mirrored"), 0u);
   EXPECT_EQ(coveredPixels(context(), back, true, -1.0f, "back-mirrored-double"), mirrored);
+  // A morph-only primitive, mirrored: deform.comp applies the node transform.
+  EXPECT_EQ(coveredPixels(context(), front, false, -1.0f, "front-mirrored-morph", true), mirrored);
+  EXPECT_EQ(coveredPixels(context(), back, false, -1.0f, "back-mirrored-morph", true), 0u);
+  EXPECT_EQ(coveredPixels(context(), back, false, 1.0f, "back-morph", true), 0u);
+  EXPECT_EQ(coveredPixels(context(), front, false, 1.0f, "front-morph", true), drawn);
 }
 
 TEST_F(RenderTest, TriangleOrderKeepsTrianglesAndCutsRepeatedShading) {

@@ -288,13 +288,18 @@ ToonDraw Renderer::toonDraw(const FrameState& frame, std::size_t instance) const
     d.push.clipFromLocal = glm::mat4(viewProj * model);  // composed in double
     const glm::mat4 rows = glm::transpose(glm::mat4(model));
     for (int r = 0; r < 3; ++r) d.push.worldFromLocal[r] = rows[r];
-    if (glm::determinant(glm::dmat3(model)) < 0.0) d.frontFace = VK_FRONT_FACE_CLOCKWISE;
   } else {
     d.push.clipFromLocal = glm::mat4(viewProj);  // skinned and deformed vertices are world space
     for (int r = 0; r < 3; ++r) d.push.worldFromLocal[r] = glm::mat4(1.0f)[r];
   }
   d.push.params.x = offsets ? offsets->weight : 0.0f;
   if (b.doubleSided) d.cull = VK_CULL_MODE_NONE;
+  // A mirroring node transform places rigid and morph-only primitives (in the
+  // vertex stage or deform.comp); a skin's joints place skinned ones, and
+  // glTF ignores the skinned mesh's node transform.
+  if (!b.skinned && glm::determinant(glm::dmat3(scene::instanceMatrix(
+                        scene_, *frame.pose, scene_.instances[instance]))) < 0.0)
+    d.frontFace = VK_FRONT_FACE_CLOCKWISE;
 
   const bool skinned = v.source == layout::kVertexSkinned;
   const bool rest = v.source != layout::kVertexDeformed;

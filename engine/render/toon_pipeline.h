@@ -57,8 +57,8 @@ struct ToonDraw {
   const gpu::Buffer* palette = nullptr;
   std::array<const gpu::Buffer*, kToonStreams> streams{};
   // Back faces are culled unless the material is double-sided; a mirroring
-  // node transform (negative determinant) turns the front faces clockwise,
-  // as glTF defines winding.
+  // node transform (negative determinant) of an unskinned primitive turns
+  // its front faces clockwise, as glTF defines winding.
   VkCullModeFlags cull = VK_CULL_MODE_BACK_BIT;
   VkFrontFace frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
 };

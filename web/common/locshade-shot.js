@@ -290,6 +290,17 @@ export class LocshadeShot {
     u.uViewProj.value.fromArray(viewProj);
     u.uModel.value.copy(object.matrixWorld);
     u.uViewProjModel.value.fromArray(multiply(viewProj, object.matrixWorld.elements));
+    // The engine's winding rule (render/toon_pipeline.h, ToonDraw): a node
+    // transform that mirrors a primitive it places (rigid or morph-only, not
+    // skinned) turns its front faces clockwise. The mesh drawn here has an
+    // identity matrix (the shader applies uModel), so three.js cannot see it.
+    if (draw.mesh.material.side !== THREE.DoubleSide) {
+      const side = !draw.skinned && object.matrixWorld.determinant() < 0 ? THREE.BackSide : THREE.FrontSide;
+      if (draw.mesh.material.side !== side) {
+        draw.mesh.material.side = side;
+        draw.mesh.material.needsUpdate = true;
+      }
+    }
     u.uEye.value.fromArray(view.camera.eye);
     view.lights.slice(0, MAX_LIGHTS).forEach((light, l) => {
       u.uLightPosition.value[l].set(...light.position, LIGHT_CODES[light.type]);
@@ -439,13 +450,14 @@ export async function loadShot(buffer, name, { maxTextureSize }) {
       timeKeys: meta.keyframes.length > 0,
       extraKeys: p.offsets ? meta.lightKeys.length + p.offsets.deltas.length : 0,
       continuous: meta.shading.continuous,
+      doubleSided: json.materials?.[primDef.material]?.doubleSided === true,
     });
     const joints = fixedUniforms(material, meta, p, object);
     const mesh = new THREE.Mesh(p.geometry, material);
     mesh.frustumCulled = false; // the engine clips, it does not cull
     mesh.matrixAutoUpdate = false;
     mesh.renderOrder = draws.length; // the engine's instance order decides depth ties
-    draws.push({ object, mesh, joints, offsets: p.offsets, morphs: p.morphs, extraKeys: p.offsets ? meta.lightKeys.length + p.offsets.deltas.length : 0 });
+    draws.push({ object, mesh, skinned, joints, offsets: p.offsets, morphs: p.morphs, extraKeys: p.offsets ? meta.lightKeys.length + p.offsets.deltas.length : 0 });
   }
   if (meta.offsetAttributes !== null && found < meta.offsetAttributes) {
     throw new Error(`${meta.where}.offset_attributes: the file should carry ${meta.offsetAttributes} offset attribute(s) and its drawn primitives have ${found}: a tool stripped them and the edit would play as unedited; ${KEEP_ATTRIBUTES_HINT}`);

@@ -233,7 +233,7 @@ void main() {
 `;
 
 // A material for one primitive. `variant`: {lights, skinned, morphTargets,
-// morphNormals, offsetGroups, continuous}.
+// morphNormals, offsetGroups, continuous, doubleSided}.
 export function createToonMaterial(variant) {
   const defines = {
     LIGHTS: variant.lights,
@@ -280,7 +280,9 @@ export function createToonMaterial(variant) {
     fragmentShader: FRAGMENT,
     defines,
     uniforms,
-    side: THREE.DoubleSide, // the engine culls nothing (glTF meshes are often open)
+    // As the engine: back faces culled unless the glTF material is double-sided
+    // (LocshadeShot.updateDraw turns the side over under a mirroring node).
+    side: variant.doubleSided ? THREE.DoubleSide : THREE.FrontSide,
     depthFunc: THREE.LessDepth, // the engine's VK_COMPARE_OP_LESS
     blending: THREE.NoBlending,
     transparent: false,
