@@ -1,8 +1,8 @@
 #pragma once
 // The RBF sum alone, for section "loop": the editor's GPU pass
 // (session::RbfPass, shaders/rbf_eval.comp) timed with and without its
-// uploads, the storage-buffer shader it replaced, and the yardstick the issue
-// compares them with, a plain two-thread C++ loop over the same fp32 sum.
+// uploads, the storage-buffer shader it replaced, and the yardstick they are
+// compared with, a plain two-thread C++ loop over the same fp32 sum.
 #include <cstdint>
 #include <span>
 

@@ -16,7 +16,7 @@
 # bpy comes from PyPI (pinned 5.0.1, ~375 MB download, ~1 GB installed) into
 # ./build/bpy-venv, made once with Debian's Python 3.11. Where it cannot be had
 # (no network, another Python) the stage is skipped with the reason, not failed:
-# the issue asks for the check where bpy can be installed.
+# the check is meant for machines where bpy can be installed.
 # Output in ./build/blender-test.
 set -euo pipefail
 cd "$(dirname "$0")/.."

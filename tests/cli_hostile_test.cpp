@@ -1,5 +1,5 @@
-// locshade-replay against hostile input, as a user or an attacker runs it
-// (issue "Hostile input, second round"): a small file that declares
+// locshade-replay against hostile input, as a user or an attacker runs it:
+// a small file that declares
 // gigabytes is refused by the memory budget before it is decoded (the child's
 // peak resident memory is measured), a shot too long to render by default
 // is refused with a message naming --frames, an export never overwrites an
@@ -24,7 +24,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 using testing::GltfBuilder;
-using testing::kFloat;
 
 using testing::CliRun;
 
@@ -44,22 +43,7 @@ constexpr const char* kEmptyLog = R"({"locshade": 1, "strokes": []})";
 // the session builds from it (session/memory.h) refuses it first.
 TEST(CliHostile, SmallFileDeclaringGigabytesIsRefusedByTheMemoryBudget) {
   const fs::path dir = testing::tempDir();
-  GltfBuilder b;
-  const std::vector<std::uint32_t> indices = {0, 7};
-  const std::vector<float> values = {1, 0, 0, 0, 1, 0};
-  const int iv = b.addView(indices.data(), 8);
-  const int vv = b.addView(values.data(), values.size() * sizeof(float));
-  b.doc()["accessors"] = {{{"componentType", kFloat},
-                           {"count", 44'739'240},
-                           {"type", "VEC3"},
-                           {"sparse",
-                            {{"count", 2},
-                             {"indices", {{"bufferView", iv}, {"componentType", 5125}}},
-                             {"values", {{"bufferView", vv}}}}}}};
-  b.doc()["meshes"] = {{{"primitives", {{{"attributes", {{"POSITION", 0}}}}}}}};
-  b.doc()["nodes"] = {{{"mesh", 0}}};
-  b.doc()["scenes"] = {{{"nodes", {0}}}};
-  const std::string text = b.gltf().dump();
+  const std::string text = testing::zeroPositions(44'739'240).dump();
   ASSERT_LT(text.size(), 1000u);
   write(dir / "zeros.gltf", text);
   write(dir / "log.json", kEmptyLog);

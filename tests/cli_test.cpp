@@ -1,4 +1,4 @@
-// locshade-replay as a new user meets it (issue "A new user's first hour"):
+// locshade-replay as a new user meets it:
 // one test per mistake people make, each checking the exit code and that
 // the message names the file, field and value; `pick`; what report.json
 // says; the first pictures (background, framing, -q, device line); every

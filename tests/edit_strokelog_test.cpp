@@ -9,6 +9,7 @@
 #include "edit/stroke_log.h"
 #include "error.h"
 #include "testing/assets.h"
+#include "testing/errors.h"
 
 namespace locshade::edit {
 namespace {
@@ -35,13 +36,7 @@ StrokeLog parse(const std::string& json) {
 
 // The message of the Error parsing json throws, or "<no error>".
 std::string errorOf(const std::string& json) {
-  try {
-    parse(json);
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), Error::Kind::InvalidInput);
-    return e.what();
-  }
-  return "<no error>";
+  return testing::errorMessage([&] { parse(json); }, Error::Kind::InvalidInput);
 }
 
 // A log holding the given strokes (JSON text of the array's elements).

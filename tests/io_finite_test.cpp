@@ -13,6 +13,7 @@
 #include "io/finite_json.h"
 #include "io/image.h"
 #include "testing/assets.h"
+#include "testing/errors.h"
 
 namespace locshade::io {
 namespace {
@@ -20,13 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string messageOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), Error::Kind::Runtime);
-    return e.what();
-  }
-  return "<no error>";
+  return testing::errorMessage(f, Error::Kind::Runtime);
 }
 
 TEST(IoFinite, NonFiniteNumbersInADocumentAreNamedByPath) {

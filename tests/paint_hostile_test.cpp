@@ -1,4 +1,4 @@
-// The painter as strict as the log (issue "Hostile input, second round"): a
+// The painter as strict as the log: a
 // message's duplicate keys are refused by the log's reader, a request's
 // "render" is checked against the timeline its change makes, the timeline
 // follows the replay's rule, an export never overwrites the scene or the

@@ -529,25 +529,7 @@ long peakMiB() {
   return usage.ru_maxrss / 1024;
 }
 
-// A POSITION accessor without a bufferView (zeros, by the spec) of `count`
-// vertices, non-indexed, with a sparse part: a few hundred bytes of JSON.
-json zeroPositions(std::uint64_t count) {
-  GltfBuilder b;
-  const int indices = b.addView(std::vector<std::uint32_t>{0, 7}.data(), 8);
-  const std::vector<float> values = {1, 0, 0, 0, 1, 0};
-  const int sparse = b.addView(values.data(), values.size() * sizeof(float));
-  b.doc()["accessors"] = {{{"componentType", kFloat},
-                           {"count", count},
-                           {"type", "VEC3"},
-                           {"sparse",
-                            {{"count", 2},
-                             {"indices", {{"bufferView", indices}, {"componentType", 5125}}},
-                             {"values", {{"bufferView", sparse}}}}}}};
-  b.doc()["meshes"] = {{{"primitives", {{{"attributes", {{"POSITION", 0}}}}}}}};
-  b.doc()["nodes"] = {{{"mesh", 0}}};
-  b.doc()["scenes"] = {{{"nodes", {0}}}};
-  return b.gltf();
-}
+using locshade::testing::zeroPositions;
 
 // What the file declares reaches LoadOptions::beforeDecoding before any
 // accessor is decoded, so a budget refuses it in a few megabytes (the file

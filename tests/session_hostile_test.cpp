@@ -1,4 +1,4 @@
-// The session against hostile numbers (issue "Hostile input, second round"):
+// The session against hostile numbers:
 // frame counts refused before they overflow an int, a stroke whose offsets
 // would leave the float range refused and rolled back, a radius too small to
 // place constraint points refused by name, and the memory budget's estimate
@@ -11,6 +11,7 @@
 #include "session/memory.h"
 #include "session/session.h"
 #include "testing/assets.h"
+#include "testing/errors.h"
 #include "testing/gltf_builder.h"
 #include "testing/gpu.h"
 #include "testing/session.h"
@@ -20,14 +21,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string messageOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "<no error>";
-}
+using testing::errorMessage;
 
 #define EXPECT_CONTAINS(haystack, needle) \
   EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << (haystack)
@@ -46,7 +40,7 @@ TEST(SessionHostile, FrameCountsPastTheCapAreRefusedBeforeTheyBecomeInts) {
   b.doc()["animations"][0]["name"] = "forever";
   const scene::Scene scene = sceneOf(b.gltf());
   const edit::StrokeLog log = edit::parseStrokeLog(R"({"locshade": 1, "strokes": []})", "log");
-  EXPECT_EQ(messageOf([&] { resolveShot(log, scene, 1.0); }),
+  EXPECT_EQ(errorMessage([&] { resolveShot(log, scene, 1.0); }),
             "animation: 0 (\"forever\") lasts 1e+09 s, 24000000001 frames at fps 24, past "
             "the 10000001 frames a shot may have (a lower fps, or a shorter animation)");
   // At the cap exactly, the shot resolves: kMaxFrame + 1 frames.
@@ -73,7 +67,7 @@ TEST_F(SessionHostileTest, AStrokeLeavingTheFloatRangeIsRefusedAndChangesNothing
       R"({"frame":0,"brush":"intensity","magnitude":3e38,"radius":0.001,"samples":[{"vertex":5}]})");
   s.apply(big);
   const std::vector<float> before = s.offsets().keyframeOffsets(0, 0);
-  const std::string message = messageOf([&] { s.apply(big); });
+  const std::string message = errorMessage([&] { s.apply(big); });
   // 3e38 as a float is 3.0000000054977558e+38.
   EXPECT_CONTAINS(message, "strokes[1].magnitude: 3e+38 added to the offset 3.00000000549");
   EXPECT_CONTAINS(message, " of vertex 5 gives 6.00000000549");
@@ -93,7 +87,7 @@ TEST_F(SessionHostileTest, ARadiusBelowWhatTheSceneResolvesIsRefusedByName) {
   Session s(context(), scene,
             edit::parseStrokeLog(R"({"locshade":1,"units":"diagonal","strokes":[]})", "l"),
             testing::smallFrames());
-  const std::string message = messageOf([&] {
+  const std::string message = errorMessage([&] {
     s.apply(strokeOf(R"({"frame":0,"brush":"dark","radius":1e-300,"samples":[{"vertex":5}]})"));
   });
   EXPECT_CONTAINS(message, "strokes[0].radius: 1e-300 of the diagonal (");
@@ -102,7 +96,7 @@ TEST_F(SessionHostileTest, ARadiusBelowWhatTheSceneResolvesIsRefusedByName) {
                   "of its size ");
   EXPECT_EQ(s.strokeCount(), 0u);
   EXPECT_CONTAINS(
-      messageOf([&] {
+      errorMessage([&] {
         s.apply(strokeOf(R"({"frame":0,"brush":"dark","radius":1e30,"samples":[{"vertex":5}]})"));
       }),
       "strokes[0].radius: 1e+30 of the diagonal");
@@ -123,7 +117,7 @@ TEST_F(SessionHostileTest, StrokesPastTheMemoryLeftForThemAreRefused) {
     const edit::Stroke stroke = strokeOf(R"({"frame":)" + std::to_string(frame) +
                                          R"(,"brush":"intensity","magnitude":0.1,"radius":0.05,)"
                                          R"("samples":[{"vertex":5}]})");
-    message = messageOf([&] { s.apply(stroke); });
+    message = errorMessage([&] { s.apply(stroke); });
     if (message == "<no error>") message.clear();
   }
   EXPECT_EQ(frame, 6) << message;  // five keyframes fit, the sixth does not
@@ -151,7 +145,7 @@ TEST(SessionHostile, MemoryEstimateRefusesWhatIsBuiltNotOnlyWhatIsDecoded) {
   EXPECT_GT(e.scene, std::uint64_t{2} << 30);  // the decoded arrays alone
   EXPECT_GT(e.bvh, e.topology);
   const std::string message =
-      messageOf([&] { checkMemory(zeros, FrameMemory{}, kDefaultMaxMemory, "zeros.gltf"); });
+      errorMessage([&] { checkMemory(zeros, FrameMemory{}, kDefaultMaxMemory, "zeros.gltf"); });
   EXPECT_CONTAINS(message,
                   "zeros.gltf: meshes[0].primitives[0].attributes.POSITION (accessors[0]): "
                   "44739240 vertices and 14913080 triangles (1 instance(s)); the scene "
@@ -169,12 +163,13 @@ TEST(SessionHostile, MemoryEstimateRefusesWhatIsBuiltNotOnlyWhatIsDecoded) {
   EXPECT_GT(estimateMemory(scene::DeclaredScene{}, huge).frames, kDefaultMaxMemory);
   scene::DeclaredScene small = many;
   small.primitives[0].instances = 1;
-  EXPECT_CONTAINS(messageOf([&] { checkMemory(small, huge, kDefaultMaxMemory, "s.glb"); }),
+  EXPECT_CONTAINS(errorMessage([&] { checkMemory(small, huge, kDefaultMaxMemory, "s.glb"); }),
                   "s.glb: the frames at 16384x16384 (half-float) take 22 GiB; the scene would "
                   "need about 22");
   small.imageBytes = std::uint64_t{4} << 30;
-  EXPECT_CONTAINS(messageOf([&] { checkMemory(small, FrameMemory{}, kDefaultMaxMemory, "s.glb"); }),
-                  "s.glb: the base colour images take 8 GiB decoded");
+  EXPECT_CONTAINS(
+      errorMessage([&] { checkMemory(small, FrameMemory{}, kDefaultMaxMemory, "s.glb"); }),
+      "s.glb: the base colour images take 8 GiB decoded");
   for (const char* asset : {"LeePerrySmith/LeePerrySmith.glb", "CesiumMan/CesiumMan.gltf",
                             "RobotExpressive/RobotExpressive.glb", "static/spot.glb"}) {
     scene::LoadOptions options;

@@ -40,7 +40,7 @@ std::string typeName(VkPhysicalDeviceType type) {
   }
 }
 
-// Higher is preferred: the issue asks for a real GPU when present, else lavapipe.
+// Higher is preferred: a real GPU when present, else lavapipe.
 int typeRank(VkPhysicalDeviceType type) {
   switch (type) {
     case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:

@@ -123,6 +123,27 @@ inline std::vector<unsigned char> GltfBuilder::glb() const {
 
 inline const std::vector<float> kTriangle = {0, 0, 0, 1, 0, 0, 0, 1, 0};
 
+// A POSITION accessor without a bufferView (zeros, by the spec) of `count`
+// vertices, non-indexed, with a sparse part: a few hundred bytes of JSON
+// that declare as much as the caller likes.
+inline nlohmann::json zeroPositions(std::uint64_t count) {
+  GltfBuilder b;
+  const int indices = b.addView(std::vector<std::uint32_t>{0, 7}.data(), 8);
+  const std::vector<float> values = {1, 0, 0, 0, 1, 0};
+  const int sparse = b.addView(values.data(), values.size() * sizeof(float));
+  b.doc()["accessors"] = {{{"componentType", kFloat},
+                           {"count", count},
+                           {"type", "VEC3"},
+                           {"sparse",
+                            {{"count", 2},
+                             {"indices", {{"bufferView", indices}, {"componentType", kUInt}}},
+                             {"values", {{"bufferView", sparse}}}}}}};
+  b.doc()["meshes"] = {{{"primitives", {{{"attributes", {{"POSITION", 0}}}}}}}};
+  b.doc()["nodes"] = {{{"mesh", 0}}};
+  b.doc()["scenes"] = {{{"nodes", {0}}}};
+  return b.gltf();
+}
+
 // One triangle: POSITION accessor 0, u16 indices accessor 1, in node 0 of scene 0.
 inline GltfBuilder triangleBuilder(const std::vector<float>& positions = kTriangle,
                                    const std::vector<std::uint16_t>& indices = {0, 1, 2}) {
