@@ -17,13 +17,9 @@ void main() {
   ToonVertex v = toonVertex();
   gl_Position = v.clip;
   outColor = inColor;
-  vec4 diffuse = vec4(-1.0), specular = vec4(-1.0);
-  outOffset = vec4(0.0);
-  for (uint l = 0u; l < kLights; ++l) {
-    outOffset[l] = v.diffuseOffset[l];
-    diffuse[l] = kView == kViewOffset ? v.lambert[l] : v.lambert[l] + v.diffuseOffset[l];
-    specular[l] = v.blinn[l] + v.specularOffset[l];
-  }
+  outOffset = v.diffuseOffset;  // 0 beyond kLights
+  vec4 diffuse, specular;
+  toonTerms(v, diffuse, specular);
   outTerms01 = vec4(diffuse.x, specular.x, diffuse.y, specular.y);
   outTerms23 = vec4(diffuse.z, specular.z, diffuse.w, specular.w);
 }

@@ -12,10 +12,7 @@ layout(location = 1) out vec4 outTerms01;  // (d0, s0, d1, s1) as toon.vert
 void main() {
   ToonVertex v = toonVertex();
   gl_Position = v.clip;
-  vec4 diffuse = vec4(-1.0), specular = vec4(-1.0);
-  for (uint l = 0u; l < min(kLights, 2u); ++l) {
-    diffuse[l] = v.lambert[l] + v.diffuseOffset[l];
-    specular[l] = v.blinn[l] + v.specularOffset[l];
-  }
+  vec4 diffuse, specular;
+  toonTerms(v, diffuse, specular);  // kLights <= 2 here
   outTerms01 = vec4(diffuse.x, specular.x, diffuse.y, specular.y);
 }

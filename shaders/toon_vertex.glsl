@@ -131,4 +131,15 @@ ToonVertex toonVertex() {
   }
   return v;
 }
+
+// What the fragment stage thresholds, per light l: L.N + o (the offset view:
+// L.N alone, its offset passed apart) and H.N + o; -1 beyond kLights.
+void toonTerms(ToonVertex v, out vec4 diffuse, out vec4 specular) {
+  diffuse = vec4(-1.0);
+  specular = vec4(-1.0);
+  for (uint l = 0u; l < kLights; ++l) {
+    diffuse[l] = kView == kViewOffset ? v.lambert[l] : v.lambert[l] + v.diffuseOffset[l];
+    specular[l] = v.blinn[l] + v.specularOffset[l];
+  }
+}
 #endif

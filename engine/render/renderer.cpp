@@ -283,8 +283,14 @@ ToonDraw Renderer::toonDraw(const FrameState& frame, std::size_t instance) const
 
   const glm::dmat4 viewProj =
       projectionMatrix(frame.camera, aspect(), frame.bounds) * viewMatrix(frame.camera);
+  // The node transform places rigid and morph-only primitives (here or in
+  // deform.comp); a skin's joints place skinned ones, and glTF ignores the
+  // skinned mesh's node transform.
+  const glm::dmat4 model =
+      b.skinned
+          ? glm::dmat4(1.0)
+          : glm::dmat4(scene::instanceMatrix(scene_, *frame.pose, scene_.instances[instance]));
   if (v.source == layout::kVertexRigid) {
-    const glm::dmat4 model(scene::instanceMatrix(scene_, *frame.pose, scene_.instances[instance]));
     d.push.clipFromLocal = glm::mat4(viewProj * model);  // composed in double
     const glm::mat4 rows = glm::transpose(glm::mat4(model));
     for (int r = 0; r < 3; ++r) d.push.worldFromLocal[r] = rows[r];
@@ -294,12 +300,8 @@ ToonDraw Renderer::toonDraw(const FrameState& frame, std::size_t instance) const
   }
   d.push.params.x = offsets ? offsets->weight : 0.0f;
   if (b.doubleSided) d.cull = VK_CULL_MODE_NONE;
-  // A mirroring node transform places rigid and morph-only primitives (in the
-  // vertex stage or deform.comp); a skin's joints place skinned ones, and
-  // glTF ignores the skinned mesh's node transform.
-  if (!b.skinned && glm::determinant(glm::dmat3(scene::instanceMatrix(
-                        scene_, *frame.pose, scene_.instances[instance]))) < 0.0)
-    d.frontFace = VK_FRONT_FACE_CLOCKWISE;
+  // A mirroring transform turns the front faces clockwise (glTF's winding).
+  if (glm::determinant(glm::dmat3(model)) < 0.0) d.frontFace = VK_FRONT_FACE_CLOCKWISE;
 
   const bool skinned = v.source == layout::kVertexSkinned;
   const bool rest = v.source != layout::kVertexDeformed;
